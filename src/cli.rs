@@ -1,0 +1,251 @@
+//! The command line: arguments → validated inputs → library calls → stdout / files.
+//! JSON goes alone on stdout with `--json`; warnings and errors go to stderr.
+
+use std::fs;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Parser, Subcommand};
+use serde::Serialize;
+
+use spheredrive::problem::{self, Problem};
+use spheredrive::{Kinematics, Simulation, paper, report};
+
+/// A failure, with the exit code it maps to.
+#[derive(Debug)]
+pub enum Failure {
+    /// Bad input (file, field, argument): exit code 2.
+    Input(String),
+    /// Anything else (an output that cannot be written): exit code 1.
+    Other(String),
+}
+
+impl Failure {
+    /// The process exit code.
+    pub fn code(&self) -> u8 {
+        match self {
+            Failure::Input(_) => 2,
+            Failure::Other(_) => 1,
+        }
+    }
+
+    /// The one-line message.
+    pub fn message(&self) -> &str {
+        match self {
+            Failure::Input(m) | Failure::Other(m) => m,
+        }
+    }
+}
+
+#[derive(Parser)]
+#[command(
+    name = "spheredrive",
+    version,
+    about = "Friction rollers driving a sphere: kinematics with slip, and layout design"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Args)]
+struct Output {
+    /// Machine-readable result on stdout, nothing else there.
+    #[arg(long)]
+    json: bool,
+    /// Folder (must exist) for the data files (JSON and per-command CSV).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Reproduce the paper's three-roller simulation (Patterns I-IV) and print its slip table.
+    Paper {
+        #[command(flatten)]
+        output: Output,
+    },
+    /// Forward kinematics of the file's layout(s) over its command set.
+    Simulate {
+        /// Problem file (YAML).
+        file: PathBuf,
+        #[command(flatten)]
+        output: Output,
+        /// Most command rows in the text table.
+        #[arg(long, default_value_t = 12)]
+        rows: usize,
+    },
+    /// Validate problem files without running them.
+    Check {
+        /// Problem files (YAML).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+}
+
+/// Parses the arguments and runs the command.
+pub fn run() -> Result<(), Failure> {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = e.exit_code();
+            let _ = e.print();
+            // clap's usage errors are bad input (2); --help and --version succeed.
+            std::process::exit(code);
+        }
+    };
+    match cli.command {
+        Command::Paper { output } => paper_command(&output),
+        Command::Simulate { file, output, rows } => simulate_command(&file, &output, rows),
+        Command::Check { files } => check_command(&files),
+    }
+}
+
+/// Reads and validates a problem file; every error names the file (and line and column).
+pub fn load(path: &Path) -> Result<Problem, Failure> {
+    let shown = path.display();
+    if path.is_dir() {
+        return Err(Failure::Input(format!(
+            "{shown}: is a directory, expected a problem file (YAML)"
+        )));
+    }
+    let bytes = fs::read(path).map_err(|e| Failure::Input(format!("{shown}: cannot read: {e}")))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let before = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+        let column = before.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+        Failure::Input(format!(
+            "{shown}:{line}:{column}: the file is not UTF-8 text"
+        ))
+    })?;
+    problem::parse(&text).map_err(|e| Failure::Input(format!("{shown}:{e}")))
+}
+
+fn check_command(files: &[PathBuf]) -> Result<(), Failure> {
+    let mut first_error = None;
+    for f in files {
+        match load(f) {
+            Ok(p) => eprintln!(
+                "{}: ok ({}: {} layout(s), {} commands)",
+                f.display(),
+                p.name,
+                p.layouts.len(),
+                p.commands.len()
+            ),
+            Err(e) => {
+                eprintln!("{}", e.message());
+                first_error.get_or_insert(e);
+            }
+        }
+    }
+    match first_error {
+        // Every message was printed above; the last line says how many failed.
+        Some(_) => Err(Failure::Input(
+            "check: some problem files are not valid".into(),
+        )),
+        None => Ok(()),
+    }
+}
+
+fn simulate_command(file: &Path, output: &Output, rows: usize) -> Result<(), Failure> {
+    check_out_dir(output.out.as_deref())?;
+    let problem = load(file)?;
+    let mut objects = Vec::new();
+    let mut sims = Vec::new();
+    for named in &problem.layouts {
+        let kin = Kinematics::new(&named.layout);
+        let sim = Simulation::run(&kin, &problem.commands, problem.model.drive);
+        if !output.json {
+            print!(
+                "{}",
+                report::simulation_text(&named.name, &named.layout, &kin, &sim, rows)
+            );
+        }
+        for w in report::warnings(&kin) {
+            eprintln!("warning: {}: {}", named.name, w);
+        }
+        objects.push(report::simulation_json(
+            &named.name,
+            &problem.model,
+            &named.layout,
+            &kin,
+            &sim,
+        ));
+        sims.push((named.name.as_str(), sim));
+    }
+    let json = if problem.from_candidates {
+        to_json(&serde_json::json!({ "candidates": objects }))?
+    } else {
+        to_json(&objects[0])?
+    };
+    if output.json {
+        println!("{json}");
+    }
+    if let Some(dir) = &output.out {
+        let entries: Vec<(&str, &Simulation)> = sims.iter().map(|(n, s)| (*n, s)).collect();
+        write_atomic(&dir.join("simulate.json"), &json)?;
+        write_atomic(&dir.join("commands.csv"), &report::commands_csv(&entries))?;
+    }
+    Ok(())
+}
+
+fn paper_command(output: &Output) -> Result<(), Failure> {
+    check_out_dir(output.out.as_deref())?;
+    let problem = paper::problem();
+    let table = paper::slip_table(&problem);
+    let patterns: Vec<_> = table.iter().map(|(p, _)| p.clone()).collect();
+    let json = to_json(&serde_json::json!({ "patterns": patterns }))?;
+    if output.json {
+        println!("{json}");
+    } else {
+        print!("{}", report::paper_text(&patterns));
+    }
+    if let Some(dir) = &output.out {
+        let entries: Vec<(&str, &Simulation)> =
+            table.iter().map(|(p, s)| (p.name.as_str(), s)).collect();
+        write_atomic(&dir.join("paper.json"), &json)?;
+        write_atomic(&dir.join("commands.csv"), &report::commands_csv(&entries))?;
+    }
+    Ok(())
+}
+
+fn to_json<T: Serialize>(value: &T) -> Result<String, Failure> {
+    serde_json::to_string_pretty(value)
+        .map_err(|e| Failure::Other(format!("cannot encode JSON: {e}")))
+}
+
+/// Fails early, before any work, when `--out` is not a writable folder.
+fn check_out_dir(dir: Option<&Path>) -> Result<(), Failure> {
+    let Some(dir) = dir else { return Ok(()) };
+    if !dir.is_dir() {
+        return Err(Failure::Input(format!(
+            "--out {}: no such folder (create it first)",
+            dir.display()
+        )));
+    }
+    let probe = dir.join(format!(".spheredrive-probe-{}", std::process::id()));
+    fs::write(&probe, b"")
+        .and_then(|_| fs::remove_file(&probe))
+        .map_err(|e| {
+            Failure::Input(format!(
+                "--out {}: folder is not writable: {e}",
+                dir.display()
+            ))
+        })
+}
+
+/// Writes a file whole or not at all: a temporary file in the same folder, then a rename.
+fn write_atomic(path: &Path, contents: &str) -> Result<(), Failure> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+    let result = fs::File::create(&tmp)
+        .and_then(|mut f| f.write_all(contents.as_bytes()).and_then(|_| f.sync_all()))
+        .and_then(|_| fs::rename(&tmp, path));
+    result.map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        Failure::Other(format!("{}: cannot write: {e}", path.display()))
+    })
+}

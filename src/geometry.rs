@@ -1,0 +1,181 @@
+//! Contact geometry: where each roller touches the sphere and how its axis lies (DESIGN §1).
+
+use nalgebra::Vector3;
+
+use crate::contact::ContactKind;
+
+/// One contact of the layout, angles in radians (files and CLI use degrees).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Roller {
+    /// θ1: angle of the contact point around z, from +x, counter-clockwise.
+    pub azimuth: f64,
+    /// θ2: the holding angle above the equator (positive = upper hemisphere).
+    pub elevation: f64,
+    /// ψ: rotation of the roller axis in the tangent plane, from X_i towards Y_i.
+    pub tilt: f64,
+    /// Which tangent directions carry friction (DESIGN §2).
+    pub kind: ContactKind,
+    /// c_i = μ_i N_i, the friction weight of the contact (≥ 0).
+    pub weight: f64,
+}
+
+impl Roller {
+    /// A constraint roller of weight 1 at the given angles (radians).
+    pub fn new(azimuth: f64, elevation: f64, tilt: f64) -> Self {
+        Roller {
+            azimuth,
+            elevation,
+            tilt,
+            kind: ContactKind::Roller,
+            weight: 1.0,
+        }
+    }
+
+    /// The same contact with another kind.
+    pub fn with_kind(self, kind: ContactKind) -> Self {
+        Roller { kind, ..self }
+    }
+
+    /// The same contact with another weight c_i.
+    pub fn with_weight(self, weight: f64) -> Self {
+        Roller { weight, ..self }
+    }
+
+    /// The contact's orthonormal frame {q̂, X, Y} and its axis η and surface direction e.
+    pub fn frame(&self) -> ContactFrame {
+        ContactFrame::new(self.azimuth, self.elevation, self.tilt)
+    }
+}
+
+/// The local frame of one contact (paper eqs. 5-7), all unit vectors.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactFrame {
+    /// q̂ = [cos θ2 cos θ1, cos θ2 sin θ1, sin θ2] (eq. 5); the contact point is q = r q̂.
+    pub normal: Vector3<f64>,
+    /// X = [−sin θ1, cos θ1, 0], tangent "east" (eq. 6).
+    pub east: Vector3<f64>,
+    /// Y = [−sin θ2 cos θ1, −sin θ2 sin θ1, cos θ2], tangent "north" (eq. 6).
+    pub north: Vector3<f64>,
+    /// η = X cos ψ + Y sin ψ, the roller axis (eq. 7).
+    pub axis: Vector3<f64>,
+    /// e = q̂ × η, the direction the roller surface moves at q for positive speed.
+    pub surface: Vector3<f64>,
+}
+
+impl ContactFrame {
+    /// Builds the frame from θ1, θ2, ψ in radians (eqs. 5-7).
+    pub fn new(azimuth: f64, elevation: f64, tilt: f64) -> Self {
+        let (s1, c1) = azimuth.sin_cos();
+        let (s2, c2) = elevation.sin_cos();
+        let (sp, cp) = tilt.sin_cos();
+        let normal = Vector3::new(c2 * c1, c2 * s1, s2);
+        let east = Vector3::new(-s1, c1, 0.0);
+        let north = Vector3::new(-s2 * c1, -s2 * s1, c2);
+        let axis = east * cp + north * sp;
+        let surface = normal.cross(&axis);
+        ContactFrame {
+            normal,
+            east,
+            north,
+            axis,
+            surface,
+        }
+    }
+}
+
+/// A sphere of radius r and the contacts that hold and drive it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Layout {
+    /// Sphere radius r in metres (> 0).
+    pub radius: f64,
+    /// The contacts, in the order their roller speeds are given.
+    pub rollers: Vec<Roller>,
+}
+
+impl Layout {
+    /// A layout from a radius and its contacts.
+    pub fn new(radius: f64, rollers: Vec<Roller>) -> Self {
+        Layout { radius, rollers }
+    }
+
+    /// N-fold rotational symmetry: azimuths θ1 + 2πj/N, j = 0..N, every other angle shared.
+    pub fn symmetric(radius: f64, count: usize, first: Roller) -> Self {
+        let step = std::f64::consts::TAU / count as f64;
+        let rollers = (0..count)
+            .map(|j| Roller {
+                azimuth: first.azimuth + step * j as f64,
+                ..first
+            })
+            .collect();
+        Layout { radius, rollers }
+    }
+
+    /// Number of contacts N.
+    pub fn len(&self) -> usize {
+        self.rollers.len()
+    }
+
+    /// True when the layout has no contact.
+    pub fn is_empty(&self) -> bool {
+        self.rollers.is_empty()
+    }
+
+    /// The same layout turned by `angle` (radians) about z: every azimuth shifted.
+    pub fn rotated_about_z(&self, angle: f64) -> Self {
+        let rollers = self
+            .rollers
+            .iter()
+            .map(|r| Roller {
+                azimuth: r.azimuth + angle,
+                ..*r
+            })
+            .collect();
+        Layout {
+            radius: self.radius,
+            rollers,
+        }
+    }
+
+    /// Smallest great-circle angle (radians) between two contact points, `None` for N < 2.
+    pub fn min_separation(&self) -> Option<f64> {
+        let normals: Vec<_> = self.rollers.iter().map(|r| r.frame().normal).collect();
+        let mut best: Option<f64> = None;
+        for (i, a) in normals.iter().enumerate() {
+            for b in &normals[i + 1..] {
+                let angle = a.cross(b).norm().atan2(a.dot(b));
+                best = Some(best.map_or(angle, |m| m.min(angle)));
+            }
+        }
+        best
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_is_orthonormal_and_right_handed() {
+        let f = ContactFrame::new(0.7, -0.3, 1.1);
+        for v in [f.normal, f.east, f.north, f.axis, f.surface] {
+            assert!((v.norm() - 1.0).abs() < 1e-15);
+        }
+        assert!(f.normal.dot(&f.axis).abs() < 1e-15);
+        assert!(f.surface.dot(&f.axis).abs() < 1e-15);
+        // X × Y = q̂: the tangent basis is right-handed about the outward normal.
+        assert!((f.east.cross(&f.north) - f.normal).norm() < 1e-15);
+    }
+
+    #[test]
+    fn zero_tilt_moves_the_surface_north() {
+        // ψ = 0 ⇒ η = X and e = q̂ × X = Y.
+        let f = ContactFrame::new(0.4, 0.5, 0.0);
+        assert!((f.surface - f.north).norm() < 1e-15);
+    }
+
+    #[test]
+    fn separation_of_opposite_contacts_is_pi() {
+        let l = Layout::symmetric(0.1, 2, Roller::new(0.0, 0.0, 0.0));
+        assert!((l.min_separation().unwrap() - std::f64::consts::PI).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,132 @@
+//! The no-slip input space (DESIGN §3): the roller-speed vectors v for which every
+//! no-slip line l_i(v_i) = {−(v_i/r) η_i + t q̂_i} passes through one common ω.
+//!
+//! ω makes every driven contact slip-free iff ⟨e_i, ω⟩ = 0 for every constraint roller
+//! (the lateral part, which no speed cancels) and v_i = −r⟨η_i, ω⟩ for every driven contact.
+//! So the space is {(−r H W α, u)}: W spans the ω orthogonal to all roller e_i, H stacks the
+//! driven axes η_iᵀ, and u is free on the passive supports, whose speed acts on nothing.
+
+use faer::Mat;
+use nalgebra::{Matrix3, Vector3};
+
+use crate::contact::ContactKind;
+use crate::kinematics::{Kinematics, common_orthogonal};
+
+/// Relative cut-off on eigenvalues of MᵀM (σ² of M) below which a direction counts as zero.
+const TOL: f64 = 1e-12;
+
+/// M = H W as rows m_j = (⟨η_j, w_a⟩)_a over the driven contacts j, and the driven indices.
+fn driven_rows(kin: &Kinematics) -> (Vec<usize>, Vec<Vector3<f64>>, usize) {
+    let contacts = kin.contacts();
+    let lateral = contacts
+        .iter()
+        .filter(|c| c.kind == ContactKind::Roller)
+        .map(|c| c.frame.surface);
+    let w = common_orthogonal(lateral);
+    let mut indices = Vec::new();
+    let mut rows = Vec::new();
+    for (i, c) in contacts
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.kind.is_driven())
+    {
+        let mut m = Vector3::zeros();
+        for (a, wa) in w.iter().enumerate() {
+            m[a] = c.frame.axis.dot(wa);
+        }
+        indices.push(i);
+        rows.push(m);
+    }
+    (indices, rows, w.len())
+}
+
+/// Dimension of the no-slip input space: rank(H W) plus the number of supports.
+pub fn no_slip_dimension(kin: &Kinematics) -> usize {
+    let (_, rows, _) = driven_rows(kin);
+    let mtm = rows
+        .iter()
+        .fold(Matrix3::zeros(), |acc, m| acc + m * m.transpose());
+    let eig = mtm.symmetric_eigenvalues();
+    let largest = eig.max();
+    let rank = eig
+        .iter()
+        .filter(|&&l| largest > 0.0 && l > largest * TOL)
+        .count();
+    rank + supports(kin)
+}
+
+fn supports(kin: &Kinematics) -> usize {
+    kin.contacts()
+        .iter()
+        .filter(|c| c.kind == ContactKind::Support)
+        .count()
+}
+
+/// An orthonormal basis of the no-slip input space, one roller-speed vector (length N) each.
+/// The range of H W comes from a thin SVD (faer), then one unit vector per support.
+pub fn no_slip_basis(kin: &Kinematics) -> Vec<Vec<f64>> {
+    let n = kin.len();
+    let (indices, rows, k) = driven_rows(kin);
+    let mut basis = Vec::new();
+    if k > 0 && !rows.is_empty() {
+        let m = Mat::<f64>::from_fn(rows.len(), k, |j, a| rows[j][a]);
+        if let Ok(svd) = m.thin_svd() {
+            let s = svd.S().column_vector();
+            let largest = s[0];
+            for a in 0..s.nrows() {
+                if largest > 0.0 && s[a] * s[a] > largest * largest * TOL {
+                    let mut v = vec![0.0; n];
+                    for (j, &i) in indices.iter().enumerate() {
+                        v[i] = svd.U()[(j, a)];
+                    }
+                    basis.push(v);
+                }
+            }
+        }
+    }
+    for (i, c) in kin.contacts().iter().enumerate() {
+        if c.kind == ContactKind::Support {
+            let mut v = vec![0.0; n];
+            v[i] = 1.0;
+            basis.push(v);
+        }
+    }
+    basis
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Layout, Roller};
+
+    #[test]
+    fn paper_pattern_one_is_slip_free_in_two_directions() {
+        // Equatorial rollers with ψ = 0: e_i = z for all, so W = the xy plane, rank 2.
+        let layout = Layout::symmetric(0.1, 3, Roller::new(30f64.to_radians(), 0.0, 0.0));
+        let kin = Kinematics::new(&layout);
+        assert_eq!(no_slip_dimension(&kin), 2);
+        let basis = no_slip_basis(&kin);
+        assert_eq!(basis.len(), 2);
+        // The paper's inputs (sin(φ+240°), sin(φ+120°), sin φ) lie in the span.
+        let phi = 0.7f64;
+        let v = [
+            (phi + 240f64.to_radians()).sin(),
+            (phi + 120f64.to_radians()).sin(),
+            phi.sin(),
+        ];
+        let proj: f64 = basis
+            .iter()
+            .map(|b| b.iter().zip(&v).map(|(x, y)| x * y).sum::<f64>().powi(2))
+            .sum();
+        let norm2: f64 = v.iter().map(|x| x * x).sum();
+        assert!((proj - norm2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn raised_symmetric_rollers_never_avoid_slip() {
+        let layout = Layout::symmetric(0.1, 3, Roller::new(0.5, 20f64.to_radians(), 0.0));
+        let kin = Kinematics::new(&layout);
+        assert_eq!(no_slip_dimension(&kin), 0);
+        assert!(no_slip_basis(&kin).is_empty());
+    }
+}

@@ -1,0 +1,573 @@
+//! Problem files (DESIGN §6): YAML text → a validated [`Problem`], or a located error.
+//!
+//! The library reads text, not files: the caller names the source in its messages.
+
+mod schema;
+
+use std::fmt;
+
+use serde_saphyr::Spanned;
+
+use crate::contact::{ContactKind, SlipModel};
+use crate::drive::{CommandSet, DrivePolicy, WantedMotion};
+use crate::geometry::{Layout, Roller};
+use schema::{
+    AngleSpec, CommandsSpec, FileSpec, HeadingsSpec, RollerSpec, SpinSpec, SymmetricSpec,
+};
+
+/// Most contacts a layout may have, and most commands a set may have.
+pub const MAX_CONTACTS: usize = 100_000;
+/// Most commands in one command set.
+pub const MAX_COMMANDS: usize = 10_000_000;
+
+/// A bad problem file: 1-based line and column, and what is wrong with which field.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ProblemError {
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// What is wrong, naming the field.
+    pub message: String,
+}
+
+impl fmt::Display for ProblemError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}: {}", self.line, self.column, self.message)
+    }
+}
+
+impl std::error::Error for ProblemError {}
+
+/// How slip and roller speeds are modelled.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Model {
+    /// The friction law (DESIGN §2).
+    pub slip: SlipModel,
+    /// How wanted motions become roller speeds (DESIGN §3).
+    pub drive: DrivePolicy,
+}
+
+/// One layout with the name it is reported under.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedLayout {
+    /// Candidate name, or the problem name for a single `layout:`.
+    pub name: String,
+    /// The contacts.
+    pub layout: Layout,
+}
+
+/// A validated problem: model, command set, and one layout or a list of candidates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    /// Free text, used in reports.
+    pub name: String,
+    /// Slip model and drive policy.
+    pub model: Model,
+    /// What the machine must do.
+    pub commands: CommandSet,
+    /// The layout(s) to evaluate, in file order.
+    pub layouts: Vec<NamedLayout>,
+    /// True when the file gave `candidates:` rather than `layout:`.
+    pub from_candidates: bool,
+}
+
+/// Parses and validates a problem file's text.
+pub fn parse(text: &str) -> Result<Problem, ProblemError> {
+    let mut path = String::new();
+    let spec: FileSpec = serde_saphyr::with_deserializer_from_str(text, |de| {
+        serde_path_to_error::deserialize(de).map_err(|e| {
+            path = e.path().to_string();
+            e.into_inner()
+        })
+    })
+    .map_err(|e| yaml_error(&e, &path))?;
+    validate(spec)
+}
+
+/// A YAML/serde error with the field path it happened at.
+fn yaml_error(e: &serde_saphyr::Error, path: &str) -> ProblemError {
+    use serde_saphyr::MessageFormatter;
+    let (line, column) = e.location().map_or((1, 1), |l| {
+        (l.line().max(1) as usize, l.column().max(1) as usize)
+    });
+    let message = serde_saphyr::UserMessageFormatter
+        .format_message(e.without_snippet())
+        .replace('\n', " ");
+    let path: Vec<&str> = path
+        .split('.')
+        .filter(|s| *s != "value" && *s != "?" && !s.is_empty())
+        .collect();
+    let message = match unknown_field(&message) {
+        Some((field, expected)) => {
+            let at = path[..path.len().saturating_sub(1)].join(".");
+            let hint = did_you_mean(field, &expected)
+                .map(|s| format!(" (did you mean `{s}`?)"))
+                .unwrap_or_default();
+            let place = if at.is_empty() {
+                "top level".to_string()
+            } else {
+                format!("`{at}`")
+            };
+            format!(
+                "unknown field `{field}` in {place}{hint}; allowed: {}",
+                expected.join(", ")
+            )
+        }
+        None if path.is_empty() => message,
+        None => format!("{}: {message}", path.join(".")),
+    };
+    ProblemError {
+        line,
+        column,
+        message,
+    }
+}
+
+/// Splits serde's "unknown field `x`, expected one of a, b" into the field and the choices.
+fn unknown_field(message: &str) -> Option<(&str, Vec<String>)> {
+    let rest = message.strip_prefix("unknown field `")?;
+    let (field, rest) = rest.split_once('`')?;
+    let list = rest.split_once("expected ").map_or("", |(_, l)| l);
+    let list = list.strip_prefix("one of ").unwrap_or(list);
+    let expected = list
+        .split(", ")
+        .map(|s| s.trim_matches('`').to_string())
+        .filter(|s| !s.is_empty())
+        .collect();
+    Some((field, expected))
+}
+
+/// The closest allowed name, if it is close enough to be a typo.
+fn did_you_mean<'a>(field: &str, expected: &'a [String]) -> Option<&'a str> {
+    expected
+        .iter()
+        .map(|e| (strsim::jaro_winkler(field, e), e))
+        .filter(|(score, _)| *score > 0.8)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, e)| e.as_str())
+}
+
+fn located<T>(s: &Spanned<T>, message: String) -> ProblemError {
+    located_at(s.referenced, message)
+}
+
+fn located_at(l: serde_saphyr::Location, message: String) -> ProblemError {
+    ProblemError {
+        line: l.line().max(1) as usize,
+        column: l.column().max(1) as usize,
+        message,
+    }
+}
+
+fn finite(s: &Spanned<f64>, field: &str) -> Result<f64, ProblemError> {
+    if s.value.is_finite() {
+        Ok(s.value)
+    } else {
+        Err(located(
+            s,
+            format!("{field} must be a finite number, found {}", s.value),
+        ))
+    }
+}
+
+fn validate(spec: FileSpec) -> Result<Problem, ProblemError> {
+    let radius = finite(&spec.sphere.value.radius, "sphere.radius")?;
+    if radius <= 0.0 {
+        return Err(located(
+            &spec.sphere.value.radius,
+            format!("sphere.radius must be > 0 m, found {radius}"),
+        ));
+    }
+    let model = validate_model(spec.model.as_ref())?;
+    let layouts = validate_layouts(&spec, radius)?;
+    let n = layouts[0].layout.len();
+    let commands = match &spec.commands {
+        Some(c) => validate_commands(c, n)?,
+        None => CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360),
+    };
+    Ok(Problem {
+        name: spec
+            .name
+            .clone()
+            .unwrap_or_else(|| "unnamed problem".to_string()),
+        model,
+        commands,
+        layouts,
+        from_candidates: spec.candidates.is_some(),
+    })
+}
+
+fn validate_model(spec: Option<&schema::ModelSpec>) -> Result<Model, ProblemError> {
+    let mut model = Model {
+        slip: SlipModel::LeastSquares,
+        drive: DrivePolicy::Tangent,
+    };
+    let Some(spec) = spec else { return Ok(model) };
+    if let Some(s) = &spec.slip {
+        model.slip = match s.value.as_str() {
+            "least-squares" => SlipModel::LeastSquares,
+            "coulomb" | "creep" => {
+                return Err(located(
+                    s,
+                    format!(
+                        "model.slip `{}` is not available yet; allowed: least-squares",
+                        s.value
+                    ),
+                ));
+            }
+            other => {
+                return Err(located(
+                    s,
+                    format!("model.slip `{other}` is unknown; allowed: least-squares"),
+                ));
+            }
+        };
+    }
+    if let Some(d) = &spec.drive {
+        model.drive = match d.value.as_str() {
+            "tangent" => DrivePolicy::Tangent,
+            "exact" => {
+                return Err(located(
+                    d,
+                    "model.drive `exact` is not available yet; allowed: tangent".into(),
+                ));
+            }
+            other => {
+                return Err(located(
+                    d,
+                    format!("model.drive `{other}` is unknown; allowed: tangent"),
+                ));
+            }
+        };
+    }
+    if let Some(s) = &spec.creep_speed {
+        return Err(located(
+            s,
+            "model.creep_speed only applies to model.slip: creep".into(),
+        ));
+    }
+    Ok(model)
+}
+
+fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Vec<NamedLayout>, ProblemError> {
+    let name = spec.name.clone().unwrap_or_else(|| "layout".to_string());
+    match (&spec.layout, &spec.candidates) {
+        (Some(_), Some(c)) => Err(located(
+            c,
+            "give either `layout:` or `candidates:`, not both".into(),
+        )),
+        (None, None) => Err(located(
+            &spec.sphere,
+            "the file needs a `layout:` or a `candidates:` list".into(),
+        )),
+        (Some(l), None) => {
+            let layout = validate_layout(&l.value.layout(), l, "layout", radius)?;
+            Ok(vec![NamedLayout { name, layout }])
+        }
+        (None, Some(list)) => {
+            if list.value.is_empty() {
+                return Err(located(
+                    list,
+                    "candidates must list at least one layout".into(),
+                ));
+            }
+            let mut out: Vec<NamedLayout> = Vec::new();
+            for (k, c) in list.value.iter().enumerate() {
+                let field = format!("candidates[{k}]");
+                let layout = validate_layout(&c.value.layout(), c, &field, radius)?;
+                if let Some(first) = out.first().filter(|f| f.layout.len() != layout.len()) {
+                    return Err(located(
+                        c,
+                        format!(
+                            "{field} has {} contacts but the first candidate has {}; candidates share one command set, so they need the same count",
+                            layout.len(),
+                            first.layout.len()
+                        ),
+                    ));
+                }
+                let name = c
+                    .value
+                    .name
+                    .clone()
+                    .unwrap_or_else(|| format!("candidate {}", k + 1));
+                out.push(NamedLayout { name, layout });
+            }
+            Ok(out)
+        }
+    }
+}
+
+type LayoutParts<'a> = (
+    &'a Option<Spanned<Vec<Spanned<RollerSpec>>>>,
+    &'a Option<Spanned<SymmetricSpec>>,
+);
+
+fn validate_layout<T>(
+    parts: &LayoutParts,
+    at: &Spanned<T>,
+    field: &str,
+    radius: f64,
+) -> Result<Layout, ProblemError> {
+    let layout = match parts {
+        (Some(_), Some(s)) => {
+            return Err(located(
+                s,
+                format!("{field}: give either `rollers:` or `symmetric:`, not both"),
+            ));
+        }
+        (None, None) => {
+            return Err(located(
+                at,
+                format!("{field} needs `rollers:` or `symmetric:`"),
+            ));
+        }
+        (Some(rollers), None) => {
+            if rollers.value.is_empty() {
+                return Err(located(
+                    rollers,
+                    format!("{field}.rollers is empty; a layout needs at least one contact"),
+                ));
+            }
+            if rollers.value.len() > MAX_CONTACTS {
+                return Err(located(
+                    rollers,
+                    format!("{field}.rollers has more than {MAX_CONTACTS} contacts"),
+                ));
+            }
+            let list = rollers
+                .value
+                .iter()
+                .enumerate()
+                .map(|(i, r)| roller(r, &format!("{field}.rollers[{i}]")));
+            Layout::new(radius, list.collect::<Result<_, _>>()?)
+        }
+        (None, Some(s)) => symmetric(s, &format!("{field}.symmetric"), radius)?,
+    };
+    Ok(layout)
+}
+
+fn angle(s: &Spanned<AngleSpec>, field: &str) -> Result<f64, ProblemError> {
+    match s.value {
+        AngleSpec::Fixed(x) if x.is_finite() => Ok(x),
+        AngleSpec::Fixed(x) => Err(located(
+            s,
+            format!("{field} must be a finite angle in degrees, found {x}"),
+        )),
+        AngleSpec::Range(..) => Err(located(
+            s,
+            format!("{field}: a range [lo, hi] is only allowed under `design:`"),
+        )),
+    }
+}
+
+fn elevation(s: &Spanned<AngleSpec>, field: &str) -> Result<f64, ProblemError> {
+    let x = angle(s, field)?;
+    if !(-90.0..=90.0).contains(&x) {
+        return Err(located(
+            s,
+            format!("{field} must be within [-90, 90] degrees, found {x}"),
+        ));
+    }
+    Ok(x)
+}
+
+fn kind(s: &Option<Spanned<String>>, field: &str) -> Result<ContactKind, ProblemError> {
+    match s {
+        None => Ok(ContactKind::Roller),
+        Some(k) => ContactKind::from_name(&k.value).ok_or_else(|| {
+            located(
+                k,
+                format!(
+                    "{field}.kind `{}` is unknown; allowed: roller, omni, support",
+                    k.value
+                ),
+            )
+        }),
+    }
+}
+
+fn weight(s: &Option<Spanned<f64>>, field: &str) -> Result<f64, ProblemError> {
+    let Some(w) = s else { return Ok(1.0) };
+    let x = finite(w, &format!("{field}.weight"))?;
+    if x < 0.0 {
+        return Err(located(
+            w,
+            format!("{field}.weight must be >= 0 (μN in newtons), found {x}"),
+        ));
+    }
+    Ok(x)
+}
+
+fn optional_angle(s: &Option<Spanned<AngleSpec>>, field: &str) -> Result<f64, ProblemError> {
+    s.as_ref().map_or(Ok(0.0), |a| angle(a, field))
+}
+
+fn roller(spec: &Spanned<RollerSpec>, field: &str) -> Result<Roller, ProblemError> {
+    let r = &spec.value;
+    Ok(Roller {
+        azimuth: angle(&r.azimuth, &format!("{field}.azimuth"))?.to_radians(),
+        elevation: elevation(&r.elevation, &format!("{field}.elevation"))?.to_radians(),
+        tilt: optional_angle(&r.tilt, &format!("{field}.tilt"))?.to_radians(),
+        kind: kind(&r.kind, field)?,
+        weight: weight(&r.weight, field)?,
+    })
+}
+
+fn symmetric(
+    spec: &Spanned<SymmetricSpec>,
+    field: &str,
+    radius: f64,
+) -> Result<Layout, ProblemError> {
+    let s = &spec.value;
+    let count = s.count.value;
+    if count < 1 || count as usize > MAX_CONTACTS {
+        return Err(located(
+            &s.count,
+            format!("{field}.count must be within 1..={MAX_CONTACTS}, found {count}"),
+        ));
+    }
+    let first = Roller {
+        azimuth: optional_angle(&s.azimuth, &format!("{field}.azimuth"))?.to_radians(),
+        elevation: elevation(&s.elevation, &format!("{field}.elevation"))?.to_radians(),
+        tilt: optional_angle(&s.tilt, &format!("{field}.tilt"))?.to_radians(),
+        kind: kind(&s.kind, field)?,
+        weight: weight(&s.weight, field)?,
+    };
+    Ok(Layout::symmetric(radius, count as usize, first))
+}
+
+fn validate_commands(
+    spec: &Spanned<CommandsSpec>,
+    rollers: usize,
+) -> Result<CommandSet, ProblemError> {
+    let c = &spec.value;
+    if let Some(rows) = &c.roller_speeds {
+        let motion = [
+            c.speed.as_ref().map(|s| s.referenced),
+            c.headings.as_ref().map(|h| h.referenced),
+        ];
+        let spin = c.spin.as_ref().map(|s| s.referenced);
+        if let Some(at) = motion.into_iter().chain([spin]).flatten().next() {
+            let message = "commands: give either `roller_speeds:` or wanted motions (`speed`, `spin`, `headings`), not both";
+            return Err(located_at(at, message.into()));
+        }
+        return roller_speeds(rows, rollers);
+    }
+    let speed = match &c.speed {
+        None => 1.0,
+        Some(s) => {
+            let x = finite(s, "commands.speed")?;
+            if x < 0.0 {
+                return Err(located(
+                    s,
+                    format!("commands.speed must be >= 0 m/s, found {x}"),
+                ));
+            }
+            x
+        }
+    };
+    let spin = match &c.spin {
+        None => 0.0,
+        Some(s) => {
+            match s.value {
+                SpinSpec::Value(x) if x.is_finite() => x,
+                SpinSpec::Value(x) => {
+                    return Err(located(
+                        s,
+                        format!("commands.spin must be finite, found {x}"),
+                    ));
+                }
+                SpinSpec::Free => {
+                    return Err(located(s, "commands.spin: `free` needs model.drive: exact, which is not available yet".into()));
+                }
+            }
+        }
+    };
+    let headings = match &c.headings {
+        None => sweep_headings(0.0, 360.0, 360),
+        Some(h) => headings(h)?,
+    };
+    Ok(CommandSet::Motions(
+        headings
+            .into_iter()
+            .map(|h| WantedMotion::new(speed, h, spin))
+            .collect(),
+    ))
+}
+
+fn sweep_headings(from: f64, to: f64, count: usize) -> Vec<f64> {
+    let step = (to - from) / count as f64;
+    (0..count).map(|k| from + step * k as f64).collect()
+}
+
+fn headings(h: &Spanned<HeadingsSpec>) -> Result<Vec<f64>, ProblemError> {
+    match &h.value {
+        HeadingsSpec::All => Ok(sweep_headings(0.0, 360.0, 360)),
+        HeadingsSpec::List(list) => {
+            if list.is_empty() {
+                return Err(located(h, "commands.headings is an empty list".into()));
+            }
+            if let Some(x) = list.iter().find(|x| !x.is_finite()) {
+                return Err(located(
+                    h,
+                    format!("commands.headings must be finite degrees, found {x}"),
+                ));
+            }
+            Ok(list.clone())
+        }
+        HeadingsSpec::Sweep(s) => {
+            let from = s
+                .from
+                .as_ref()
+                .map_or(Ok(0.0), |f| finite(f, "commands.headings.from"))?;
+            let to =
+                s.to.as_ref()
+                    .map_or(Ok(360.0), |t| finite(t, "commands.headings.to"))?;
+            let count = s.count.value;
+            if count < 1 || count as usize > MAX_COMMANDS {
+                return Err(located(
+                    &s.count,
+                    format!(
+                        "commands.headings.count must be within 1..={MAX_COMMANDS}, found {count}"
+                    ),
+                ));
+            }
+            Ok(sweep_headings(from, to, count as usize))
+        }
+    }
+}
+
+fn roller_speeds(
+    rows: &Spanned<Vec<Spanned<Vec<Spanned<f64>>>>>,
+    rollers: usize,
+) -> Result<CommandSet, ProblemError> {
+    if rows.value.is_empty() {
+        return Err(located(rows, "commands.roller_speeds has no rows".into()));
+    }
+    if rows.value.len() > MAX_COMMANDS {
+        return Err(located(
+            rows,
+            format!("commands.roller_speeds has more than {MAX_COMMANDS} rows"),
+        ));
+    }
+    let mut speeds = Vec::with_capacity(rows.value.len() * rollers);
+    for (k, row) in rows.value.iter().enumerate() {
+        if row.value.len() != rollers {
+            return Err(located(
+                row,
+                format!(
+                    "commands.roller_speeds[{k}] has {} speeds but the layout has {rollers} contacts",
+                    row.value.len()
+                ),
+            ));
+        }
+        for (i, v) in row.value.iter().enumerate() {
+            speeds.push(finite(v, &format!("commands.roller_speeds[{k}][{i}]"))?);
+        }
+    }
+    Ok(CommandSet::RollerSpeeds { rollers, speeds })
+}
+
+#[cfg(test)]
+mod tests;

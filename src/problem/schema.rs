@@ -1,0 +1,228 @@
+//! The problem file as written (DESIGN §6), before validation. Every value that validation
+//! can reject is `Spanned`, so that its error points at the line and column.
+
+use std::fmt;
+
+use serde::Deserialize;
+use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
+use serde_saphyr::Spanned;
+
+/// A list of contacts, each located.
+pub type RollerList = Spanned<Vec<Spanned<RollerSpec>>>;
+/// Explicit roller speeds: rows of numbers, each located.
+pub type SpeedRows = Spanned<Vec<Spanned<Vec<Spanned<f64>>>>>;
+/// The two ways to give a layout (exactly one must be present).
+pub type LayoutParts<'a> = (&'a Option<RollerList>, &'a Option<Spanned<SymmetricSpec>>);
+
+/// The whole file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FileSpec {
+    pub name: Option<String>,
+    pub sphere: Spanned<SphereSpec>,
+    pub model: Option<ModelSpec>,
+    pub commands: Option<Spanned<CommandsSpec>>,
+    pub layout: Option<Spanned<LayoutSpec>>,
+    pub candidates: Option<Spanned<Vec<Spanned<CandidateSpec>>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SphereSpec {
+    pub radius: Spanned<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSpec {
+    pub slip: Option<Spanned<String>>,
+    pub drive: Option<Spanned<String>>,
+    pub creep_speed: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CommandsSpec {
+    pub speed: Option<Spanned<f64>>,
+    pub spin: Option<Spanned<SpinSpec>>,
+    pub headings: Option<Spanned<HeadingsSpec>>,
+    pub roller_speeds: Option<SpeedRows>,
+}
+
+/// `spin:` a number (rad/s) or `free`.
+#[derive(Debug)]
+pub enum SpinSpec {
+    Value(f64),
+    Free,
+}
+
+/// `headings:` a sweep, a list, or `all`.
+#[derive(Debug)]
+pub enum HeadingsSpec {
+    All,
+    List(Vec<f64>),
+    Sweep(SweepSpec),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    pub from: Option<Spanned<f64>>,
+    pub to: Option<Spanned<f64>>,
+    pub count: Spanned<i64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayoutSpec {
+    pub rollers: Option<RollerList>,
+    pub symmetric: Option<Spanned<SymmetricSpec>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CandidateSpec {
+    pub name: Option<String>,
+    pub rollers: Option<RollerList>,
+    pub symmetric: Option<Spanned<SymmetricSpec>>,
+}
+
+impl CandidateSpec {
+    /// The layout part of a candidate.
+    pub fn layout(&self) -> LayoutParts<'_> {
+        (&self.rollers, &self.symmetric)
+    }
+}
+
+impl LayoutSpec {
+    /// The layout part, as for a candidate.
+    pub fn layout(&self) -> LayoutParts<'_> {
+        (&self.rollers, &self.symmetric)
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RollerSpec {
+    pub azimuth: Spanned<AngleSpec>,
+    pub elevation: Spanned<AngleSpec>,
+    pub tilt: Option<Spanned<AngleSpec>>,
+    pub kind: Option<Spanned<String>>,
+    pub weight: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SymmetricSpec {
+    pub count: Spanned<i64>,
+    pub azimuth: Option<Spanned<AngleSpec>>,
+    pub elevation: Spanned<AngleSpec>,
+    pub tilt: Option<Spanned<AngleSpec>>,
+    pub kind: Option<Spanned<String>>,
+    pub weight: Option<Spanned<f64>>,
+}
+
+/// An angle in degrees, or a free range `[lo, hi]` (only meaningful under `design:`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AngleSpec {
+    Fixed(f64),
+    Range(f64, f64),
+}
+
+impl<'de> Deserialize<'de> for AngleSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = AngleSpec;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("an angle in degrees or a range [lo, hi]")
+            }
+            fn visit_f64<E: de::Error>(self, x: f64) -> Result<AngleSpec, E> {
+                Ok(AngleSpec::Fixed(x))
+            }
+            fn visit_i64<E: de::Error>(self, x: i64) -> Result<AngleSpec, E> {
+                Ok(AngleSpec::Fixed(x as f64))
+            }
+            fn visit_u64<E: de::Error>(self, x: u64) -> Result<AngleSpec, E> {
+                Ok(AngleSpec::Fixed(x as f64))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<AngleSpec, A::Error> {
+                let lo: f64 = seq
+                    .next_element()?
+                    .ok_or_else(|| de::Error::invalid_length(0, &self))?;
+                let hi: f64 = seq
+                    .next_element()?
+                    .ok_or_else(|| de::Error::invalid_length(1, &self))?;
+                if seq.next_element::<f64>()?.is_some() {
+                    return Err(de::Error::custom(
+                        "a range has exactly two numbers [lo, hi]",
+                    ));
+                }
+                Ok(AngleSpec::Range(lo, hi))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl<'de> Deserialize<'de> for SpinSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = SpinSpec;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a spin in rad/s or `free`")
+            }
+            fn visit_f64<E: de::Error>(self, x: f64) -> Result<SpinSpec, E> {
+                Ok(SpinSpec::Value(x))
+            }
+            fn visit_i64<E: de::Error>(self, x: i64) -> Result<SpinSpec, E> {
+                Ok(SpinSpec::Value(x as f64))
+            }
+            fn visit_u64<E: de::Error>(self, x: u64) -> Result<SpinSpec, E> {
+                Ok(SpinSpec::Value(x as f64))
+            }
+            fn visit_str<E: de::Error>(self, s: &str) -> Result<SpinSpec, E> {
+                match s {
+                    "free" => Ok(SpinSpec::Free),
+                    _ => Err(E::custom(format!(
+                        "spin must be a number (rad/s) or `free`, found `{s}`"
+                    ))),
+                }
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl<'de> Deserialize<'de> for HeadingsSpec {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = HeadingsSpec;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("{from, to, count}, a list of headings in degrees, or `all`")
+            }
+            fn visit_str<E: de::Error>(self, s: &str) -> Result<HeadingsSpec, E> {
+                match s {
+                    "all" => Ok(HeadingsSpec::All),
+                    _ => Err(E::custom(format!(
+                        "headings must be {{from, to, count}}, a list of degrees, or `all`, found `{s}`"
+                    ))),
+                }
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<HeadingsSpec, A::Error> {
+                let mut list = Vec::new();
+                while let Some(x) = seq.next_element::<f64>()? {
+                    list.push(x);
+                }
+                Ok(HeadingsSpec::List(list))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<HeadingsSpec, A::Error> {
+                SweepSpec::deserialize(de::value::MapAccessDeserializer::new(map))
+                    .map(HeadingsSpec::Sweep)
+            }
+        }
+        d.deserialize_any(V)
+    }
+}

@@ -1,0 +1,356 @@
+//! Result documents: JSON with the contract's field names (DESIGN §6), CSV, and text tables.
+//! Everything here builds strings or serde values; writing them is the caller's business.
+
+use std::fmt::Write as _;
+
+use serde::Serialize;
+
+use crate::geometry::Layout;
+use crate::kinematics::Kinematics;
+use crate::metrics::Summary;
+use crate::noslip::no_slip_basis;
+use crate::paper::PatternResult;
+use crate::problem::Model;
+use crate::simulation::Simulation;
+
+/// One contact as written in JSON (angles in degrees).
+#[derive(Debug, Clone, Serialize)]
+pub struct RollerJson {
+    pub kind: &'static str,
+    pub azimuth: f64,
+    pub elevation: f64,
+    pub tilt: f64,
+    pub weight: f64,
+}
+
+/// A layout as written in JSON.
+#[derive(Debug, Clone, Serialize)]
+pub struct LayoutJson {
+    pub radius: f64,
+    pub rollers: Vec<RollerJson>,
+}
+
+impl From<&Layout> for LayoutJson {
+    fn from(layout: &Layout) -> Self {
+        let rollers = layout
+            .rollers
+            .iter()
+            .map(|r| RollerJson {
+                kind: r.kind.name(),
+                azimuth: r.azimuth.to_degrees(),
+                elevation: r.elevation.to_degrees(),
+                tilt: r.tilt.to_degrees(),
+                weight: r.weight,
+            })
+            .collect();
+        LayoutJson {
+            radius: layout.radius,
+            rollers,
+        }
+    }
+}
+
+/// The model as written in JSON.
+#[derive(Debug, Clone, Serialize)]
+pub struct ModelJson {
+    pub slip: &'static str,
+    pub drive: &'static str,
+}
+
+impl From<&Model> for ModelJson {
+    fn from(m: &Model) -> Self {
+        ModelJson {
+            slip: m.slip.name(),
+            drive: m.drive.name(),
+        }
+    }
+}
+
+/// One command's result (JSON `commands[]`).
+#[derive(Debug, Clone, Serialize)]
+pub struct CommandJson {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub heading: Option<f64>,
+    pub roller_speeds: Vec<f64>,
+    pub omega: [f64; 3],
+    pub velocity: [f64; 2],
+    pub speed: f64,
+    pub direction: Option<f64>,
+    pub slip: Vec<[f64; 3]>,
+    pub slip_speed: Vec<f64>,
+}
+
+/// Command k of a simulation as JSON.
+pub fn command_json(sim: &Simulation, k: usize) -> CommandJson {
+    let w = sim.omega(k);
+    let v = sim.velocity(k);
+    CommandJson {
+        heading: sim.wanted(k).map(|m| m.heading),
+        roller_speeds: sim.roller_speeds(k).to_vec(),
+        omega: [w.x, w.y, w.z],
+        velocity: [v.x, v.y],
+        speed: v.norm(),
+        direction: sim.direction(k),
+        slip: sim.slips(k).iter().map(|s| [s.x, s.y, s.z]).collect(),
+        slip_speed: sim.slips(k).iter().map(|s| s.norm()).collect(),
+    }
+}
+
+/// One layout's simulation (the `simulate --json` object).
+#[derive(Debug, Clone, Serialize)]
+pub struct SimulationJson {
+    pub name: String,
+    pub model: ModelJson,
+    pub layout: LayoutJson,
+    pub commands: Vec<CommandJson>,
+    pub summary: Summary,
+    /// Orthonormal basis of the no-slip input space, one roller-speed vector each.
+    pub no_slip_basis: Vec<Vec<f64>>,
+    pub warnings: Vec<String>,
+}
+
+/// Builds the JSON object of one layout's simulation.
+pub fn simulation_json(
+    name: &str,
+    model: &Model,
+    layout: &Layout,
+    kin: &Kinematics,
+    sim: &Simulation,
+) -> SimulationJson {
+    SimulationJson {
+        name: name.to_string(),
+        model: model.into(),
+        layout: layout.into(),
+        commands: (0..sim.len()).map(|k| command_json(sim, k)).collect(),
+        summary: sim.summary.clone(),
+        no_slip_basis: no_slip_basis(kin),
+        warnings: warnings(kin),
+    }
+}
+
+/// What a user should know about a layout before trusting its numbers.
+pub fn warnings(kin: &Kinematics) -> Vec<String> {
+    let dirs = kin.undetermined_directions();
+    match dirs.len() {
+        0 => Vec::new(),
+        3 => vec![
+            "no contact exerts friction: ω is undetermined in every direction; ω = 0 is reported"
+                .into(),
+        ],
+        _ => {
+            let list: Vec<String> = dirs
+                .iter()
+                .map(|d| format!("[{:.4}, {:.4}, {:.4}]", d.x, d.y, d.z))
+                .collect();
+            vec![format!(
+                "the contacts exert no torque along {}: ω is undetermined there; the minimum-norm ω is reported",
+                list.join(" and ")
+            )]
+        }
+    }
+}
+
+/// Per-command data of several simulations as CSV, one row per (candidate, command).
+pub fn commands_csv(entries: &[(&str, &Simulation)]) -> String {
+    let n = entries.first().map_or(0, |(_, s)| {
+        if s.is_empty() {
+            0
+        } else {
+            s.roller_speeds(0).len()
+        }
+    });
+    let mut out = String::from("candidate,command,heading");
+    for i in 1..=n {
+        write!(out, ",v{i}").unwrap();
+    }
+    out.push_str(",omega_x,omega_y,omega_z,velocity_x,velocity_y,speed,direction");
+    for i in 1..=n {
+        write!(out, ",slip{i}_x,slip{i}_y,slip{i}_z,slip_speed{i}").unwrap();
+    }
+    out.push('\n');
+    for (name, sim) in entries {
+        for k in 0..sim.len() {
+            let c = command_json(sim, k);
+            write!(out, "{},{k},{}", csv_field(name), opt(c.heading)).unwrap();
+            c.roller_speeds
+                .iter()
+                .for_each(|v| write!(out, ",{v}").unwrap());
+            let [wx, wy, wz] = c.omega;
+            let [vx, vy] = c.velocity;
+            write!(
+                out,
+                ",{wx},{wy},{wz},{vx},{vy},{},{}",
+                c.speed,
+                opt(c.direction)
+            )
+            .unwrap();
+            for (s, sp) in c.slip.iter().zip(&c.slip_speed) {
+                write!(out, ",{},{},{},{sp}", s[0], s[1], s[2]).unwrap();
+            }
+            out.push('\n');
+        }
+    }
+    out
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map(|v| v.to_string()).unwrap_or_default()
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn fmt_opt(x: Option<f64>, digits: usize) -> String {
+    x.map_or_else(|| "-".to_string(), |v| format!("{v:.digits$}"))
+}
+
+/// A human-readable summary and command table of one simulation. At most `rows` commands
+/// are listed (evenly spaced); `--json` or `--out` give all of them.
+pub fn simulation_text(
+    name: &str,
+    layout: &Layout,
+    kin: &Kinematics,
+    sim: &Simulation,
+    rows: usize,
+) -> String {
+    let mut out = String::new();
+    let s = &sim.summary;
+    writeln!(
+        out,
+        "== {name}: {} contacts, r = {} m",
+        layout.len(),
+        layout.radius
+    )
+    .unwrap();
+    for (i, r) in layout.rollers.iter().enumerate() {
+        writeln!(
+            out,
+            "   contact {}: {:<7} azimuth {:8.3}°  elevation {:7.3}°  tilt {:8.3}°  weight {}",
+            i + 1,
+            r.kind.name(),
+            r.azimuth.to_degrees(),
+            r.elevation.to_degrees(),
+            r.tilt.to_degrees(),
+            r.weight
+        )
+        .unwrap();
+    }
+    writeln!(
+        out,
+        "   slip: peak {:.4} m/s, mean {:.4}, rms {:.4}; slip ratio peak {}, mean {}",
+        s.peak_slip,
+        s.mean_slip,
+        s.rms_slip,
+        fmt_opt(s.peak_slip_ratio, 4),
+        fmt_opt(s.mean_slip_ratio, 4)
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "   speed {:.4}..{:.4} m/s, transmission {}..{}, max heading error {}°",
+        s.min_speed,
+        s.max_speed,
+        fmt_opt(s.min_transmission, 4),
+        fmt_opt(s.max_transmission, 4),
+        fmt_opt(s.max_heading_error, 3)
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "   K: rank {}, condition {}; no-slip input space dimension {}",
+        s.rank,
+        fmt_opt(s.condition, 4),
+        s.no_slip_dimension
+    )
+    .unwrap();
+    for w in warnings(kin) {
+        writeln!(out, "   warning: {w}").unwrap();
+    }
+    out.push_str(&command_table(sim, rows));
+    out
+}
+
+fn command_table(sim: &Simulation, rows: usize) -> String {
+    let mut out = String::new();
+    if sim.is_empty() || rows == 0 {
+        return out;
+    }
+    let n = sim.roller_speeds(0).len();
+    write!(out, "   {:>8} {:>9}", "heading", "dir").unwrap();
+    write!(out, " {:>9} {:>9} {:>9} {:>8}", "ω_x", "ω_y", "ω_z", "‖V‖").unwrap();
+    for i in 1..=n.min(6) {
+        write!(out, " {:>8}", format!("‖ζ{i}‖")).unwrap();
+    }
+    out.push('\n');
+    let step = sim.len().div_ceil(rows).max(1);
+    for k in (0..sim.len()).step_by(step) {
+        let c = command_json(sim, k);
+        write!(
+            out,
+            "   {:>8} {:>9}",
+            fmt_opt(c.heading, 2),
+            fmt_opt(c.direction, 3)
+        )
+        .unwrap();
+        write!(
+            out,
+            " {:>9.4} {:>9.4} {:>9.4} {:>8.4}",
+            c.omega[0], c.omega[1], c.omega[2], c.speed
+        )
+        .unwrap();
+        for sp in c.slip_speed.iter().take(6) {
+            write!(out, " {sp:>8.4}").unwrap();
+        }
+        out.push('\n');
+    }
+    if step > 1 {
+        writeln!(
+            out,
+            "   (every {step}th of {} commands; --json or --out DIR for all)",
+            sim.len()
+        )
+        .unwrap();
+    }
+    out
+}
+
+/// The paper's slip table (paper §3) as text.
+pub fn paper_text(patterns: &[PatternResult]) -> String {
+    let mut out = String::from(
+        "Paper §3: three constraint rollers at azimuths 30°, 150°, 270°, ψ = 0, 1 m/s over 360 headings\n",
+    );
+    for p in patterns {
+        writeln!(
+            out,
+            "Pattern {:<4} elevation {:>4.1}°   travel speed {:.4}..{:.4} m/s",
+            p.name, p.elevation, p.speed.min, p.speed.max
+        )
+        .unwrap();
+        for (i, r) in p.rollers.iter().enumerate() {
+            writeln!(
+                out,
+                "   roller {}: min slip {:.4} m/s at {}   max slip {:.4} m/s at {}",
+                i + 1,
+                r.min_slip,
+                headings_list(&r.min_at),
+                r.max_slip,
+                headings_list(&r.max_at)
+            )
+            .unwrap();
+        }
+    }
+    out
+}
+
+fn headings_list(at: &[f64]) -> String {
+    if at.len() > 8 {
+        return format!("{} headings (all equal)", at.len());
+    }
+    let list: Vec<String> = at.iter().map(|h| format!("{h}°")).collect();
+    list.join(", ")
+}
