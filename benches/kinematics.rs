@@ -1,1 +1,65 @@
-fn main() {}
+//! Kinematics benchmarks (issue 2): one 3-roller layout over 360 headings (build K, every
+//! command, every slip, the summary), and one command on a prepared layout.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use spheredrive::drive::{CommandSet, DrivePolicy, WantedMotion};
+use spheredrive::simulation::{CommandEvaluator, summarize};
+use spheredrive::{Kinematics, Layout, Roller, Simulation};
+
+fn pattern_iv() -> Layout {
+    Layout::symmetric(
+        0.1,
+        3,
+        Roller::new(30f64.to_radians(), 30f64.to_radians(), 0.0),
+    )
+}
+
+fn layout_over_headings(c: &mut Criterion) {
+    let layout = pattern_iv();
+    let commands = CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360);
+    c.bench_function(
+        "layout 3 rollers x 360 headings: K + commands + slips + summary",
+        |b| {
+            b.iter(|| {
+                summarize(
+                    &Kinematics::new(black_box(&layout)),
+                    &commands,
+                    DrivePolicy::Tangent,
+                )
+            })
+        },
+    );
+    c.bench_function(
+        "layout 3 rollers x 360 headings, every result stored (simulate)",
+        |b| {
+            b.iter(|| {
+                Simulation::run(
+                    &Kinematics::new(black_box(&layout)),
+                    &commands,
+                    DrivePolicy::Tangent,
+                )
+            })
+        },
+    );
+    c.bench_function("layout matrix K of 3 rollers", |b| {
+        b.iter(|| Kinematics::new(black_box(&layout)))
+    });
+}
+
+fn single_command(c: &mut Criterion) {
+    let layout = pattern_iv();
+    let kin = Kinematics::new(&layout);
+    let mut eval = CommandEvaluator::new(&kin, DrivePolicy::Tangent);
+    let wanted = WantedMotion::new(1.0, 37.0, 0.0);
+    c.bench_function("one command, 3 rollers: speeds + omega + slips", |b| {
+        b.iter(|| {
+            let (_, omega, slips) = eval.motion(black_box(&wanted));
+            black_box((omega, slips[2]))
+        })
+    });
+}
+
+criterion_group!(benches, layout_over_headings, single_command);
+criterion_main!(benches);

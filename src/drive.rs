@@ -3,15 +3,17 @@
 
 use nalgebra::{Vector2, Vector3};
 
-use crate::kinematics::Kinematics;
+use crate::kinematics::{Contact, Kinematics};
 
-/// One wanted motion: travel velocity V_d on the floor and spin ω_z about the vertical.
+/// One wanted motion: travel at |V_d| towards heading φ on the floor, spin ω_z about the vertical.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WantedMotion {
     /// Wanted heading φ in degrees, [0, 360).
     pub heading: f64,
-    /// V_d = |V| (cos φ, sin φ) in m/s.
-    pub velocity: Vector2<f64>,
+    /// Commanded travel speed |V_d| (m/s, ≥ 0).
+    pub speed: f64,
+    /// (cos φ, sin φ).
+    pub direction: Vector2<f64>,
     /// Spin ω_z in rad/s.
     pub spin: f64,
 }
@@ -20,23 +22,89 @@ impl WantedMotion {
     /// Travel at `speed` m/s towards `heading` degrees with spin `spin` rad/s.
     pub fn new(speed: f64, heading: f64, spin: f64) -> Self {
         let (s, c) = heading.to_radians().sin_cos();
+        let heading = crate::simulation::degrees_in_circle(heading);
         WantedMotion {
-            heading: heading.rem_euclid(360.0),
-            velocity: Vector2::new(c, s) * speed,
+            heading,
+            speed,
+            direction: Vector2::new(c, s),
             spin,
         }
     }
 
-    /// Commanded travel speed |V_d|.
-    pub fn speed(&self) -> f64 {
-        self.velocity.norm()
+    /// V_d = |V_d| (cos φ, sin φ) in m/s.
+    #[inline]
+    pub fn velocity(&self) -> Vector2<f64> {
+        self.direction * self.speed
+    }
+
+    /// 1 / |V_d|, or 0 for a command without travel (its slip ratio is undefined).
+    #[inline]
+    pub fn inverse_speed(&self) -> f64 {
+        if self.speed > 0.0 {
+            1.0 / self.speed
+        } else {
+            0.0
+        }
     }
 
     /// ω_d = (1/r)(−V_y, V_x, r ω_z) (DESIGN §3; the inverse of paper eq. 16).
     #[inline]
     pub fn omega(&self, radius: f64) -> Vector3<f64> {
-        let inv = 1.0 / radius;
-        Vector3::new(-self.velocity.y * inv, self.velocity.x * inv, self.spin)
+        let s = self.speed / radius;
+        Vector3::new(-self.direction.y * s, self.direction.x * s, self.spin)
+    }
+}
+
+/// Wanted motions, with the same data also laid out column-wise for fast sweeps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Motions {
+    list: Vec<WantedMotion>,
+    batch: MotionBatch,
+}
+
+/// Wanted motions column by column: ω_d = (a/r, b/r, spin) with (a, b) = (−V_y, V_x), and
+/// 1/|V_d| and the unit heading (cos φ, sin φ). Independent of the layout; built once.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MotionBatch {
+    /// −V_y (m/s).
+    pub a: Vec<f64>,
+    /// V_x (m/s).
+    pub b: Vec<f64>,
+    /// ω_z (rad/s).
+    pub spin: Vec<f64>,
+    /// 1 / |V_d|, 0 where the command does not travel.
+    pub inverse_speed: Vec<f64>,
+    /// cos φ.
+    pub dir_x: Vec<f64>,
+    /// sin φ.
+    pub dir_y: Vec<f64>,
+}
+
+impl Motions {
+    /// Wraps a list of wanted motions.
+    pub fn new(list: Vec<WantedMotion>) -> Self {
+        let col = |f: fn(&WantedMotion) -> f64| list.iter().map(f).collect::<Vec<f64>>();
+        let batch = MotionBatch {
+            a: col(|m| -m.velocity().y),
+            b: col(|m| m.velocity().x),
+            spin: col(|m| m.spin),
+            inverse_speed: col(|m| m.inverse_speed()),
+            dir_x: col(|m| m.direction.x),
+            dir_y: col(|m| m.direction.y),
+        };
+        Motions { list, batch }
+    }
+
+    /// The column-wise data.
+    pub fn batch(&self) -> &MotionBatch {
+        &self.batch
+    }
+}
+
+impl std::ops::Deref for Motions {
+    type Target = [WantedMotion];
+    fn deref(&self) -> &[WantedMotion] {
+        &self.list
     }
 }
 
@@ -44,16 +112,21 @@ impl WantedMotion {
 #[derive(Debug, Clone, PartialEq)]
 pub enum CommandSet {
     /// Wanted motions, turned into roller speeds by a [`DrivePolicy`].
-    Motions(Vec<WantedMotion>),
+    Motions(Motions),
     /// Explicit roller speeds (m/s), one row of N per command.
     RollerSpeeds { rollers: usize, speeds: Vec<f64> },
 }
 
 impl CommandSet {
+    /// Wanted motions in the given order.
+    pub fn motions(list: Vec<WantedMotion>) -> Self {
+        CommandSet::Motions(Motions::new(list))
+    }
+
     /// An even heading sweep: `count` headings from `from` (included) to `to` (excluded), degrees.
     pub fn sweep(speed: f64, spin: f64, from: f64, to: f64, count: usize) -> Self {
         let step = (to - from) / count as f64;
-        CommandSet::Motions(
+        Self::motions(
             (0..count)
                 .map(|k| WantedMotion::new(speed, from + step * k as f64, spin))
                 .collect(),
@@ -89,19 +162,20 @@ impl DrivePolicy {
         }
     }
 
-    /// Writes the roller speeds for the wanted ω_d into `out` (length N).
-    #[inline]
-    pub fn speeds(self, kin: &Kinematics, omega_d: &Vector3<f64>, out: &mut [f64]) {
+    /// The rows h_i of the linear policy v = H ω_d: `tangent` has h_i = −r η_i, and 0 for
+    /// supports, which have no drive.
+    pub fn speed_rows(self, kin: &Kinematics) -> Vec<Vector3<f64>> {
         match self {
             DrivePolicy::Tangent => {
                 let r = kin.radius();
-                for (v, c) in out.iter_mut().zip(kin.contacts()) {
-                    *v = if c.kind.is_driven() {
-                        -r * c.frame.axis.dot(omega_d)
+                let row = |c: &Contact| {
+                    if c.kind.is_driven() {
+                        -c.frame.axis * r
                     } else {
-                        0.0
-                    };
-                }
+                        Vector3::zeros()
+                    }
+                };
+                kin.contacts().iter().map(row).collect()
             }
         }
     }
@@ -119,8 +193,8 @@ mod tests {
         let kin = Kinematics::new(&layout);
         for phi in [0.0, 17.0, 123.0, 300.0] {
             let m = WantedMotion::new(1.0, phi, 0.0);
-            let mut v = [0.0; 3];
-            DrivePolicy::Tangent.speeds(&kin, &m.omega(0.1), &mut v);
+            let rows = DrivePolicy::Tangent.speed_rows(&kin);
+            let v: Vec<f64> = rows.iter().map(|h| h.dot(&m.omega(0.1))).collect();
             let p = f64::to_radians(phi);
             let want = [
                 (p + 240f64.to_radians()).sin(),

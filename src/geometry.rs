@@ -83,6 +83,13 @@ impl ContactFrame {
     }
 }
 
+/// Radians to degrees as reported in files and JSON, rounded to 1e-9° so that the angles
+/// a user wrote come back as written (10, not 10.000000000000002).
+pub fn reported_degrees(radians: f64) -> f64 {
+    let d = (radians.to_degrees() * 1e9).round() / 1e9;
+    d + 0.0
+}
+
 /// A sphere of radius r and the contacts that hold and drive it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Layout {

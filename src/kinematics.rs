@@ -150,25 +150,41 @@ impl Kinematics {
         [s[0], s[1], s[2]]
     }
 
-    /// Rank of K: how many independent ω directions the roller speeds can produce.
-    pub fn rank(&self) -> usize {
+    /// Rank of K (how many independent ω directions the roller speeds produce) and
+    /// σ_max / σ_min over its non-zero singular values (1 = isotropic; `None` if K = 0).
+    pub fn rank_and_condition(&self) -> (usize, Option<f64>) {
         let s = self.singular_values();
-        s.iter()
-            .filter(|&&x| x > s[0] * RANK_TOL.sqrt() && x > 0.0)
-            .count()
+        let rank = s
+            .iter()
+            .filter(|&&x| x > 0.0 && x > s[0] * RANK_TOL.sqrt())
+            .count();
+        (rank, (rank > 0).then(|| s[0] / s[rank - 1]))
     }
 
-    /// σ_max / σ_min over the non-zero singular values of K (1 = isotropic); `None` if K = 0.
+    /// Rank of K.
+    pub fn rank(&self) -> usize {
+        self.rank_and_condition().0
+    }
+
+    /// Condition number of K over its non-zero singular values.
     pub fn condition(&self) -> Option<f64> {
-        let s = self.singular_values();
-        let rank = self.rank();
-        (rank > 0).then(|| s[0] / s[rank - 1])
+        self.rank_and_condition().1
     }
 }
 
+/// det(G) ≥ WELL_POSED · (tr G / 3)³ means every eigenvalue of the positive semi-definite G
+/// is at least 10⁻³/27 of the largest: G is regular and the closed-form inverse is accurate.
+const WELL_POSED: f64 = 1e-3;
+
 /// Rank-aware pseudo-inverse of a symmetric positive semi-definite 3×3 matrix, and the unit
-/// eigenvectors of its null space.
+/// eigenvectors of its null space. Well-conditioned matrices take the closed-form inverse;
+/// the others an eigendecomposition with a relative cut-off.
 fn pseudo_inverse(g: &Matrix3<f64>) -> (Matrix3<f64>, Vec<Vector3<f64>>) {
+    let mean = g.trace() / 3.0;
+    let well_posed = mean > 0.0 && g.determinant() >= WELL_POSED * mean * mean * mean;
+    if well_posed && let Some(inv) = g.try_inverse() {
+        return (inv, Vec::new());
+    }
     let eig = SymmetricEigen::new(*g);
     let largest = eig.eigenvalues.max();
     let mut pinv = Matrix3::zeros();

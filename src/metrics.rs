@@ -1,7 +1,7 @@
 //! Metrics over a command set (DESIGN §4): peak, mean and RMS slip, slip ratio, achieved
 //! speed and transmission, heading error, and the structural numbers of K.
 
-use nalgebra::Vector3;
+use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 
 use crate::contact::ContactKind;
@@ -9,30 +9,135 @@ use crate::drive::WantedMotion;
 use crate::kinematics::Kinematics;
 use crate::noslip::no_slip_dimension;
 
-/// Running sums over (command, contact) pairs; contacts that cannot slip (supports) are skipped.
-#[derive(Debug, Clone, Default)]
+/// Sums of slip samples ‖Π_i ζ_i‖ (or slip ratios): count, Σ s, Σ s², max s².
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SlipSums {
+    /// Number of samples.
+    pub samples: usize,
+    /// Σ s.
+    pub sum: f64,
+    /// Σ s².
+    pub sum_sq: f64,
+    /// max s².
+    pub peak_sq: f64,
+}
+
+impl SlipSums {
+    /// Adds one sample given as s² and s.
+    #[inline]
+    pub fn add(&mut self, sq: f64, s: f64) {
+        self.samples += 1;
+        self.sum += s;
+        self.sum_sq += sq;
+        self.peak_sq = self.peak_sq.max(sq);
+    }
+
+    /// Adds another set of sums.
+    pub fn merge(&mut self, other: &SlipSums) {
+        self.samples += other.samples;
+        self.sum += other.sum;
+        self.sum_sq += other.sum_sq;
+        self.peak_sq = self.peak_sq.max(other.peak_sq);
+    }
+
+    fn mean(&self) -> f64 {
+        if self.samples > 0 {
+            self.sum / self.samples as f64
+        } else {
+            0.0
+        }
+    }
+
+    fn rms(&self) -> f64 {
+        if self.samples > 0 {
+            (self.sum_sq / self.samples as f64).sqrt()
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Extremes of achieved travel over commands, and against the wanted motion where there is one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TravelSums {
+    /// Commands seen.
+    pub commands: usize,
+    /// Smallest and largest ‖V‖.
+    pub min_speed: f64,
+    pub max_speed: f64,
+    /// Commands with a wanted travel speed > 0.
+    pub motions: usize,
+    /// Smallest and largest ‖V‖ / |V_d|.
+    pub min_transmission: f64,
+    pub max_transmission: f64,
+    /// Smallest cos(angle between V and V_d).
+    pub min_heading_cos: f64,
+}
+
+impl Default for TravelSums {
+    fn default() -> Self {
+        let (inf, ninf) = (f64::INFINITY, f64::NEG_INFINITY);
+        TravelSums {
+            commands: 0,
+            min_speed: inf,
+            max_speed: ninf,
+            motions: 0,
+            min_transmission: inf,
+            max_transmission: ninf,
+            min_heading_cos: inf,
+        }
+    }
+}
+
+impl TravelSums {
+    /// Adds one command's achieved V against its wanted motion (if any).
+    #[inline]
+    pub fn add(&mut self, velocity: Vector2<f64>, wanted: Option<&WantedMotion>) {
+        let speed = velocity.norm();
+        self.commands += 1;
+        self.min_speed = self.min_speed.min(speed);
+        self.max_speed = self.max_speed.max(speed);
+        let Some(w) = wanted.filter(|w| w.speed > 0.0) else {
+            return;
+        };
+        let t = speed / w.speed;
+        self.motions += 1;
+        self.min_transmission = self.min_transmission.min(t);
+        self.max_transmission = self.max_transmission.max(t);
+        let cos = if speed > 0.0 {
+            velocity.dot(&w.direction) / speed
+        } else {
+            -1.0
+        };
+        self.min_heading_cos = self.min_heading_cos.min(cos);
+    }
+
+    /// Adds another set of extremes.
+    pub fn merge(&mut self, o: &TravelSums) {
+        self.commands += o.commands;
+        self.motions += o.motions;
+        self.min_speed = self.min_speed.min(o.min_speed);
+        self.max_speed = self.max_speed.max(o.max_speed);
+        self.min_transmission = self.min_transmission.min(o.min_transmission);
+        self.max_transmission = self.max_transmission.max(o.max_transmission);
+        self.min_heading_cos = self.min_heading_cos.min(o.min_heading_cos);
+    }
+}
+
+/// Everything the summary needs from the commands: slip, slip ratio and travel sums.
+/// Contacts that cannot slip (supports) are not sampled.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct SlipStats {
-    samples: usize,
-    sum: f64,
-    sum_sq: f64,
-    peak_sq: f64,
-    ratio_samples: usize,
-    ratio_sum: f64,
-    ratio_sum_sq: f64,
-    ratio_peak_sq: f64,
-    commands: usize,
-    min_speed: f64,
-    max_speed: f64,
-    motions: usize,
-    min_transmission: f64,
-    max_transmission: f64,
-    /// Smallest cos(angle between achieved and wanted V) over moving commands.
-    min_heading_cos: f64,
+    /// ‖Π_i ζ_i‖ over (command, contact).
+    pub slip: SlipSums,
+    /// ‖Π_i ζ_i‖ / |V_d| over (command with travel, contact).
+    pub ratio: SlipSums,
+    /// Achieved travel.
+    pub travel: TravelSums,
 }
 
 impl SlipStats {
     /// Adds one command: its wanted motion (if any), achieved ω and the per-contact slips.
-    #[inline]
     pub fn add(
         &mut self,
         kin: &Kinematics,
@@ -40,57 +145,18 @@ impl SlipStats {
         omega: &Vector3<f64>,
         slips: &[Vector3<f64>],
     ) {
-        let r = kin.radius();
-        let velocity = nalgebra::Vector2::new(omega.y, -omega.x) * r;
-        let speed = velocity.norm();
-        if self.commands == 0 {
-            self.min_speed = speed;
-            self.max_speed = speed;
-        }
-        self.commands += 1;
-        self.min_speed = self.min_speed.min(speed);
-        self.max_speed = self.max_speed.max(speed);
-        let wanted_speed = wanted.map_or(0.0, |w| w.speed());
-        let inv = if wanted_speed > 0.0 {
-            1.0 / wanted_speed
-        } else {
-            0.0
-        };
+        self.travel
+            .add(Vector2::new(omega.y, -omega.x) * kin.radius(), wanted);
+        let inv = wanted.map_or(0.0, |w| w.inverse_speed());
         for (slip, c) in slips.iter().zip(kin.contacts()) {
-            if c.kind == ContactKind::Support {
-                continue;
+            if c.kind != ContactKind::Support {
+                let sq = slip.norm_squared();
+                let s = sq.sqrt();
+                self.slip.add(sq, s);
+                if inv > 0.0 {
+                    self.ratio.add(sq * inv * inv, s * inv);
+                }
             }
-            let sq = slip.norm_squared();
-            let s = sq.sqrt();
-            self.samples += 1;
-            self.sum += s;
-            self.sum_sq += sq;
-            self.peak_sq = self.peak_sq.max(sq);
-            if inv > 0.0 {
-                self.ratio_samples += 1;
-                self.ratio_sum += s * inv;
-                self.ratio_sum_sq += sq * inv * inv;
-                self.ratio_peak_sq = self.ratio_peak_sq.max(sq * inv * inv);
-            }
-        }
-        if let Some(w) = wanted.filter(|_| inv > 0.0) {
-            let t = speed * inv;
-            if self.motions == 0 {
-                (
-                    self.min_transmission,
-                    self.max_transmission,
-                    self.min_heading_cos,
-                ) = (t, t, 1.0);
-            }
-            self.motions += 1;
-            self.min_transmission = self.min_transmission.min(t);
-            self.max_transmission = self.max_transmission.max(t);
-            let cos = if speed > 0.0 {
-                velocity.dot(&w.velocity) / (speed * wanted_speed)
-            } else {
-                -1.0
-            };
-            self.min_heading_cos = self.min_heading_cos.min(cos);
         }
     }
 }
@@ -129,25 +195,27 @@ pub struct Summary {
 }
 
 impl Summary {
-    /// Closes the running sums and adds the structural numbers of K.
+    /// Closes the sums and adds the structural numbers of K.
     pub fn new(kin: &Kinematics, stats: &SlipStats) -> Self {
-        let mean = |sum: f64, n: usize| if n > 0 { sum / n as f64 } else { 0.0 };
-        let ratio = |x: f64| (stats.ratio_samples > 0).then_some(x);
-        let motion = |x: f64| (stats.motions > 0).then_some(x);
+        let t = &stats.travel;
+        let ratio = |x: f64| (stats.ratio.samples > 0).then_some(x);
+        let motion = |x: f64| (t.motions > 0).then_some(x);
+        let seen = |x: f64| if t.commands > 0 { x } else { 0.0 };
+        let (rank, condition) = kin.rank_and_condition();
         Summary {
-            peak_slip: stats.peak_sq.sqrt(),
-            mean_slip: mean(stats.sum, stats.samples),
-            rms_slip: mean(stats.sum_sq, stats.samples).sqrt(),
-            peak_slip_ratio: ratio(stats.ratio_peak_sq.sqrt()),
-            mean_slip_ratio: ratio(mean(stats.ratio_sum, stats.ratio_samples)),
-            rms_slip_ratio: ratio(mean(stats.ratio_sum_sq, stats.ratio_samples).sqrt()),
-            min_speed: stats.min_speed,
-            max_speed: stats.max_speed,
-            min_transmission: motion(stats.min_transmission),
-            max_transmission: motion(stats.max_transmission),
-            max_heading_error: motion(stats.min_heading_cos.clamp(-1.0, 1.0).acos().to_degrees()),
-            rank: kin.rank(),
-            condition: kin.condition(),
+            peak_slip: stats.slip.peak_sq.sqrt(),
+            mean_slip: stats.slip.mean(),
+            rms_slip: stats.slip.rms(),
+            peak_slip_ratio: ratio(stats.ratio.peak_sq.sqrt()),
+            mean_slip_ratio: ratio(stats.ratio.mean()),
+            rms_slip_ratio: ratio(stats.ratio.rms()),
+            min_speed: seen(t.min_speed),
+            max_speed: seen(t.max_speed),
+            min_transmission: motion(t.min_transmission),
+            max_transmission: motion(t.max_transmission),
+            max_heading_error: motion(t.min_heading_cos.clamp(-1.0, 1.0).acos().to_degrees()),
+            rank,
+            condition,
             no_slip_dimension: no_slip_dimension(kin),
         }
     }

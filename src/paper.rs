@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::geometry::Layout;
+use crate::geometry::{Layout, reported_degrees};
 use crate::kinematics::Kinematics;
 use crate::metrics::SlipExtrema;
 use crate::problem::{self, Problem};
@@ -44,7 +44,7 @@ pub fn pattern_result(name: &str, layout: &Layout, sim: &Simulation) -> Option<P
     let rollers = (0..layout.len())
         .map(|i| sim.slip_extrema(i))
         .collect::<Option<Vec<_>>>()?;
-    let elevation = layout.rollers.first()?.elevation.to_degrees();
+    let elevation = reported_degrees(layout.rollers.first()?.elevation);
     let speed = SpeedRange {
         min: sim.summary.min_speed,
         max: sim.summary.max_speed,

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use crate::geometry::Layout;
+use crate::geometry::{Layout, reported_degrees};
 use crate::kinematics::Kinematics;
 use crate::metrics::Summary;
 use crate::noslip::no_slip_basis;
@@ -37,9 +37,9 @@ impl From<&Layout> for LayoutJson {
             .iter()
             .map(|r| RollerJson {
                 kind: r.kind.name(),
-                azimuth: r.azimuth.to_degrees(),
-                elevation: r.elevation.to_degrees(),
-                tilt: r.tilt.to_degrees(),
+                azimuth: reported_degrees(r.azimuth),
+                elevation: reported_degrees(r.elevation),
+                tilt: reported_degrees(r.tilt),
                 weight: r.weight,
             })
             .collect();
@@ -349,7 +349,7 @@ pub fn paper_text(patterns: &[PatternResult]) -> String {
 
 fn headings_list(at: &[f64]) -> String {
     if at.len() > 8 {
-        return format!("{} headings (all equal)", at.len());
+        return format!("every heading ({} samples)", at.len());
     }
     let list: Vec<String> = at.iter().map(|h| format!("{h}°")).collect();
     list.join(", ")

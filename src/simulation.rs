@@ -6,35 +6,71 @@ use nalgebra::{Vector2, Vector3};
 use crate::drive::{CommandSet, DrivePolicy, WantedMotion};
 use crate::kinematics::Kinematics;
 use crate::metrics::{SlipExtrema, SlipStats, Summary};
+use crate::response::LinearResponse;
 
-/// Visits every command: wanted motion (if any), roller speeds, ω = K v and the slips Π_i ζ_i.
-/// Buffers are allocated once; each command is two small products (DESIGN §2).
+/// Evaluates single commands on one layout with buffers allocated once: roller speeds from
+/// the drive policy, ω = K v, and the slips Π_i ζ_i (DESIGN §2).
+#[derive(Debug, Clone)]
+pub struct CommandEvaluator<'a> {
+    kin: &'a Kinematics,
+    response: LinearResponse,
+    speeds: Vec<f64>,
+    slips: Vec<Vector3<f64>>,
+}
+
+impl<'a> CommandEvaluator<'a> {
+    /// An evaluator for the layout behind `kin` under `drive`.
+    pub fn new(kin: &'a Kinematics, drive: DrivePolicy) -> Self {
+        let n = kin.len();
+        let response = LinearResponse::new(kin, drive);
+        CommandEvaluator {
+            kin,
+            response,
+            speeds: vec![0.0; n],
+            slips: vec![Vector3::zeros(); n],
+        }
+    }
+
+    /// One wanted motion: (roller speeds, ω, slips).
+    #[inline]
+    pub fn motion(&mut self, wanted: &WantedMotion) -> (&[f64], Vector3<f64>, &[Vector3<f64>]) {
+        let omega_d = wanted.omega(self.kin.radius());
+        let omega = self
+            .response
+            .apply(&omega_d, &mut self.speeds, &mut self.slips);
+        (&self.speeds, omega, &self.slips)
+    }
+
+    /// Explicit roller speeds: (ω, slips).
+    #[inline]
+    pub fn speeds(&mut self, speeds: &[f64]) -> (Vector3<f64>, &[Vector3<f64>]) {
+        let omega = self.kin.omega(speeds);
+        for ((s, c), &vi) in self.slips.iter_mut().zip(self.kin.contacts()).zip(speeds) {
+            *s = c.slip(&omega, vi);
+        }
+        (omega, &self.slips)
+    }
+}
+
+/// Visits every command: wanted motion (if any), roller speeds, ω = K v and the slips.
 pub fn for_each_command(
     kin: &Kinematics,
     commands: &CommandSet,
     drive: DrivePolicy,
     mut visit: impl FnMut(Option<&WantedMotion>, &[f64], &Vector3<f64>, &[Vector3<f64>]),
 ) {
-    let n = kin.len();
-    let mut slips = vec![Vector3::zeros(); n];
-    let mut eval = |wanted: Option<&WantedMotion>, v: &[f64]| {
-        let omega = kin.omega(v);
-        for ((s, c), &vi) in slips.iter_mut().zip(kin.contacts()).zip(v) {
-            *s = c.slip(&omega, vi);
-        }
-        visit(wanted, v, &omega, &slips);
-    };
+    let mut eval = CommandEvaluator::new(kin, drive);
     match commands {
         CommandSet::Motions(motions) => {
-            let mut v = vec![0.0; n];
-            for m in motions {
-                drive.speeds(kin, &m.omega(kin.radius()), &mut v);
-                eval(Some(m), &v);
+            for m in motions.iter() {
+                let (v, omega, slips) = eval.motion(m);
+                visit(Some(m), v, &omega, slips);
             }
         }
         CommandSet::RollerSpeeds { speeds, .. } => {
-            for row in speeds.chunks_exact(n.max(1)) {
-                eval(None, row);
+            for row in speeds.chunks_exact(kin.len().max(1)) {
+                let (omega, slips) = eval.speeds(row);
+                visit(None, row, &omega, slips);
             }
         }
     }
@@ -42,11 +78,20 @@ pub fn for_each_command(
 
 /// Summary metrics only, nothing stored (the optimiser's path).
 pub fn summarize(kin: &Kinematics, commands: &CommandSet, drive: DrivePolicy) -> Summary {
+    if let CommandSet::Motions(motions) = commands {
+        return LinearResponse::new(kin, drive).summary(kin, motions);
+    }
     let mut stats = SlipStats::default();
     for_each_command(kin, commands, drive, |w, _, omega, slips| {
         stats.add(kin, w, omega, slips)
     });
     Summary::new(kin, &stats)
+}
+
+/// An angle in degrees brought into [0, 360) (−0 and 360 − ε round to 0).
+pub fn degrees_in_circle(deg: f64) -> f64 {
+    let d = deg.rem_euclid(360.0);
+    if d >= 360.0 - 1e-9 { 0.0 } else { d + 0.0 }
 }
 
 /// Every command's result for one layout, stored flat (N speeds and N slips per command).
@@ -122,10 +167,15 @@ impl Simulation {
         Vector2::new(w.y, -w.x) * self.radius
     }
 
-    /// Achieved heading φ = atan2(V_y, V_x) in [0°, 360°) (paper eq. 17); `None` at rest.
+    /// Achieved heading φ = atan2(V_y, V_x) in [0°, 360°) (paper eq. 17); `None` when the
+    /// sphere does not travel (‖V‖ at round-off level of the roller speeds).
     pub fn direction(&self, k: usize) -> Option<f64> {
         let v = self.velocity(k);
-        (v.norm() > 0.0).then(|| v.y.atan2(v.x).to_degrees().rem_euclid(360.0))
+        let scale = self
+            .roller_speeds(k)
+            .iter()
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        (v.norm() > 1e-12 * scale).then(|| degrees_in_circle(v.y.atan2(v.x).to_degrees()))
     }
 
     /// Slips Π_i ζ_i of command k (m/s), one per contact.
@@ -142,7 +192,7 @@ impl Simulation {
         let scale = self
             .wanted
             .iter()
-            .map(|w| w.speed())
+            .map(|w| w.speed)
             .fold(self.summary.peak_slip, f64::max);
         Some(SlipExtrema::find(
             &headings,

@@ -94,6 +94,8 @@ fn yaml_error(e: &serde_saphyr::Error, path: &str) -> ProblemError {
     let message = serde_saphyr::UserMessageFormatter
         .format_message(e.without_snippet())
         .replace('\n', " ");
+    // `Spanned` adds a `value` step to the path; no field of the schema has that name.
+    let path = path.replace(".value", "");
     let path: Vec<&str> = path
         .split('.')
         .filter(|s| *s != "value" && *s != "?" && !s.is_empty())
@@ -488,7 +490,7 @@ fn validate_commands(
         None => sweep_headings(0.0, 360.0, 360),
         Some(h) => headings(h)?,
     };
-    Ok(CommandSet::Motions(
+    Ok(CommandSet::motions(
         headings
             .into_iter()
             .map(|h| WantedMotion::new(speed, h, spin))

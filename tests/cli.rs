@@ -1,0 +1,226 @@
+//! End-to-end tests of the `spheredrive` binary: output contract, files, exit codes.
+
+use std::fs;
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+fn bin() -> Command {
+    Command::cargo_bin("spheredrive").unwrap()
+}
+
+fn problem(name: &str) -> String {
+    format!("{}/problems/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn json_of(args: &[&str]) -> Value {
+    let out = bin().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
+}
+
+fn failure(args: &[&str]) -> (i32, String) {
+    let out = bin().args(args).output().unwrap();
+    assert!(out.stdout.is_empty(), "nothing on stdout for a failure");
+    (
+        out.status.code().unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+#[test]
+fn paper_prints_the_slip_table() {
+    let out = bin().arg("paper").output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("Pattern IV"), "{text}");
+    assert!(text.contains("max slip 0.4000 m/s at 120°, 300°"), "{text}");
+    assert!(text.contains("min slip 0.0293 m/s at 90°, 270°"), "{text}");
+}
+
+#[test]
+fn paper_json_has_the_contract_fields_and_values() {
+    let v = json_of(&["paper", "--json"]);
+    let p = &v["patterns"];
+    assert_eq!(p.as_array().unwrap().len(), 4);
+    assert_eq!(p[0]["name"], "I");
+    assert_eq!(p[3]["elevation"], 30.0);
+    let roller1 = &p[3]["rollers"][0];
+    assert_eq!(roller1["min_at"], serde_json::json!([30.0, 210.0]));
+    assert_eq!(roller1["max_at"], serde_json::json!([120.0, 300.0]));
+    assert!((roller1["max_slip"].as_f64().unwrap() - 0.4).abs() < 1e-12);
+    assert!(
+        (p[1]["speed"]["min"].as_f64().unwrap() - 1.0 / (1.0 + 10f64.to_radians().sin().powi(2)))
+            .abs()
+            < 1e-12
+    );
+}
+
+#[test]
+fn simulate_json_follows_the_contract() {
+    let v = json_of(&["simulate", &problem("paper.yaml"), "--json"]);
+    let candidates = v["candidates"].as_array().unwrap();
+    assert_eq!(candidates.len(), 4);
+    let iv = &candidates[3];
+    assert_eq!(iv["name"], "IV");
+    assert_eq!(iv["layout"]["radius"], 0.1);
+    assert_eq!(iv["layout"]["rollers"][1]["azimuth"], 150.0);
+    for key in ["kind", "azimuth", "elevation", "tilt", "weight"] {
+        assert!(iv["layout"]["rollers"][0].get(key).is_some(), "{key}");
+    }
+    let commands = iv["commands"].as_array().unwrap();
+    assert_eq!(commands.len(), 360);
+    for key in [
+        "heading",
+        "roller_speeds",
+        "omega",
+        "velocity",
+        "speed",
+        "direction",
+        "slip",
+        "slip_speed",
+    ] {
+        assert!(commands[0].get(key).is_some(), "{key}");
+    }
+    // Heading 90°: v = (sin 330°, sin 210°, sin 90°) (paper §3 inputs), achieved speed 0.8.
+    let c = &commands[90];
+    assert_eq!(c["heading"], 90.0);
+    let v3: Vec<f64> = c["roller_speeds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!(
+        (v3[0] + 0.5).abs() < 1e-12 && (v3[1] + 0.5).abs() < 1e-12 && (v3[2] - 1.0).abs() < 1e-12
+    );
+    assert!((c["speed"].as_f64().unwrap() - 0.8).abs() < 1e-12);
+    assert!((c["direction"].as_f64().unwrap() - 90.0).abs() < 1e-9);
+    let s = &iv["summary"];
+    for key in [
+        "peak_slip",
+        "mean_slip",
+        "rms_slip",
+        "min_speed",
+        "max_speed",
+        "rank",
+        "no_slip_dimension",
+    ] {
+        assert!(s.get(key).is_some(), "{key}");
+    }
+    assert!((s["peak_slip"].as_f64().unwrap() - 0.4).abs() < 1e-12);
+    assert_eq!(s["rank"], 2);
+    assert_eq!(candidates[0]["summary"]["no_slip_dimension"], 2);
+}
+
+#[test]
+fn simulate_single_layout_and_explicit_speeds() {
+    let v = json_of(&["simulate", &problem("paper-measured.yaml"), "--json"]);
+    assert_eq!(v["name"], "Pattern IV from measured roller speeds");
+    let commands = v["commands"].as_array().unwrap();
+    assert_eq!(commands.len(), 4);
+    assert!(
+        commands[0].get("heading").is_none(),
+        "explicit speeds have no wanted heading"
+    );
+    // Equal speeds on ψ = 0 rollers: no travel, so no direction, and all of it is slip.
+    assert!(commands[3]["direction"].is_null());
+    assert!((commands[3]["slip_speed"][0].as_f64().unwrap() - 0.3).abs() < 1e-12);
+}
+
+#[test]
+fn simulate_text_and_out_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = bin()
+        .args(["simulate", &problem("paper.yaml"), "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("== IV") && text.contains("rank 2"), "{text}");
+    let json: Value =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("simulate.json")).unwrap())
+            .unwrap();
+    assert_eq!(json["candidates"].as_array().unwrap().len(), 4);
+    let csv = fs::read_to_string(dir.path().join("commands.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 4 * 360);
+    assert!(
+        csv.lines()
+            .next()
+            .unwrap()
+            .starts_with("candidate,command,heading,v1,v2,v3,omega_x")
+    );
+    let names: Vec<_> = fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 2, "no temporary files left: {names:?}");
+}
+
+#[test]
+fn check_accepts_every_shipped_problem() {
+    let files: Vec<String> = fs::read_dir(format!("{}/problems", env!("CARGO_MANIFEST_DIR")))
+        .unwrap()
+        .map(|e| e.unwrap().path().display().to_string())
+        .collect();
+    assert!(files.len() >= 5);
+    bin().arg("check").args(&files).assert().success();
+}
+
+#[test]
+fn a_bad_file_gives_a_located_error_and_exit_code_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.yaml");
+    fs::write(
+        &bad,
+        "sphere: {radius: 0.1}\nlayout:\n  rollers:\n    - {azimuth: 0, elevation: 100}\n",
+    )
+    .unwrap();
+    let bad = bad.display().to_string();
+    for args in [vec!["simulate", bad.as_str()], vec!["check", bad.as_str()]] {
+        let (code, err) = failure(&args);
+        assert_eq!(code, 2);
+        assert!(
+            err.contains(&format!(
+                "{bad}:4:31: layout.rollers[0].elevation must be within [-90, 90]"
+            )),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn missing_files_folders_and_bad_out_are_input_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, err) = failure(&["simulate", "/nonexistent/p.yaml"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("/nonexistent/p.yaml: cannot read"), "{err}");
+    let (code, err) = failure(&["simulate", dir.path().to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("is a directory"), "{err}");
+    let latin1 = dir.path().join("latin1.yaml");
+    fs::write(&latin1, b"name: caf\xe9\n").unwrap();
+    let (code, err) = failure(&["check", latin1.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains(":1:10: the file is not UTF-8"), "{err}");
+    let missing_out = dir.path().join("nope");
+    let (code, err) = failure(&[
+        "simulate",
+        &problem("paper.yaml"),
+        "--out",
+        missing_out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("no such folder"), "{err}");
+    let (code, _) = failure(&["simulate"]);
+    assert_eq!(code, 2, "a missing argument is a usage error");
+}

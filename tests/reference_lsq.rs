@@ -1,0 +1,82 @@
+//! The layout matrix against an independent least-squares solve: faer's SVD of the stacked,
+//! weighted slip equations  √c_i (r⟨η_i, ω⟩ + v_i) = 0,  √c_i r⟨e_i, ω⟩ = 0  (roller only),
+//! whose minimum-norm solution is the least-squares ω of DESIGN §2 for any N, kind and weight.
+
+use faer::Mat;
+use proptest::prelude::*;
+use spheredrive::{ContactKind, Kinematics, Layout, Roller};
+
+fn reference_omega(layout: &Layout, v: &[f64]) -> [f64; 3] {
+    let r = layout.radius;
+    let mut rows: Vec<([f64; 3], f64)> = Vec::new();
+    for (ro, vi) in layout.rollers.iter().zip(v) {
+        let f = ro.frame();
+        let w = ro.weight.sqrt();
+        if ro.kind != ContactKind::Support {
+            rows.push((
+                [f.axis.x * r * w, f.axis.y * r * w, f.axis.z * r * w],
+                -vi * w,
+            ));
+        }
+        if ro.kind == ContactKind::Roller {
+            rows.push((
+                [
+                    f.surface.x * r * w,
+                    f.surface.y * r * w,
+                    f.surface.z * r * w,
+                ],
+                0.0,
+            ));
+        }
+    }
+    if rows.is_empty() {
+        return [0.0; 3];
+    }
+    let a = Mat::<f64>::from_fn(rows.len(), 3, |i, j| rows[i].0[j]);
+    let b = Mat::<f64>::from_fn(rows.len(), 1, |i, _| rows[i].1);
+    let x = a.thin_svd().unwrap().pseudoinverse() * b;
+    [x[(0, 0)], x[(1, 0)], x[(2, 0)]]
+}
+
+fn roller() -> impl Strategy<Value = Roller> {
+    let kind = prop_oneof![
+        Just(ContactKind::Roller),
+        Just(ContactKind::Omni),
+        Just(ContactKind::Support)
+    ];
+    (
+        -180.0f64..180.0,
+        -89.0f64..89.0,
+        -180.0f64..180.0,
+        kind,
+        0.1f64..3.0,
+    )
+        .prop_map(|(a, e, t, k, w)| {
+            Roller::new(a.to_radians(), e.to_radians(), t.to_radians())
+                .with_kind(k)
+                .with_weight(w)
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+    #[test]
+    fn layout_matrix_matches_faer_least_squares(
+        rollers in prop::collection::vec(roller(), 1..16),
+        r in 0.02f64..0.5,
+        seed in 0.0f64..100.0,
+    ) {
+        let layout = Layout::new(r, rollers);
+        let v: Vec<f64> = (0..layout.len()).map(|i| (seed + 1.7 * i as f64).sin()).collect();
+        let kin = Kinematics::new(&layout);
+        // Both sides use a rank cut-off; compare only where the rank decision is clear.
+        let s = kin.singular_values();
+        prop_assume!(s[0] == 0.0 || s.iter().all(|&x| x == 0.0 || x > 1e-4 * s[0]));
+        let want = reference_omega(&layout, &v);
+        let got = kin.omega(&v);
+        let scale = want.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        for k in 0..3 {
+            prop_assert!((got[k] - want[k]).abs() <= 1e-9 * scale, "{:?} vs {:?}", got, want);
+        }
+    }
+}
