@@ -195,7 +195,11 @@ fn pseudo_inverse(g: &Matrix3<f64>) -> (Matrix3<f64>, Vec<Vector3<f64>>) {
         if largest > 0.0 && lambda > largest * RANK_TOL {
             pinv += u * u.transpose() / lambda;
         } else {
-            null.push(u);
+            // A direction has no sign: make its largest component positive, for stable reports.
+            let big = u.iamax();
+            null.push(
+                if u[big] < 0.0 { -u } else { u }.map(|x| if x.abs() < 1e-12 { 0.0 } else { x }),
+            );
         }
     }
     (pinv, null)

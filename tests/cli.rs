@@ -224,3 +224,34 @@ fn missing_files_folders_and_bad_out_are_input_errors() {
     let (code, _) = failure(&["simulate"]);
     assert_eq!(code, 2, "a missing argument is a usage error");
 }
+
+#[test]
+fn an_undetermined_rotation_is_a_warning_not_nan() {
+    let dir = tempfile::tempdir().unwrap();
+    let one = dir.path().join("one.yaml");
+    fs::write(
+        &one,
+        "sphere: {radius: 0.1}\nlayout:\n  rollers:\n    - {azimuth: 0, elevation: 20, tilt: 10}\n",
+    )
+    .unwrap();
+    let out = bin()
+        .args(["simulate", one.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    // One roller cannot fix the spin about its own contact normal q̂ = (cos 20°, 0, sin 20°).
+    assert!(
+        stderr.contains(
+            "warning: layout: the contacts exert no torque along [0.9397, 0.0000, 0.3420]"
+        ),
+        "{stderr}"
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        !text.contains("NaN") && !text.contains("null,\n      \"slip\""),
+        "finite output"
+    );
+    let v: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["warnings"].as_array().unwrap().len(), 1);
+}
