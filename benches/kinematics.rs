@@ -4,9 +4,9 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use spheredrive::drive::{CommandSet, DrivePolicy, WantedMotion};
+use spheredrive::drive::{CommandSet, WantedMotion};
 use spheredrive::simulation::{CommandEvaluator, summarize};
-use spheredrive::{Kinematics, Layout, Roller, Simulation};
+use spheredrive::{Kinematics, Layout, Model, Roller, Simulation};
 
 fn pattern_iv() -> Layout {
     Layout::symmetric(
@@ -51,12 +51,12 @@ fn layout_over_headings(c: &mut Criterion) {
 fn single_command(c: &mut Criterion) {
     let layout = pattern_iv();
     let kin = Kinematics::new(&layout);
-    let mut eval = CommandEvaluator::new(&kin, DrivePolicy::Tangent);
+    let mut eval = CommandEvaluator::new(&kin, Model::default(), false);
     let wanted = WantedMotion::new(1.0, 37.0, 0.0);
     c.bench_function("one command, 3 rollers: speeds + omega + slips", |b| {
         b.iter(|| {
-            let (_, omega, slips) = eval.motion(black_box(&wanted));
-            black_box((omega, slips[2]))
+            let o = eval.motion(black_box(&wanted)).unwrap();
+            black_box((o.omega, o.slips[2]))
         })
     });
 }

@@ -9,7 +9,7 @@ use clap::{Args, Parser, Subcommand};
 use serde::Serialize;
 
 use spheredrive::problem::{self, Problem};
-use spheredrive::{Kinematics, Simulation, paper, report};
+use spheredrive::{CommandSet, DrivePolicy, Kinematics, Simulation, SlipModel, paper, report};
 
 /// A failure, with the exit code it maps to.
 #[derive(Debug)]
@@ -75,6 +75,16 @@ enum Command {
         #[arg(long, default_value_t = 12)]
         rows: usize,
     },
+    /// Roller speeds for the file's wanted motions (slip-aware inverse kinematics, `exact`).
+    Inverse {
+        /// Problem file (YAML).
+        file: PathBuf,
+        #[command(flatten)]
+        output: Output,
+        /// Most command rows in the text table.
+        #[arg(long, default_value_t = 12)]
+        rows: usize,
+    },
     /// Validate problem files without running them.
     Check {
         /// Problem files (YAML).
@@ -96,7 +106,10 @@ pub fn run() -> Result<(), Failure> {
     };
     match cli.command {
         Command::Paper { output } => paper_command(&output),
-        Command::Simulate { file, output, rows } => simulate_command(&file, &output, rows),
+        Command::Simulate { file, output, rows } => simulate_command(&file, &output, rows, None),
+        Command::Inverse { file, output, rows } => {
+            simulate_command(&file, &output, rows, Some(DrivePolicy::Exact))
+        }
         Command::Check { files } => check_command(&files),
     }
 }
@@ -147,14 +160,25 @@ fn check_command(files: &[PathBuf]) -> Result<(), Failure> {
     }
 }
 
-fn simulate_command(file: &Path, output: &Output, rows: usize) -> Result<(), Failure> {
+/// `simulate`, or `inverse` when `drive` overrides the file's drive policy with `exact`.
+fn simulate_command(
+    file: &Path,
+    output: &Output,
+    rows: usize,
+    drive: Option<DrivePolicy>,
+) -> Result<(), Failure> {
     check_out_dir(output.out.as_deref())?;
-    let problem = load(file)?;
+    let mut problem = load(file)?;
+    if let Some(drive) = drive {
+        inverse_applies(file, &problem)?;
+        problem.model.drive = drive;
+    }
     let mut objects = Vec::new();
     let mut sims = Vec::new();
     for named in &problem.layouts {
         let kin = Kinematics::new(&named.layout);
-        let sim = Simulation::run(&kin, &problem.commands, problem.model.drive);
+        let sim = Simulation::run(&kin, &problem.commands, problem.model)
+            .map_err(|e| Failure::Other(format!("{}: {}: {e}", file.display(), named.name)))?;
         if !output.json {
             print!(
                 "{}",
@@ -183,8 +207,31 @@ fn simulate_command(file: &Path, output: &Output, rows: usize) -> Result<(), Fai
     }
     if let Some(dir) = &output.out {
         let entries: Vec<(&str, &Simulation)> = sims.iter().map(|(n, s)| (*n, s)).collect();
-        write_atomic(&dir.join("simulate.json"), &json)?;
+        let stem = if drive.is_some() {
+            "inverse"
+        } else {
+            "simulate"
+        };
+        write_atomic(&dir.join(format!("{stem}.json")), &json)?;
         write_atomic(&dir.join("commands.csv"), &report::commands_csv(&entries))?;
+    }
+    Ok(())
+}
+
+/// `inverse` needs wanted motions, and (for now) the least-squares model.
+fn inverse_applies(file: &Path, problem: &Problem) -> Result<(), Failure> {
+    if !matches!(problem.commands, CommandSet::Motions(_)) {
+        return Err(Failure::Input(format!(
+            "{}: `inverse` needs wanted motions (commands.speed / headings / spin), not commands.roller_speeds",
+            file.display()
+        )));
+    }
+    if problem.model.slip != SlipModel::LeastSquares {
+        return Err(Failure::Input(format!(
+            "{}: `inverse` under model.slip: {} is not available yet; use model.slip: least-squares",
+            file.display(),
+            problem.model.slip.name()
+        )));
     }
     Ok(())
 }
@@ -192,7 +239,7 @@ fn simulate_command(file: &Path, output: &Output, rows: usize) -> Result<(), Fai
 fn paper_command(output: &Output) -> Result<(), Failure> {
     check_out_dir(output.out.as_deref())?;
     let problem = paper::problem();
-    let table = paper::slip_table(&problem);
+    let table = paper::slip_table(&problem).map_err(|e| Failure::Other(format!("paper: {e}")))?;
     let patterns: Vec<_> = table.iter().map(|(p, _)| p.clone()).collect();
     let json = to_json(&serde_json::json!({ "patterns": patterns }))?;
     if output.json {

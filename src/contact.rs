@@ -57,6 +57,8 @@ impl ContactKind {
 pub enum SlipModel {
     /// Viscous friction, the paper's model: ω = argmin Σ c_i ‖Π_i ζ_i‖² (eqs. 8-15).
     LeastSquares,
+    /// Dry friction: ω = argmin Σ c_i ‖Π_i ζ_i‖, a second-order cone program.
+    Coulomb,
 }
 
 impl SlipModel {
@@ -64,6 +66,7 @@ impl SlipModel {
     pub fn name(self) -> &'static str {
         match self {
             SlipModel::LeastSquares => "least-squares",
+            SlipModel::Coulomb => "coulomb",
         }
     }
 }

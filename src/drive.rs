@@ -1,9 +1,11 @@
 //! Command sets and drive policies (DESIGN §3): what the machine must do, and the roller
 //! speeds that are asked of it.
 
-use nalgebra::{Vector2, Vector3};
+use nalgebra::{Matrix3, Vector2, Vector3};
 
-use crate::kinematics::{Contact, Kinematics};
+use crate::contact::ContactKind;
+
+use crate::kinematics::{Contact, Kinematics, pseudo_inverse};
 
 /// One wanted motion: travel at |V_d| towards heading φ on the floor, spin ω_z about the vertical.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -60,6 +62,8 @@ impl WantedMotion {
 pub struct Motions {
     list: Vec<WantedMotion>,
     batch: MotionBatch,
+    /// `spin: free`: each layout picks the spin that minimises its slip (exact drive).
+    pub free_spin: bool,
 }
 
 /// Wanted motions column by column: ω_d = (a/r, b/r, spin) with (a, b) = (−V_y, V_x), and
@@ -92,7 +96,11 @@ impl Motions {
             dir_x: col(|m| m.direction.x),
             dir_y: col(|m| m.direction.y),
         };
-        Motions { list, batch }
+        Motions {
+            list,
+            batch,
+            free_spin: false,
+        }
     }
 
     /// The column-wise data.
@@ -152,6 +160,10 @@ impl CommandSet {
 pub enum DrivePolicy {
     /// v_i = −r⟨η_i, ω_d⟩: cancels drive slip if the sphere did turn at ω_d (paper §3 inputs).
     Tangent,
+    /// Slip-aware inverse kinematics under least squares: the v with K v = ω_d that minimises
+    /// Σ c_i ‖Π_i ζ_i‖². With D = Σ c_i η_i η_iᵀ (driven contacts) and E = Σ c_i e_i e_iᵀ
+    /// (rollers), v_i = −r⟨η_i, (I + D⁺E) ω_d⟩ (DESIGN §3; the paper's future work).
+    Exact,
 }
 
 impl DrivePolicy {
@@ -159,26 +171,43 @@ impl DrivePolicy {
     pub fn name(self) -> &'static str {
         match self {
             DrivePolicy::Tangent => "tangent",
+            DrivePolicy::Exact => "exact",
         }
     }
 
-    /// The rows h_i of the linear policy v = H ω_d: `tangent` has h_i = −r η_i, and 0 for
-    /// supports, which have no drive.
+    /// The rows h_i of the linear policy v = H ω_d: `tangent` has h_i = −r η_i, `exact`
+    /// h_i = −r (I + E D⁺) η_i; 0 for supports, which have no drive.
     pub fn speed_rows(self, kin: &Kinematics) -> Vec<Vector3<f64>> {
-        match self {
-            DrivePolicy::Tangent => {
-                let r = kin.radius();
-                let row = |c: &Contact| {
-                    if c.kind.is_driven() {
-                        -c.frame.axis * r
-                    } else {
-                        Vector3::zeros()
-                    }
-                };
-                kin.contacts().iter().map(row).collect()
+        let r = kin.radius();
+        let correction = match self {
+            DrivePolicy::Tangent => Matrix3::zeros(),
+            DrivePolicy::Exact => exact_correction(kin),
+        };
+        let row = |c: &Contact| match c.kind {
+            ContactKind::Support => Vector3::zeros(),
+            _ if c.weight == 0.0 => -c.frame.axis * r,
+            _ => -(c.frame.axis + correction * c.frame.axis) * r,
+        };
+        kin.contacts().iter().map(row).collect()
+    }
+}
+
+/// E D⁺ (symmetric factors, so (D⁺E)ᵀ): the change of the tangent speeds that makes the
+/// drive torques balance the lateral friction of the rollers at ω = ω_d.
+fn exact_correction(kin: &Kinematics) -> Matrix3<f64> {
+    let (mut d, mut e) = (Matrix3::zeros(), Matrix3::zeros());
+    for c in kin.contacts() {
+        let (eta, s) = (&c.frame.axis, &c.frame.surface);
+        match c.kind {
+            ContactKind::Roller => {
+                d += eta * eta.transpose() * c.weight;
+                e += s * s.transpose() * c.weight;
             }
+            ContactKind::Omni => d += eta * eta.transpose() * c.weight,
+            ContactKind::Support => {}
         }
     }
+    e * pseudo_inverse(&d).0
 }
 
 #[cfg(test)]

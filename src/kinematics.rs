@@ -179,7 +179,7 @@ const WELL_POSED: f64 = 1e-3;
 /// Rank-aware pseudo-inverse of a symmetric positive semi-definite 3×3 matrix, and the unit
 /// eigenvectors of its null space. Well-conditioned matrices take the closed-form inverse;
 /// the others an eigendecomposition with a relative cut-off.
-fn pseudo_inverse(g: &Matrix3<f64>) -> (Matrix3<f64>, Vec<Vector3<f64>>) {
+pub(crate) fn pseudo_inverse(g: &Matrix3<f64>) -> (Matrix3<f64>, Vec<Vector3<f64>>) {
     let mean = g.trace() / 3.0;
     let well_posed = mean > 0.0 && g.determinant() >= WELL_POSED * mean * mean * mean;
     if well_posed && let Some(inv) = g.try_inverse() {

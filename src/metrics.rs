@@ -134,6 +134,8 @@ pub struct SlipStats {
     pub ratio: SlipSums,
     /// Achieved travel.
     pub travel: TravelSums,
+    /// Commands the layout cannot produce under `exact` drive.
+    pub infeasible: usize,
 }
 
 impl SlipStats {
@@ -192,6 +194,8 @@ pub struct Summary {
     pub condition: Option<f64>,
     /// Dimension of the no-slip input space.
     pub no_slip_dimension: usize,
+    /// Wanted motions the layout cannot produce (`exact` drive); 0 under `tangent`.
+    pub infeasible_commands: usize,
 }
 
 impl Summary {
@@ -217,6 +221,7 @@ impl Summary {
             rank,
             condition,
             no_slip_dimension: no_slip_dimension(kin),
+            infeasible_commands: stats.infeasible,
         }
     }
 }

@@ -7,7 +7,7 @@ use crate::geometry::{Layout, reported_degrees};
 use crate::kinematics::Kinematics;
 use crate::metrics::SlipExtrema;
 use crate::problem::{self, Problem};
-use crate::simulation::Simulation;
+use crate::simulation::{CommandFailure, Simulation};
 
 /// The shipped problem file behind `spheredrive paper`.
 pub const PROBLEM_YAML: &str = include_str!("../problems/paper.yaml");
@@ -58,17 +58,17 @@ pub fn pattern_result(name: &str, layout: &Layout, sim: &Simulation) -> Option<P
 }
 
 /// Runs every pattern of a problem whose commands are a heading sweep.
-pub fn slip_table(problem: &Problem) -> Vec<(PatternResult, Simulation)> {
-    problem
-        .layouts
-        .iter()
-        .filter_map(|named| {
-            let sim = Simulation::run(
-                &Kinematics::new(&named.layout),
-                &problem.commands,
-                problem.model.drive,
-            );
-            pattern_result(&named.name, &named.layout, &sim).map(|p| (p, sim))
-        })
-        .collect()
+pub fn slip_table(problem: &Problem) -> Result<Vec<(PatternResult, Simulation)>, CommandFailure> {
+    let mut table = Vec::new();
+    for named in &problem.layouts {
+        let sim = Simulation::run(
+            &Kinematics::new(&named.layout),
+            &problem.commands,
+            problem.model,
+        )?;
+        if let Some(p) = pattern_result(&named.name, &named.layout, &sim) {
+            table.push((p, sim));
+        }
+    }
+    Ok(table)
 }

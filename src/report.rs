@@ -5,12 +5,13 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use crate::drive::DrivePolicy;
 use crate::geometry::{Layout, reported_degrees};
 use crate::kinematics::Kinematics;
 use crate::metrics::Summary;
 use crate::noslip::no_slip_basis;
 use crate::paper::PatternResult;
-use crate::problem::Model;
+use crate::simulation::Model;
 use crate::simulation::Simulation;
 
 /// One contact as written in JSON (angles in degrees).
@@ -71,6 +72,9 @@ impl From<&Model> for ModelJson {
 pub struct CommandJson {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub heading: Option<f64>,
+    /// The rotation aimed at, ω_d (with the chosen spin under `spin: free`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wanted_omega: Option<[f64; 3]>,
     pub roller_speeds: Vec<f64>,
     pub omega: [f64; 3],
     pub velocity: [f64; 2],
@@ -78,21 +82,52 @@ pub struct CommandJson {
     pub direction: Option<f64>,
     pub slip: Vec<[f64; 3]>,
     pub slip_speed: Vec<f64>,
+    /// Friction force on the sphere per contact (N), under `coulomb`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction_force: Option<Vec<[f64; 3]>>,
+    /// Which contacts stick, under `coulomb`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sticking: Option<Vec<bool>>,
+    /// Under `exact`: whether the layout can produce the wanted rotation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub feasible: Option<bool>,
+    /// Why not, when infeasible.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
 }
 
-/// Command k of a simulation as JSON.
-pub fn command_json(sim: &Simulation, k: usize) -> CommandJson {
+fn triple(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// Command k of a simulation as JSON; `exact` tells whether feasibility is reported.
+pub fn command_json(sim: &Simulation, k: usize, exact: bool) -> CommandJson {
     let w = sim.omega(k);
     let v = sim.velocity(k);
+    let miss = sim.miss(k);
     CommandJson {
         heading: sim.wanted(k).map(|m| m.heading),
+        wanted_omega: sim.target(k).map(|t| triple(&t)),
         roller_speeds: sim.roller_speeds(k).to_vec(),
-        omega: [w.x, w.y, w.z],
+        omega: triple(&w),
         velocity: [v.x, v.y],
         speed: v.norm(),
         direction: sim.direction(k),
-        slip: sim.slips(k).iter().map(|s| [s.x, s.y, s.z]).collect(),
+        slip: sim.slips(k).iter().map(triple).collect(),
         slip_speed: sim.slips(k).iter().map(|s| s.norm()).collect(),
+        friction_force: sim.forces(k).map(|f| f.iter().map(triple).collect()),
+        sticking: sim.sticking(k).map(<[bool]>::to_vec),
+        feasible: (exact && sim.wanted(k).is_some()).then_some(miss.is_none()),
+        reason: miss.map(|m| {
+            let d = m / m.norm();
+            format!(
+                "the layout cannot produce this rotation: ω misses it by {:.3e} rad/s along [{:.4}, {:.4}, {:.4}], outside the range of K",
+                m.norm(),
+                d.x,
+                d.y,
+                d.z
+            )
+        }),
     }
 }
 
@@ -121,7 +156,9 @@ pub fn simulation_json(
         name: name.to_string(),
         model: model.into(),
         layout: layout.into(),
-        commands: (0..sim.len()).map(|k| command_json(sim, k)).collect(),
+        commands: (0..sim.len())
+            .map(|k| command_json(sim, k, model.drive == DrivePolicy::Exact))
+            .collect(),
         summary: sim.summary.clone(),
         no_slip_basis: no_slip_basis(kin),
         warnings: warnings(kin),
@@ -170,7 +207,7 @@ pub fn commands_csv(entries: &[(&str, &Simulation)]) -> String {
     out.push('\n');
     for (name, sim) in entries {
         for k in 0..sim.len() {
-            let c = command_json(sim, k);
+            let c = command_json(sim, k, false);
             write!(out, "{},{k},{}", csv_field(name), opt(c.heading)).unwrap();
             c.roller_speeds
                 .iter()
@@ -284,12 +321,12 @@ fn command_table(sim: &Simulation, rows: usize) -> String {
     write!(out, "   {:>8} {:>9}", "heading", "dir").unwrap();
     write!(out, " {:>9} {:>9} {:>9} {:>8}", "ω_x", "ω_y", "ω_z", "‖V‖").unwrap();
     for i in 1..=n.min(6) {
-        write!(out, " {:>8}", format!("‖ζ{i}‖")).unwrap();
+        write!(out, " {:>9}", format!("‖ζ{i}‖")).unwrap();
     }
     out.push('\n');
     let step = sim.len().div_ceil(rows).max(1);
     for k in (0..sim.len()).step_by(step) {
-        let c = command_json(sim, k);
+        let c = command_json(sim, k, true);
         write!(
             out,
             "   {:>8} {:>9}",
@@ -303,10 +340,22 @@ fn command_table(sim: &Simulation, rows: usize) -> String {
             c.omega[0], c.omega[1], c.omega[2], c.speed
         )
         .unwrap();
-        for sp in c.slip_speed.iter().take(6) {
-            write!(out, " {sp:>8.4}").unwrap();
+        let sticks = c.sticking.clone().unwrap_or_default();
+        for (i, sp) in c.slip_speed.iter().enumerate().take(6) {
+            let mark = if sticks.get(i) == Some(&true) {
+                "*"
+            } else {
+                " "
+            };
+            write!(out, " {sp:>8.4}{mark}").unwrap();
+        }
+        if c.feasible == Some(false) {
+            out.push_str("  infeasible");
         }
         out.push('\n');
+    }
+    if sim.sticking(0).is_some() {
+        out.push_str("   (* the contact sticks)\n");
     }
     if step > 1 {
         writeln!(

@@ -26,11 +26,20 @@ pub struct LinearResponse {
     slips: Vec<Matrix3<f64>>,
     /// Indices of the contacts that can slip (not supports), for the metrics.
     slipping: Vec<usize>,
+    /// P: the wanted rotation actually aimed at, P ω_d (the identity unless the spin is free).
+    target: Matrix3<f64>,
+    /// (M − I) P for the `exact` policy: a non-zero product means ω_d cannot be produced.
+    miss: Option<Matrix3<f64>>,
 }
 
+/// A command whose miss ‖(M − I) P ω_d‖ exceeds this fraction of ‖P ω_d‖ is infeasible.
+pub const FEASIBILITY_TOL: f64 = 1e-9;
+
 impl LinearResponse {
-    /// Builds h_i, M and S_i from the layout matrix and the drive policy.
-    pub fn new(kin: &Kinematics, drive: DrivePolicy) -> Self {
+    /// Builds h_i, M and S_i from the layout matrix and the drive policy; with `free_spin`,
+    /// the spin of every command becomes the one that minimises Σ c_i ‖S_i ω_d‖² (among the
+    /// feasible ones under `exact`), a linear function of the travel velocity.
+    pub fn new(kin: &Kinematics, drive: DrivePolicy, free_spin: bool) -> Self {
         let speeds = drive.speed_rows(kin);
         let omega = kin
             .columns()
@@ -38,7 +47,7 @@ impl LinearResponse {
             .zip(&speeds)
             .fold(Matrix3::zeros(), |m, (k, h)| m + k * h.transpose());
         let r = kin.radius();
-        let slips = kin
+        let slips: Vec<Matrix3<f64>> = kin
             .contacts()
             .iter()
             .zip(&speeds)
@@ -59,13 +68,45 @@ impl LinearResponse {
             .enumerate()
             .filter(|(_, c)| c.kind != ContactKind::Support);
         let slipping = slipping.map(|(i, _)| i).collect();
+        let miss = (drive == DrivePolicy::Exact).then(|| omega - Matrix3::identity());
+        let target = if free_spin {
+            spin_choice(kin, &slips, miss.as_ref())
+        } else {
+            Matrix3::identity()
+        };
         LinearResponse {
             radius: r,
-            speeds,
-            omega,
-            slips,
+            speeds: speeds.iter().map(|h| target.transpose() * h).collect(),
+            omega: omega * target,
+            slips: slips.iter().map(|s| s * target).collect(),
             slipping,
+            target,
+            miss: miss.map(|m| m * target),
         }
+    }
+
+    /// The rotation aimed at for a wanted ω_d: ω_d itself, or with the chosen spin.
+    pub fn target(&self, omega_d: &Vector3<f64>) -> Vector3<f64> {
+        self.target * omega_d
+    }
+
+    /// For `exact`: how far the produced ω misses the target, ‖(M − I) P ω_d‖ (rad/s),
+    /// when that is more than [`FEASIBILITY_TOL`] of it; `None` when feasible or `tangent`.
+    pub fn miss(&self, omega_d: &Vector3<f64>) -> Option<Vector3<f64>> {
+        let miss = self.miss.as_ref()? * omega_d;
+        let scale = (self.target * omega_d).norm();
+        (miss.norm() > FEASIBILITY_TOL * scale.max(f64::MIN_POSITIVE)).then_some(miss)
+    }
+
+    /// Number of wanted motions the layout cannot produce under `exact`.
+    pub fn infeasible(&self, motions: &Motions) -> usize {
+        if self.miss.is_none() {
+            return 0;
+        }
+        motions
+            .iter()
+            .filter(|m| self.miss(&m.omega(self.radius)).is_some())
+            .count()
     }
 
     /// M, the map ω_d ↦ ω.
@@ -108,10 +149,12 @@ impl LinearResponse {
             slip.merge(&sl);
             ratio.merge(&ra);
         }
+        let infeasible = self.infeasible(motions);
         SlipStats {
             slip,
             ratio,
             travel: self.travel_sums(motions),
+            infeasible,
         }
     }
 
@@ -125,6 +168,47 @@ impl LinearResponse {
     pub fn summary(&self, kin: &Kinematics, motions: &Motions) -> Summary {
         Summary::new(kin, &self.stats(motions))
     }
+}
+
+/// P for `spin: free`: ω_z = γ · (ω_x, ω_y) from the travel part of ω_d. Under `exact` with
+/// spin it cannot choose (the miss depends on ω_z), γ makes the miss least; otherwise γ
+/// minimises Σ c_i ‖S_i ω_d‖² over ω_z.
+fn spin_choice(
+    kin: &Kinematics,
+    slips: &[Matrix3<f64>],
+    miss: Option<&Matrix3<f64>>,
+) -> Matrix3<f64> {
+    let z = Vector3::z();
+    let gamma = |num: &dyn Fn(usize) -> f64, den: f64| -> [f64; 2] {
+        if den > 0.0 {
+            [-num(0) / den, -num(1) / den]
+        } else {
+            [0.0, 0.0]
+        }
+    };
+    let g = match miss.filter(|f| (*f * z).norm() > FEASIBILITY_TOL) {
+        Some(f) => {
+            let fz = f * z;
+            gamma(&|j| fz.dot(&(f * Vector3::ith(j, 1.0))), fz.norm_squared())
+        }
+        None => {
+            let weighted = |j: usize| -> f64 {
+                let col = |s: &Matrix3<f64>, k: usize| s * Vector3::ith(k, 1.0);
+                slips
+                    .iter()
+                    .zip(kin.contacts())
+                    .map(|(s, c)| c.weight * col(s, 2).dot(&col(s, j)))
+                    .sum()
+            };
+            let den: f64 = slips
+                .iter()
+                .zip(kin.contacts())
+                .map(|(s, c)| c.weight * (s * z).norm_squared())
+                .sum();
+            gamma(&weighted, den)
+        }
+    };
+    Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, g[0], g[1], 0.0)
 }
 
 /// Independent accumulators per lane, so that the reductions vectorise. Each lane sums

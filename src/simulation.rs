@@ -1,91 +1,225 @@
-//! Forward kinematics of one layout over a command set: ω, V and every slip per command,
-//! with the summary metrics gathered in the same pass.
+//! Forward kinematics of one layout over a command set: roller speeds, ω, V and every slip
+//! per command (with friction forces under `coulomb`), and the summary metrics.
 
 use nalgebra::{Vector2, Vector3};
 
+use crate::contact::SlipModel;
 use crate::drive::{CommandSet, DrivePolicy, WantedMotion};
+use crate::friction::{SolveFailure, coulomb};
 use crate::kinematics::Kinematics;
 use crate::metrics::{SlipExtrema, SlipStats, Summary};
 use crate::response::LinearResponse;
 
-/// Evaluates single commands on one layout with buffers allocated once: roller speeds from
-/// the drive policy, ω = K v, and the slips Π_i ζ_i (DESIGN §2).
+/// How slip and roller speeds are modelled.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Model {
+    /// The friction law (DESIGN §2).
+    pub slip: SlipModel,
+    /// How wanted motions become roller speeds (DESIGN §3).
+    pub drive: DrivePolicy,
+}
+
+impl Default for Model {
+    fn default() -> Self {
+        Model {
+            slip: SlipModel::LeastSquares,
+            drive: DrivePolicy::Tangent,
+        }
+    }
+}
+
+/// What one command did.
+#[derive(Debug, Clone, Copy)]
+pub struct Outcome<'a> {
+    /// The wanted motion, `None` for explicit roller speeds.
+    pub wanted: Option<&'a WantedMotion>,
+    /// The rotation aimed at (ω_d, with the chosen spin under `spin: free`).
+    pub target: Option<Vector3<f64>>,
+    /// Roller speeds (m/s).
+    pub speeds: &'a [f64],
+    /// Sphere angular velocity (rad/s).
+    pub omega: Vector3<f64>,
+    /// Π_i ζ_i per contact (m/s).
+    pub slips: &'a [Vector3<f64>],
+    /// Friction force on the sphere per contact (`coulomb` only).
+    pub forces: Option<&'a [Vector3<f64>]>,
+    /// Which contacts stick (`coulomb` only).
+    pub sticking: Option<&'a [bool]>,
+    /// Under `exact`: how far ω misses the aimed rotation, when the layout cannot produce it.
+    pub miss: Option<Vector3<f64>>,
+}
+
+/// Evaluates commands on one layout with buffers allocated once.
 #[derive(Debug, Clone)]
 pub struct CommandEvaluator<'a> {
     kin: &'a Kinematics,
+    slip: SlipModel,
     response: LinearResponse,
     speeds: Vec<f64>,
     slips: Vec<Vector3<f64>>,
+    forces: Vec<Vector3<f64>>,
+    sticking: Vec<bool>,
 }
 
 impl<'a> CommandEvaluator<'a> {
-    /// An evaluator for the layout behind `kin` under `drive`.
-    pub fn new(kin: &'a Kinematics, drive: DrivePolicy) -> Self {
+    /// An evaluator for the layout behind `kin`; `free_spin` as in `commands.spin: free`.
+    pub fn new(kin: &'a Kinematics, model: Model, free_spin: bool) -> Self {
         let n = kin.len();
-        let response = LinearResponse::new(kin, drive);
+        let response = LinearResponse::new(kin, model.drive, free_spin);
+        let zeros = vec![Vector3::zeros(); n];
         CommandEvaluator {
             kin,
+            slip: model.slip,
             response,
             speeds: vec![0.0; n],
-            slips: vec![Vector3::zeros(); n],
+            slips: zeros.clone(),
+            forces: zeros,
+            sticking: vec![false; n],
         }
     }
 
-    /// One wanted motion: (roller speeds, ω, slips).
+    /// One wanted motion.
     #[inline]
-    pub fn motion(&mut self, wanted: &WantedMotion) -> (&[f64], Vector3<f64>, &[Vector3<f64>]) {
+    pub fn motion<'s>(&'s mut self, wanted: &'s WantedMotion) -> Result<Outcome<'s>, SolveFailure> {
         let omega_d = wanted.omega(self.kin.radius());
+        let miss = self.response.miss(&omega_d);
+        let target = Some(self.response.target(&omega_d));
         let omega = self
             .response
             .apply(&omega_d, &mut self.speeds, &mut self.slips);
-        (&self.speeds, omega, &self.slips)
+        if self.slip == SlipModel::LeastSquares {
+            let (speeds, slips) = (&self.speeds, &self.slips);
+            return Ok(Outcome {
+                wanted: Some(wanted),
+                target,
+                speeds,
+                omega,
+                slips,
+                forces: None,
+                sticking: None,
+                miss,
+            });
+        }
+        let v = std::mem::take(&mut self.speeds);
+        let result = self.dry(&v);
+        self.speeds = v;
+        let omega = result?;
+        Ok(Outcome {
+            wanted: Some(wanted),
+            target,
+            speeds: &self.speeds,
+            omega,
+            slips: &self.slips,
+            forces: Some(&self.forces),
+            sticking: Some(&self.sticking),
+            miss,
+        })
     }
 
-    /// Explicit roller speeds: (ω, slips).
-    #[inline]
-    pub fn speeds(&mut self, speeds: &[f64]) -> (Vector3<f64>, &[Vector3<f64>]) {
-        let omega = self.kin.omega(speeds);
-        for ((s, c), &vi) in self.slips.iter_mut().zip(self.kin.contacts()).zip(speeds) {
-            *s = c.slip(&omega, vi);
+    /// Explicit roller speeds.
+    pub fn speeds<'s>(&'s mut self, v: &'s [f64]) -> Result<Outcome<'s>, SolveFailure> {
+        if self.slip == SlipModel::LeastSquares {
+            let omega = self.kin.omega(v);
+            for ((s, c), &vi) in self.slips.iter_mut().zip(self.kin.contacts()).zip(v) {
+                *s = c.slip(&omega, vi);
+            }
+            let slips = &self.slips;
+            return Ok(Outcome {
+                wanted: None,
+                target: None,
+                speeds: v,
+                omega,
+                slips,
+                forces: None,
+                sticking: None,
+                miss: None,
+            });
         }
-        (omega, &self.slips)
+        let omega = self.dry(v)?;
+        Ok(Outcome {
+            wanted: None,
+            target: None,
+            speeds: v,
+            omega,
+            slips: &self.slips,
+            forces: Some(&self.forces),
+            sticking: Some(&self.sticking),
+            miss: None,
+        })
+    }
+
+    /// Solves the Coulomb equilibrium for speeds `v` into the slip, force and sticking buffers.
+    fn dry(&mut self, v: &[f64]) -> Result<Vector3<f64>, SolveFailure> {
+        let sol = coulomb(self.kin, v)?;
+        for ((s, c), &vi) in self.slips.iter_mut().zip(self.kin.contacts()).zip(v) {
+            *s = c.slip(&sol.omega, vi);
+        }
+        self.forces.copy_from_slice(&sol.forces);
+        self.sticking.copy_from_slice(&sol.sticking);
+        Ok(sol.omega)
     }
 }
 
-/// Visits every command: wanted motion (if any), roller speeds, ω = K v and the slips.
+/// Visits every command's outcome; stops at the first solver failure (naming the command).
 pub fn for_each_command(
     kin: &Kinematics,
     commands: &CommandSet,
-    drive: DrivePolicy,
-    mut visit: impl FnMut(Option<&WantedMotion>, &[f64], &Vector3<f64>, &[Vector3<f64>]),
-) {
-    let mut eval = CommandEvaluator::new(kin, drive);
+    model: Model,
+    mut visit: impl FnMut(&Outcome),
+) -> Result<(), CommandFailure> {
+    let free_spin = matches!(commands, CommandSet::Motions(m) if m.free_spin);
+    let mut eval = CommandEvaluator::new(kin, model, free_spin);
+    let fail = |command: usize| move |failure: SolveFailure| CommandFailure { command, failure };
     match commands {
         CommandSet::Motions(motions) => {
-            for m in motions.iter() {
-                let (v, omega, slips) = eval.motion(m);
-                visit(Some(m), v, &omega, slips);
+            for (k, m) in motions.iter().enumerate() {
+                visit(&eval.motion(m).map_err(fail(k))?);
             }
         }
         CommandSet::RollerSpeeds { speeds, .. } => {
-            for row in speeds.chunks_exact(kin.len().max(1)) {
-                let (omega, slips) = eval.speeds(row);
-                visit(None, row, &omega, slips);
+            for (k, row) in speeds.chunks_exact(kin.len().max(1)).enumerate() {
+                visit(&eval.speeds(row).map_err(fail(k))?);
             }
         }
     }
+    Ok(())
 }
 
-/// Summary metrics only, nothing stored (the optimiser's path).
-pub fn summarize(kin: &Kinematics, commands: &CommandSet, drive: DrivePolicy) -> Summary {
-    if let CommandSet::Motions(motions) = commands {
-        return LinearResponse::new(kin, drive).summary(kin, motions);
+/// A solver failure at one command.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CommandFailure {
+    /// 0-based command index.
+    pub command: usize,
+    /// What the solver said.
+    pub failure: SolveFailure,
+}
+
+impl std::fmt::Display for CommandFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "command {}: {}", self.command, self.failure)
+    }
+}
+
+impl std::error::Error for CommandFailure {}
+
+fn add(stats: &mut SlipStats, kin: &Kinematics, o: &Outcome) {
+    stats.add(kin, o.wanted, &o.omega, o.slips);
+    stats.infeasible += usize::from(o.miss.is_some());
+}
+
+/// Summary metrics only, nothing stored (the optimiser's path). Least squares over wanted
+/// motions takes the column-wise linear path; everything else goes command by command.
+pub fn summarize(
+    kin: &Kinematics,
+    commands: &CommandSet,
+    model: Model,
+) -> Result<Summary, CommandFailure> {
+    if let (SlipModel::LeastSquares, CommandSet::Motions(motions)) = (model.slip, commands) {
+        return Ok(LinearResponse::new(kin, model.drive, motions.free_spin).summary(kin, motions));
     }
     let mut stats = SlipStats::default();
-    for_each_command(kin, commands, drive, |w, _, omega, slips| {
-        stats.add(kin, w, omega, slips)
-    });
-    Summary::new(kin, &stats)
+    for_each_command(kin, commands, model, |o| add(&mut stats, kin, o))?;
+    Ok(Summary::new(kin, &stats))
 }
 
 /// An angle in degrees brought into [0, 360) (−0 and 360 − ε round to 0).
@@ -94,46 +228,58 @@ pub fn degrees_in_circle(deg: f64) -> f64 {
     if d >= 360.0 - 1e-9 { 0.0 } else { d + 0.0 }
 }
 
-/// Every command's result for one layout, stored flat (N speeds and N slips per command).
+/// Every command's result for one layout, stored flat (N values per command).
 #[derive(Debug, Clone)]
 pub struct Simulation {
     radius: f64,
     rollers: usize,
     wanted: Vec<WantedMotion>,
+    targets: Vec<Vector3<f64>>,
     speeds: Vec<f64>,
     omegas: Vec<Vector3<f64>>,
     slips: Vec<Vector3<f64>>,
+    forces: Vec<Vector3<f64>>,
+    sticking: Vec<bool>,
+    misses: Vec<Option<Vector3<f64>>>,
     /// Metrics over all commands.
     pub summary: Summary,
 }
 
 impl Simulation {
-    /// Runs the command set on the layout behind `kin`.
-    pub fn run(kin: &Kinematics, commands: &CommandSet, drive: DrivePolicy) -> Self {
-        let k = commands.len();
-        let n = kin.len();
+    /// Runs the command set on the layout behind `kin` under `model`.
+    pub fn run(
+        kin: &Kinematics,
+        commands: &CommandSet,
+        model: Model,
+    ) -> Result<Self, CommandFailure> {
+        let (k, n) = (commands.len(), kin.len());
         let mut stats = SlipStats::default();
-        let mut wanted = Vec::new();
-        let mut speeds = Vec::with_capacity(k * n);
-        let mut omegas = Vec::with_capacity(k);
-        let mut all_slips = Vec::with_capacity(k * n);
-        for_each_command(kin, commands, drive, |w, v, omega, slips| {
-            stats.add(kin, w, omega, slips);
-            wanted.extend(w.copied());
-            speeds.extend_from_slice(v);
-            omegas.push(*omega);
-            all_slips.extend_from_slice(slips);
-        });
-        let summary = Summary::new(kin, &stats);
-        Simulation {
+        let mut sim = Simulation {
             radius: kin.radius(),
             rollers: n,
-            wanted,
-            speeds,
-            omegas,
-            slips: all_slips,
-            summary,
-        }
+            wanted: Vec::new(),
+            targets: Vec::new(),
+            speeds: Vec::with_capacity(k * n),
+            omegas: Vec::with_capacity(k),
+            slips: Vec::with_capacity(k * n),
+            forces: Vec::new(),
+            sticking: Vec::new(),
+            misses: Vec::with_capacity(k),
+            summary: Summary::new(kin, &stats),
+        };
+        for_each_command(kin, commands, model, |o| {
+            add(&mut stats, kin, o);
+            sim.wanted.extend(o.wanted.copied());
+            sim.targets.extend(o.target);
+            sim.speeds.extend_from_slice(o.speeds);
+            sim.omegas.push(o.omega);
+            sim.slips.extend_from_slice(o.slips);
+            sim.forces.extend_from_slice(o.forces.unwrap_or(&[]));
+            sim.sticking.extend_from_slice(o.sticking.unwrap_or(&[]));
+            sim.misses.push(o.miss);
+        })?;
+        sim.summary = Summary::new(kin, &stats);
+        Ok(sim)
     }
 
     /// Number of commands.
@@ -149,6 +295,11 @@ impl Simulation {
     /// The wanted motion of command k (`None` for explicit roller speeds).
     pub fn wanted(&self, k: usize) -> Option<&WantedMotion> {
         self.wanted.get(k)
+    }
+
+    /// The rotation aimed at by command k (ω_d with the chosen spin), for wanted motions.
+    pub fn target(&self, k: usize) -> Option<Vector3<f64>> {
+        self.targets.get(k).copied()
     }
 
     /// Roller speeds of command k (m/s).
@@ -181,6 +332,21 @@ impl Simulation {
     /// Slips Π_i ζ_i of command k (m/s), one per contact.
     pub fn slips(&self, k: usize) -> &[Vector3<f64>] {
         &self.slips[k * self.rollers..(k + 1) * self.rollers]
+    }
+
+    /// Friction forces on the sphere at command k (N), under `coulomb`.
+    pub fn forces(&self, k: usize) -> Option<&[Vector3<f64>]> {
+        self.forces.get(k * self.rollers..(k + 1) * self.rollers)
+    }
+
+    /// Which contacts stick at command k, under `coulomb`.
+    pub fn sticking(&self, k: usize) -> Option<&[bool]> {
+        self.sticking.get(k * self.rollers..(k + 1) * self.rollers)
+    }
+
+    /// Under `exact`: how far ω misses the aimed rotation at command k, if infeasible.
+    pub fn miss(&self, k: usize) -> Option<Vector3<f64>> {
+        self.misses[k]
     }
 
     /// Min/max slip speed of contact `i` over the wanted headings, `None` without headings.

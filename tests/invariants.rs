@@ -4,7 +4,7 @@
 use nalgebra::{Rotation3, Vector3};
 use proptest::prelude::*;
 use spheredrive::drive::CommandSet;
-use spheredrive::{ContactKind, DrivePolicy, Kinematics, Layout, Roller, Simulation};
+use spheredrive::{ContactKind, Kinematics, Layout, Model, Roller, Simulation};
 
 fn kind() -> impl Strategy<Value = ContactKind> {
     prop_oneof![4 => Just(ContactKind::Roller), 2 => Just(ContactKind::Omni), 1 => Just(ContactKind::Support)]
@@ -81,8 +81,8 @@ proptest! {
         let (w, w2) = (kin.omega(&v), turned.omega(&v));
         prop_assert!((rot * w - w2).norm() < 1e-9 * (1.0 + w.norm()), "{:?} vs {:?}", rot * w, w2);
         let commands = CommandSet::RollerSpeeds { rollers: v.len(), speeds: v.clone() };
-        let a = Simulation::run(&kin, &commands, DrivePolicy::Tangent);
-        let b = Simulation::run(&turned, &commands, DrivePolicy::Tangent);
+        let a = Simulation::run(&kin, &commands, Model::default()).unwrap();
+        let b = Simulation::run(&turned, &commands, Model::default()).unwrap();
         let (va, vb) = (a.velocity(0), b.velocity(0));
         let (s, c) = angle.sin_cos();
         let rotated = nalgebra::Vector2::new(c * va.x - s * va.y, s * va.x + c * va.y);
@@ -109,8 +109,8 @@ proptest! {
     fn scaling_the_radius_leaves_v_and_slip_unchanged((layout, v) in layout_and_speeds(), factor in 0.1f64..10.0) {
         let scaled = Layout::new(layout.radius * factor, layout.rollers.clone());
         let commands = CommandSet::RollerSpeeds { rollers: v.len(), speeds: v.clone() };
-        let a = Simulation::run(&Kinematics::new(&layout), &commands, DrivePolicy::Tangent);
-        let b = Simulation::run(&Kinematics::new(&scaled), &commands, DrivePolicy::Tangent);
+        let a = Simulation::run(&Kinematics::new(&layout), &commands, Model::default()).unwrap();
+        let b = Simulation::run(&Kinematics::new(&scaled), &commands, Model::default()).unwrap();
         let scale = 1.0 + a.velocity(0).norm();
         prop_assert!((a.velocity(0) - b.velocity(0)).norm() < 1e-9 * scale);
         prop_assert!((a.omega(0) - b.omega(0) * factor).norm() < 1e-9 * (1.0 + a.omega(0).norm()));
@@ -151,9 +151,10 @@ proptest! {
         let sweep = CommandSet::sweep(speed, spin, 0.0, 360.0, 24);
         let explicit = CommandSet::RollerSpeeds { rollers: v.len(), speeds: v };
         for commands in [sweep, explicit] {
-            let s = Simulation::run(&kin, &commands, DrivePolicy::Tangent).summary;
-            let json = serde_json::to_string(&s).unwrap();
-            prop_assert!(!json.contains("NaN") && !json.contains("inf"), "{}", json);
+            let s = Simulation::run(&kin, &commands, Model::default()).unwrap().summary;
+            let values = [s.peak_slip, s.mean_slip, s.rms_slip, s.min_speed, s.max_speed];
+            let options = [s.peak_slip_ratio, s.mean_slip_ratio, s.rms_slip_ratio, s.min_transmission, s.max_transmission, s.max_heading_error, s.condition];
+            prop_assert!(values.iter().chain(options.iter().flatten()).all(|x| x.is_finite()), "{:?}", s);
             prop_assert!(s.peak_slip.is_finite() && s.mean_slip <= s.peak_slip + 1e-12 && s.rms_slip <= s.peak_slip + 1e-12);
         }
     }
@@ -174,8 +175,8 @@ proptest! {
         let list: Vec<WantedMotion> = motions.iter().map(|&(s, h, w)| WantedMotion::new(if s < 0.3 { 0.0 } else { s }, h, w)).collect();
         let commands = CommandSet::motions(list);
         let kin = Kinematics::new(&layout);
-        let fast = summarize(&kin, &commands, DrivePolicy::Tangent);
-        let slow = Simulation::run(&kin, &commands, DrivePolicy::Tangent).summary;
+        let fast = summarize(&kin, &commands, Model::default()).unwrap();
+        let slow = Simulation::run(&kin, &commands, Model::default()).unwrap().summary;
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()));
         let both = |a: Option<f64>, b: Option<f64>| match (a, b) {
             (Some(x), Some(y)) => close(x, y),

@@ -22,6 +22,7 @@ fn shipped_file() -> Vec<PatternResult> {
         .unwrap();
     let problem = problem::parse(&text).unwrap();
     paper::slip_table(&problem)
+        .unwrap()
         .into_iter()
         .map(|(p, _)| p)
         .collect()
@@ -86,6 +87,7 @@ fn shipped_file_reproduces_the_paper() {
 #[test]
 fn paper_command_data_reproduces_the_paper() {
     let patterns: Vec<_> = paper::slip_table(&paper::problem())
+        .unwrap()
         .into_iter()
         .map(|(p, _)| p)
         .collect();

@@ -9,7 +9,7 @@ use std::fmt;
 use serde_saphyr::Spanned;
 
 use crate::contact::{ContactKind, SlipModel};
-use crate::drive::{CommandSet, DrivePolicy, WantedMotion};
+use crate::drive::{CommandSet, DrivePolicy, Motions, WantedMotion};
 use crate::geometry::{Layout, Roller};
 use schema::{
     AngleSpec, CommandsSpec, FileSpec, HeadingsSpec, RollerSpec, SpinSpec, SymmetricSpec,
@@ -39,14 +39,7 @@ impl fmt::Display for ProblemError {
 
 impl std::error::Error for ProblemError {}
 
-/// How slip and roller speeds are modelled.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Model {
-    /// The friction law (DESIGN §2).
-    pub slip: SlipModel,
-    /// How wanted motions become roller speeds (DESIGN §3).
-    pub drive: DrivePolicy,
-}
+pub use crate::simulation::Model;
 
 /// One layout with the name it is reported under.
 #[derive(Debug, Clone, PartialEq)]
@@ -471,31 +464,29 @@ fn validate_commands(
     };
     let spin = match &c.spin {
         None => 0.0,
-        Some(s) => {
-            match s.value {
-                SpinSpec::Value(x) if x.is_finite() => x,
-                SpinSpec::Value(x) => {
-                    return Err(located(
-                        s,
-                        format!("commands.spin must be finite, found {x}"),
-                    ));
-                }
-                SpinSpec::Free => {
-                    return Err(located(s, "commands.spin: `free` needs model.drive: exact, which is not available yet".into()));
-                }
+        Some(s) => match s.value {
+            SpinSpec::Value(x) if x.is_finite() => x,
+            SpinSpec::Value(x) => {
+                return Err(located(
+                    s,
+                    format!("commands.spin must be finite, found {x}"),
+                ));
             }
-        }
+            SpinSpec::Free => 0.0,
+        },
     };
     let headings = match &c.headings {
         None => sweep_headings(0.0, 360.0, 360),
         Some(h) => headings(h)?,
     };
-    Ok(CommandSet::motions(
-        headings
-            .into_iter()
-            .map(|h| WantedMotion::new(speed, h, spin))
-            .collect(),
-    ))
+    let free_spin = matches!(c.spin.as_ref().map(|s| &s.value), Some(SpinSpec::Free));
+    let list = headings
+        .into_iter()
+        .map(|h| WantedMotion::new(speed, h, spin))
+        .collect();
+    let mut motions = Motions::new(list);
+    motions.free_spin = free_spin;
+    Ok(CommandSet::Motions(motions))
 }
 
 fn sweep_headings(from: f64, to: f64, count: usize) -> Vec<f64> {
