@@ -87,13 +87,13 @@ pub fn coulomb(kin: &Kinematics, v: &[f64]) -> Result<CoulombSolution, SolveFail
         let row = b.len();
         columns[3 + k].push((row, -1.0));
         b.push(0.0);
-        for a in 0..3 {
-            columns[a].push((row + 1, r * c.frame.axis[a]));
+        for (col, x) in columns.iter_mut().zip(c.frame.axis.iter()) {
+            col.push((row + 1, r * x));
         }
         b.push(-v[cone.contact]);
         if cone.lateral {
-            for a in 0..3 {
-                columns[a].push((row + 2, -r * c.frame.surface[a]));
+            for (col, x) in columns.iter_mut().zip(c.frame.surface.iter()) {
+                col.push((row + 2, -r * x));
             }
             b.push(0.0);
         }
