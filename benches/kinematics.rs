@@ -1,51 +1,29 @@
-//! Kinematics benchmarks (issue 2): one 3-roller layout over 360 headings (build K, every
-//! command, every slip, the summary), and one command on a prepared layout.
+//! Kinematics benchmarks: one 3-roller layout over 360 headings (build K, every command,
+//! every slip, the summary), one command on a prepared layout, and the Coulomb solves.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use spheredrive::drive::{CommandSet, WantedMotion};
+use spheredrive::friction::coulomb;
 use spheredrive::simulation::{CommandEvaluator, summarize};
-use spheredrive::{Kinematics, Layout, Model, Roller, Simulation};
+use spheredrive::{Kinematics, Layout, Model, Roller, Simulation, SlipModel};
 
 fn pattern_iv() -> Layout {
-    Layout::symmetric(
-        0.1,
-        3,
-        Roller::new(30f64.to_radians(), 30f64.to_radians(), 0.0),
-    )
+    Layout::symmetric(0.1, 3, Roller::new(30f64.to_radians(), 30f64.to_radians(), 0.0))
 }
 
 fn layout_over_headings(c: &mut Criterion) {
     let layout = pattern_iv();
     let commands = CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360);
-    c.bench_function(
-        "layout 3 rollers x 360 headings: K + commands + slips + summary",
-        |b| {
-            b.iter(|| {
-                summarize(
-                    &Kinematics::new(black_box(&layout)),
-                    &commands,
-                    DrivePolicy::Tangent,
-                )
-            })
-        },
-    );
-    c.bench_function(
-        "layout 3 rollers x 360 headings, every result stored (simulate)",
-        |b| {
-            b.iter(|| {
-                Simulation::run(
-                    &Kinematics::new(black_box(&layout)),
-                    &commands,
-                    DrivePolicy::Tangent,
-                )
-            })
-        },
-    );
-    c.bench_function("layout matrix K of 3 rollers", |b| {
-        b.iter(|| Kinematics::new(black_box(&layout)))
+    let model = Model::default();
+    c.bench_function("layout 3 rollers x 360 headings: K + commands + slips + summary", |b| {
+        b.iter(|| summarize(&Kinematics::new(black_box(&layout)), &commands, model).unwrap())
     });
+    c.bench_function("layout 3 rollers x 360 headings, every result stored (simulate)", |b| {
+        b.iter(|| Simulation::run(&Kinematics::new(black_box(&layout)), &commands, model).unwrap())
+    });
+    c.bench_function("layout matrix K of 3 rollers", |b| b.iter(|| Kinematics::new(black_box(&layout))));
 }
 
 fn single_command(c: &mut Criterion) {
@@ -61,5 +39,20 @@ fn single_command(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, layout_over_headings, single_command);
+fn dry_friction(c: &mut Criterion) {
+    let layout = pattern_iv();
+    let kin = Kinematics::new(&layout);
+    let v = [-0.5, -0.5, 1.0];
+    c.bench_function("coulomb: one solve, 3 rollers (clarabel)", |b| b.iter(|| coulomb(&kin, black_box(&v)).unwrap()));
+    let commands = CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360);
+    let model = Model { slip: SlipModel::Coulomb, ..Model::default() };
+    let mut group = c.benchmark_group("coulomb sweep");
+    group.sample_size(10);
+    group.bench_function("360 headings, 3 rollers", |b| {
+        b.iter(|| summarize(&kin, black_box(&commands), model).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, layout_over_headings, single_command, dry_friction);
 criterion_main!(benches);

@@ -14,9 +14,6 @@ fn main() {
         let first = Roller::new(30f64.to_radians(), elevation.to_radians(), 0.0);
         let layout = Layout::symmetric(0.1, 3, first);
         let s = summarize(&Kinematics::new(&layout), &commands, Model::default()).unwrap();
-        println!(
-            "{elevation:8.1}°  {:9.4}  {:9.4}  {:9.4}  {:4}",
-            s.peak_slip, s.mean_slip, s.min_speed, s.rank
-        );
+        println!("{elevation:8.1}°  {:9.4}  {:9.4}  {:9.4}  {:4}", s.peak_slip, s.mean_slip, s.min_speed, s.rank);
     }
 }

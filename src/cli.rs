@@ -107,9 +107,7 @@ pub fn run() -> Result<(), Failure> {
     match cli.command {
         Command::Paper { output } => paper_command(&output),
         Command::Simulate { file, output, rows } => simulate_command(&file, &output, rows, None),
-        Command::Inverse { file, output, rows } => {
-            simulate_command(&file, &output, rows, Some(DrivePolicy::Exact))
-        }
+        Command::Inverse { file, output, rows } => simulate_command(&file, &output, rows, Some(DrivePolicy::Exact)),
         Command::Check { files } => check_command(&files),
     }
 }
@@ -118,18 +116,14 @@ pub fn run() -> Result<(), Failure> {
 pub fn load(path: &Path) -> Result<Problem, Failure> {
     let shown = path.display();
     if path.is_dir() {
-        return Err(Failure::Input(format!(
-            "{shown}: is a directory, expected a problem file (YAML)"
-        )));
+        return Err(Failure::Input(format!("{shown}: is a directory, expected a problem file (YAML)")));
     }
     let bytes = fs::read(path).map_err(|e| Failure::Input(format!("{shown}: cannot read: {e}")))?;
     let text = String::from_utf8(bytes).map_err(|e| {
         let before = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
         let column = before.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
-        Failure::Input(format!(
-            "{shown}:{line}:{column}: the file is not UTF-8 text"
-        ))
+        Failure::Input(format!("{shown}:{line}:{column}: the file is not UTF-8 text"))
     })?;
     problem::parse(&text).map_err(|e| Failure::Input(format!("{shown}:{e}")))
 }
@@ -153,20 +147,13 @@ fn check_command(files: &[PathBuf]) -> Result<(), Failure> {
     }
     match first_error {
         // Every message was printed above; the last line says how many failed.
-        Some(_) => Err(Failure::Input(
-            "check: some problem files are not valid".into(),
-        )),
+        Some(_) => Err(Failure::Input("check: some problem files are not valid".into())),
         None => Ok(()),
     }
 }
 
 /// `simulate`, or `inverse` when `drive` overrides the file's drive policy with `exact`.
-fn simulate_command(
-    file: &Path,
-    output: &Output,
-    rows: usize,
-    drive: Option<DrivePolicy>,
-) -> Result<(), Failure> {
+fn simulate_command(file: &Path, output: &Output, rows: usize, drive: Option<DrivePolicy>) -> Result<(), Failure> {
     check_out_dir(output.out.as_deref())?;
     let mut problem = load(file)?;
     if let Some(drive) = drive {
@@ -180,21 +167,12 @@ fn simulate_command(
         let sim = Simulation::run(&kin, &problem.commands, problem.model)
             .map_err(|e| Failure::Other(format!("{}: {}: {e}", file.display(), named.name)))?;
         if !output.json {
-            print!(
-                "{}",
-                report::simulation_text(&named.name, &named.layout, &kin, &sim, rows)
-            );
+            print!("{}", report::simulation_text(&named.name, &named.layout, &kin, &sim, rows));
         }
         for w in report::warnings(&kin) {
             eprintln!("warning: {}: {}", named.name, w);
         }
-        objects.push(report::simulation_json(
-            &named.name,
-            &problem.model,
-            &named.layout,
-            &kin,
-            &sim,
-        ));
+        objects.push(report::simulation_json(&named.name, &problem.model, &named.layout, &kin, &sim));
         sims.push((named.name.as_str(), sim));
     }
     let json = if problem.from_candidates {
@@ -207,11 +185,7 @@ fn simulate_command(
     }
     if let Some(dir) = &output.out {
         let entries: Vec<(&str, &Simulation)> = sims.iter().map(|(n, s)| (*n, s)).collect();
-        let stem = if drive.is_some() {
-            "inverse"
-        } else {
-            "simulate"
-        };
+        let stem = if drive.is_some() { "inverse" } else { "simulate" };
         write_atomic(&dir.join(format!("{stem}.json")), &json)?;
         write_atomic(&dir.join("commands.csv"), &report::commands_csv(&entries))?;
     }
@@ -248,8 +222,7 @@ fn paper_command(output: &Output) -> Result<(), Failure> {
         print!("{}", report::paper_text(&patterns));
     }
     if let Some(dir) = &output.out {
-        let entries: Vec<(&str, &Simulation)> =
-            table.iter().map(|(p, s)| (p.name.as_str(), s)).collect();
+        let entries: Vec<(&str, &Simulation)> = table.iter().map(|(p, s)| (p.name.as_str(), s)).collect();
         write_atomic(&dir.join("paper.json"), &json)?;
         write_atomic(&dir.join("commands.csv"), &report::commands_csv(&entries))?;
     }
@@ -257,36 +230,24 @@ fn paper_command(output: &Output) -> Result<(), Failure> {
 }
 
 fn to_json<T: Serialize>(value: &T) -> Result<String, Failure> {
-    serde_json::to_string_pretty(value)
-        .map_err(|e| Failure::Other(format!("cannot encode JSON: {e}")))
+    serde_json::to_string_pretty(value).map_err(|e| Failure::Other(format!("cannot encode JSON: {e}")))
 }
 
 /// Fails early, before any work, when `--out` is not a writable folder.
 fn check_out_dir(dir: Option<&Path>) -> Result<(), Failure> {
     let Some(dir) = dir else { return Ok(()) };
     if !dir.is_dir() {
-        return Err(Failure::Input(format!(
-            "--out {}: no such folder (create it first)",
-            dir.display()
-        )));
+        return Err(Failure::Input(format!("--out {}: no such folder (create it first)", dir.display())));
     }
     let probe = dir.join(format!(".spheredrive-probe-{}", std::process::id()));
     fs::write(&probe, b"")
         .and_then(|_| fs::remove_file(&probe))
-        .map_err(|e| {
-            Failure::Input(format!(
-                "--out {}: folder is not writable: {e}",
-                dir.display()
-            ))
-        })
+        .map_err(|e| Failure::Input(format!("--out {}: folder is not writable: {e}", dir.display())))
 }
 
 /// Writes a file whole or not at all: a temporary file in the same folder, then a rename.
 fn write_atomic(path: &Path, contents: &str) -> Result<(), Failure> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
     let result = fs::File::create(&tmp)
         .and_then(|mut f| f.write_all(contents.as_bytes()).and_then(|_| f.sync_all()))

@@ -25,12 +25,7 @@ impl WantedMotion {
     pub fn new(speed: f64, heading: f64, spin: f64) -> Self {
         let (s, c) = heading.to_radians().sin_cos();
         let heading = crate::simulation::degrees_in_circle(heading);
-        WantedMotion {
-            heading,
-            speed,
-            direction: Vector2::new(c, s),
-            spin,
-        }
+        WantedMotion { heading, speed, direction: Vector2::new(c, s), spin }
     }
 
     /// V_d = |V_d| (cos φ, sin φ) in m/s.
@@ -42,11 +37,7 @@ impl WantedMotion {
     /// 1 / |V_d|, or 0 for a command without travel (its slip ratio is undefined).
     #[inline]
     pub fn inverse_speed(&self) -> f64 {
-        if self.speed > 0.0 {
-            1.0 / self.speed
-        } else {
-            0.0
-        }
+        if self.speed > 0.0 { 1.0 / self.speed } else { 0.0 }
     }
 
     /// ω_d = (1/r)(−V_y, V_x, r ω_z) (DESIGN §3; the inverse of paper eq. 16).
@@ -96,11 +87,7 @@ impl Motions {
             dir_x: col(|m| m.direction.x),
             dir_y: col(|m| m.direction.y),
         };
-        Motions {
-            list,
-            batch,
-            free_spin: false,
-        }
+        Motions { list, batch, free_spin: false }
     }
 
     /// The column-wise data.
@@ -134,11 +121,7 @@ impl CommandSet {
     /// An even heading sweep: `count` headings from `from` (included) to `to` (excluded), degrees.
     pub fn sweep(speed: f64, spin: f64, from: f64, to: f64, count: usize) -> Self {
         let step = (to - from) / count as f64;
-        Self::motions(
-            (0..count)
-                .map(|k| WantedMotion::new(speed, from + step * k as f64, spin))
-                .collect(),
-        )
+        Self::motions((0..count).map(|k| WantedMotion::new(speed, from + step * k as f64, spin)).collect())
     }
 
     /// Number of commands.
@@ -225,11 +208,7 @@ mod tests {
             let rows = DrivePolicy::Tangent.speed_rows(&kin);
             let v: Vec<f64> = rows.iter().map(|h| h.dot(&m.omega(0.1))).collect();
             let p = f64::to_radians(phi);
-            let want = [
-                (p + 240f64.to_radians()).sin(),
-                (p + 120f64.to_radians()).sin(),
-                p.sin(),
-            ];
+            let want = [(p + 240f64.to_radians()).sin(), (p + 120f64.to_radians()).sin(), p.sin()];
             for (a, b) in v.iter().zip(want) {
                 assert!((a - b).abs() < 1e-12, "{phi}: {v:?} vs {want:?}");
             }

@@ -39,11 +39,7 @@ pub struct SolveFailure {
 
 impl std::fmt::Display for SolveFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "the Coulomb friction solve (clarabel) stopped with status {}",
-            self.status
-        )
+        write!(f, "the Coulomb friction solve (clarabel) stopped with status {}", self.status)
     }
 }
 
@@ -63,10 +59,7 @@ pub fn coulomb(kin: &Kinematics, v: &[f64]) -> Result<CoulombSolution, SolveFail
         .iter()
         .enumerate()
         .filter(|(_, c)| c.kind != ContactKind::Support && c.weight > 0.0)
-        .map(|(i, c)| Cone {
-            contact: i,
-            lateral: c.kind == ContactKind::Roller,
-        })
+        .map(|(i, c)| Cone { contact: i, lateral: c.kind == ContactKind::Roller })
         .collect();
     let n = 3 + cones.len();
     if cones.is_empty() {
@@ -97,11 +90,7 @@ pub fn coulomb(kin: &Kinematics, v: &[f64]) -> Result<CoulombSolution, SolveFail
             }
             b.push(0.0);
         }
-        specs.push(SupportedConeT::SecondOrderConeT(if cone.lateral {
-            3
-        } else {
-            2
-        }));
+        specs.push(SupportedConeT::SecondOrderConeT(if cone.lateral { 3 } else { 2 }));
     }
     let a = csc(b.len(), &columns);
     let p = CscMatrix::zeros((n, n));
@@ -111,21 +100,19 @@ pub fn coulomb(kin: &Kinematics, v: &[f64]) -> Result<CoulombSolution, SolveFail
     }
     let settings = DefaultSettings {
         verbose: false,
+        tol_gap_abs: 1e-12,
+        tol_gap_rel: 1e-12,
+        tol_feas: 1e-12,
+        tol_ktratio: 1e-10,
+        max_iter: 100,
         ..DefaultSettings::default()
     };
     let mut solver =
-        DefaultSolver::new(&p, &q, &a, &b, &specs, settings).map_err(|e| SolveFailure {
-            status: format!("{e:?}"),
-        })?;
+        DefaultSolver::new(&p, &q, &a, &b, &specs, settings).map_err(|e| SolveFailure { status: format!("{e:?}") })?;
     solver.solve();
     let sol = &solver.solution;
-    if !matches!(
-        sol.status,
-        SolverStatus::Solved | SolverStatus::AlmostSolved
-    ) {
-        return Err(SolveFailure {
-            status: format!("{:?}", sol.status),
-        });
+    if !matches!(sol.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+        return Err(SolveFailure { status: format!("{:?}", sol.status) });
     }
     let mut omega = Vector3::new(sol.x[0], sol.x[1], sol.x[2]);
     // The objective is flat along undetermined directions: report the minimum-norm ω.
@@ -140,23 +127,13 @@ pub fn coulomb(kin: &Kinematics, v: &[f64]) -> Result<CoulombSolution, SolveFail
         forces[cone.contact] = f.surface * sol.z[row + 1] + f.axis * lateral;
         row += if cone.lateral { 3 } else { 2 };
     }
-    let scale = v
-        .iter()
-        .fold(r * omega.norm(), |m, x| m.max(x.abs()))
-        .max(f64::MIN_POSITIVE);
+    let scale = v.iter().fold(r * omega.norm(), |m, x| m.max(x.abs())).max(f64::MIN_POSITIVE);
     let sticking = contacts
         .iter()
         .zip(v)
-        .map(|(c, vi)| {
-            c.kind != ContactKind::Support && c.slip(&omega, *vi).norm() <= STICK_TOL * scale
-        })
+        .map(|(c, vi)| c.kind != ContactKind::Support && c.slip(&omega, *vi).norm() <= STICK_TOL * scale)
         .collect();
-    Ok(CoulombSolution {
-        omega,
-        forces,
-        sticking,
-        iterations: sol.iterations,
-    })
+    Ok(CoulombSolution { omega, forces, sticking, iterations: sol.iterations })
 }
 
 /// A CSC matrix from sparse columns of (row, value), rows ascending within a column.
@@ -183,18 +160,10 @@ mod tests {
     fn paper_pattern_four_under_dry_friction_keeps_full_speed() {
         // DESIGN §2: dry friction keeps ‖V‖ = 1.000 on the paper's patterns, where least
         // squares gives 0.800, by spinning the sphere and letting a roller stick.
-        let layout = Layout::symmetric(
-            0.1,
-            3,
-            Roller::new(30f64.to_radians(), 30f64.to_radians(), 0.0),
-        );
+        let layout = Layout::symmetric(0.1, 3, Roller::new(30f64.to_radians(), 30f64.to_radians(), 0.0));
         let kin = Kinematics::new(&layout);
         let phi = 0.0f64;
-        let v = [
-            (phi + 240f64.to_radians()).sin(),
-            (phi + 120f64.to_radians()).sin(),
-            phi.sin(),
-        ];
+        let v = [(phi + 240f64.to_radians()).sin(), (phi + 120f64.to_radians()).sin(), phi.sin()];
         let s = coulomb(&kin, &v).unwrap();
         let speed = 0.1 * (s.omega.x.powi(2) + s.omega.y.powi(2)).sqrt();
         assert!((speed - 1.0).abs() < 1e-6, "speed {speed}");

@@ -22,13 +22,7 @@ pub struct Roller {
 impl Roller {
     /// A constraint roller of weight 1 at the given angles (radians).
     pub fn new(azimuth: f64, elevation: f64, tilt: f64) -> Self {
-        Roller {
-            azimuth,
-            elevation,
-            tilt,
-            kind: ContactKind::Roller,
-            weight: 1.0,
-        }
+        Roller { azimuth, elevation, tilt, kind: ContactKind::Roller, weight: 1.0 }
     }
 
     /// The same contact with another kind.
@@ -73,13 +67,7 @@ impl ContactFrame {
         let north = Vector3::new(-s2 * c1, -s2 * s1, c2);
         let axis = east * cp + north * sp;
         let surface = normal.cross(&axis);
-        ContactFrame {
-            normal,
-            east,
-            north,
-            axis,
-            surface,
-        }
+        ContactFrame { normal, east, north, axis, surface }
     }
 }
 
@@ -108,12 +96,7 @@ impl Layout {
     /// N-fold rotational symmetry: azimuths θ1 + 2πj/N, j = 0..N, every other angle shared.
     pub fn symmetric(radius: f64, count: usize, first: Roller) -> Self {
         let step = std::f64::consts::TAU / count as f64;
-        let rollers = (0..count)
-            .map(|j| Roller {
-                azimuth: first.azimuth + step * j as f64,
-                ..first
-            })
-            .collect();
+        let rollers = (0..count).map(|j| Roller { azimuth: first.azimuth + step * j as f64, ..first }).collect();
         Layout { radius, rollers }
     }
 
@@ -129,18 +112,8 @@ impl Layout {
 
     /// The same layout turned by `angle` (radians) about z: every azimuth shifted.
     pub fn rotated_about_z(&self, angle: f64) -> Self {
-        let rollers = self
-            .rollers
-            .iter()
-            .map(|r| Roller {
-                azimuth: r.azimuth + angle,
-                ..*r
-            })
-            .collect();
-        Layout {
-            radius: self.radius,
-            rollers,
-        }
+        let rollers = self.rollers.iter().map(|r| Roller { azimuth: r.azimuth + angle, ..*r }).collect();
+        Layout { radius: self.radius, rollers }
     }
 
     /// Smallest great-circle angle (radians) between two contact points, `None` for N < 2.

@@ -59,12 +59,7 @@ impl Kinematics {
             .iter()
             .map(|roller| {
                 let frame = roller.frame();
-                Contact {
-                    frame,
-                    kind: roller.kind,
-                    weight: roller.weight,
-                    point: frame.normal * r,
-                }
+                Contact { frame, kind: roller.kind, weight: roller.weight, point: frame.normal * r }
             })
             .collect();
         // G / r², so that the tolerance does not depend on the units of r.
@@ -72,9 +67,7 @@ impl Kinematics {
         for c in &contacts {
             let (eta, e) = (&c.frame.axis, &c.frame.surface);
             match c.kind {
-                ContactKind::Roller => {
-                    gram += (eta * eta.transpose() + e * e.transpose()) * c.weight
-                }
+                ContactKind::Roller => gram += (eta * eta.transpose() + e * e.transpose()) * c.weight,
                 ContactKind::Omni => gram += eta * eta.transpose() * c.weight,
                 ContactKind::Support => {}
             }
@@ -87,12 +80,7 @@ impl Kinematics {
                 _ => pinv * c.frame.axis * (-c.weight / r),
             })
             .collect();
-        Kinematics {
-            radius: r,
-            contacts,
-            columns,
-            undetermined,
-        }
+        Kinematics { radius: r, contacts, columns, undetermined }
     }
 
     /// Sphere radius r.
@@ -124,10 +112,7 @@ impl Kinematics {
     #[inline]
     pub fn omega(&self, speeds: &[f64]) -> Vector3<f64> {
         debug_assert_eq!(speeds.len(), self.columns.len());
-        self.columns
-            .iter()
-            .zip(speeds)
-            .fold(Vector3::zeros(), |acc, (k, v)| acc + k * *v)
+        self.columns.iter().zip(speeds).fold(Vector3::zeros(), |acc, (k, v)| acc + k * *v)
     }
 
     /// Unit directions along which ω is not fixed by the contacts (empty when G is regular).
@@ -137,15 +122,8 @@ impl Kinematics {
 
     /// Singular values of K, largest first (from the eigenvalues of K Kᵀ).
     pub fn singular_values(&self) -> [f64; 3] {
-        let kkt = self
-            .columns
-            .iter()
-            .fold(Matrix3::zeros(), |acc, k| acc + k * k.transpose());
-        let mut s: Vec<f64> = kkt
-            .symmetric_eigenvalues()
-            .iter()
-            .map(|l| l.max(0.0).sqrt())
-            .collect();
+        let kkt = self.columns.iter().fold(Matrix3::zeros(), |acc, k| acc + k * k.transpose());
+        let mut s: Vec<f64> = kkt.symmetric_eigenvalues().iter().map(|l| l.max(0.0).sqrt()).collect();
         s.sort_by(|a, b| b.total_cmp(a));
         [s[0], s[1], s[2]]
     }
@@ -154,10 +132,7 @@ impl Kinematics {
     /// σ_max / σ_min over its non-zero singular values (1 = isotropic; `None` if K = 0).
     pub fn rank_and_condition(&self) -> (usize, Option<f64>) {
         let s = self.singular_values();
-        let rank = s
-            .iter()
-            .filter(|&&x| x > 0.0 && x > s[0] * RANK_TOL.sqrt())
-            .count();
+        let rank = s.iter().filter(|&&x| x > 0.0 && x > s[0] * RANK_TOL.sqrt()).count();
         (rank, (rank > 0).then(|| s[0] / s[rank - 1]))
     }
 
@@ -197,9 +172,7 @@ pub(crate) fn pseudo_inverse(g: &Matrix3<f64>) -> (Matrix3<f64>, Vec<Vector3<f64
         } else {
             // A direction has no sign: make its largest component positive, for stable reports.
             let big = u.iamax();
-            null.push(
-                if u[big] < 0.0 { -u } else { u }.map(|x| if x.abs() < 1e-12 { 0.0 } else { x }),
-            );
+            null.push(if u[big] < 0.0 { -u } else { u }.map(|x| if x.abs() < 1e-12 { 0.0 } else { x }));
         }
     }
     (pinv, null)
@@ -232,10 +205,7 @@ mod tests {
 
     #[test]
     fn supports_only_give_zero_and_everything_undetermined() {
-        let layout = Layout::new(
-            0.1,
-            vec![Roller::new(0.0, 0.0, 0.0).with_kind(ContactKind::Support)],
-        );
+        let layout = Layout::new(0.1, vec![Roller::new(0.0, 0.0, 0.0).with_kind(ContactKind::Support)]);
         let kin = Kinematics::new(&layout);
         assert_eq!(kin.undetermined_directions().len(), 3);
         assert_eq!(kin.omega(&[1.0]), Vector3::zeros());

@@ -41,19 +41,11 @@ impl SlipSums {
     }
 
     fn mean(&self) -> f64 {
-        if self.samples > 0 {
-            self.sum / self.samples as f64
-        } else {
-            0.0
-        }
+        if self.samples > 0 { self.sum / self.samples as f64 } else { 0.0 }
     }
 
     fn rms(&self) -> f64 {
-        if self.samples > 0 {
-            (self.sum_sq / self.samples as f64).sqrt()
-        } else {
-            0.0
-        }
+        if self.samples > 0 { (self.sum_sq / self.samples as f64).sqrt() } else { 0.0 }
     }
 }
 
@@ -104,11 +96,7 @@ impl TravelSums {
         self.motions += 1;
         self.min_transmission = self.min_transmission.min(t);
         self.max_transmission = self.max_transmission.max(t);
-        let cos = if speed > 0.0 {
-            velocity.dot(&w.direction) / speed
-        } else {
-            -1.0
-        };
+        let cos = if speed > 0.0 { velocity.dot(&w.direction) / speed } else { -1.0 };
         self.min_heading_cos = self.min_heading_cos.min(cos);
     }
 
@@ -147,8 +135,7 @@ impl SlipStats {
         omega: &Vector3<f64>,
         slips: &[Vector3<f64>],
     ) {
-        self.travel
-            .add(Vector2::new(omega.y, -omega.x) * kin.radius(), wanted);
+        self.travel.add(Vector2::new(omega.y, -omega.x) * kin.radius(), wanted);
         let inv = wanted.map_or(0.0, |w| w.inverse_speed());
         for (slip, c) in slips.iter().zip(kin.contacts()) {
             if c.kind != ContactKind::Support {
@@ -247,18 +234,8 @@ impl SlipExtrema {
         let min = values.iter().copied().fold(f64::INFINITY, f64::min);
         let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let at = |target: f64| -> Vec<f64> {
-            headings
-                .iter()
-                .zip(&values)
-                .filter(|(_, v)| (**v - target).abs() <= tol)
-                .map(|(h, _)| *h)
-                .collect()
+            headings.iter().zip(&values).filter(|(_, v)| (**v - target).abs() <= tol).map(|(h, _)| *h).collect()
         };
-        SlipExtrema {
-            min_slip: min,
-            min_at: at(min),
-            max_slip: max,
-            max_at: at(max),
-        }
+        SlipExtrema { min_slip: min, min_at: at(min), max_slip: max, max_at: at(max) }
     }
 }

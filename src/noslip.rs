@@ -18,18 +18,11 @@ const TOL: f64 = 1e-12;
 /// M = H W as rows m_j = (⟨η_j, w_a⟩)_a over the driven contacts j, and the driven indices.
 fn driven_rows(kin: &Kinematics) -> (Vec<usize>, Vec<Vector3<f64>>, usize) {
     let contacts = kin.contacts();
-    let lateral = contacts
-        .iter()
-        .filter(|c| c.kind == ContactKind::Roller)
-        .map(|c| c.frame.surface);
+    let lateral = contacts.iter().filter(|c| c.kind == ContactKind::Roller).map(|c| c.frame.surface);
     let w = common_orthogonal(lateral);
     let mut indices = Vec::new();
     let mut rows = Vec::new();
-    for (i, c) in contacts
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.kind.is_driven())
-    {
+    for (i, c) in contacts.iter().enumerate().filter(|(_, c)| c.kind.is_driven()) {
         let mut m = Vector3::zeros();
         for (a, wa) in w.iter().enumerate() {
             m[a] = c.frame.axis.dot(wa);
@@ -43,23 +36,15 @@ fn driven_rows(kin: &Kinematics) -> (Vec<usize>, Vec<Vector3<f64>>, usize) {
 /// Dimension of the no-slip input space: rank(H W) plus the number of supports.
 pub fn no_slip_dimension(kin: &Kinematics) -> usize {
     let (_, rows, _) = driven_rows(kin);
-    let mtm = rows
-        .iter()
-        .fold(Matrix3::zeros(), |acc, m| acc + m * m.transpose());
+    let mtm = rows.iter().fold(Matrix3::zeros(), |acc, m| acc + m * m.transpose());
     let eig = mtm.symmetric_eigenvalues();
     let largest = eig.max();
-    let rank = eig
-        .iter()
-        .filter(|&&l| largest > 0.0 && l > largest * TOL)
-        .count();
+    let rank = eig.iter().filter(|&&l| largest > 0.0 && l > largest * TOL).count();
     rank + supports(kin)
 }
 
 fn supports(kin: &Kinematics) -> usize {
-    kin.contacts()
-        .iter()
-        .filter(|c| c.kind == ContactKind::Support)
-        .count()
+    kin.contacts().iter().filter(|c| c.kind == ContactKind::Support).count()
 }
 
 /// An orthonormal basis of the no-slip input space, one roller-speed vector (length N) each.
@@ -94,6 +79,44 @@ pub fn no_slip_basis(kin: &Kinematics) -> Vec<Vec<f64>> {
     basis
 }
 
+/// The motions that slip nowhere: rotations ω ⊥ every roller's e_i (with v_i = −r⟨η_i, ω⟩),
+/// and the travel directions φ of V = r (ω_y, −ω_x) they give.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SlipFree {
+    /// Orthonormal basis of the slip-free rotations (rad/s directions).
+    pub rotations: Vec<[f64; 3]>,
+    /// True when every travel direction can be slip-free.
+    pub all_headings: bool,
+    /// Otherwise the slip-free headings in degrees (a pair φ, φ + 180°, or none).
+    pub headings: Vec<f64>,
+}
+
+/// The slip-free rotations and travel directions of a layout.
+pub fn slip_free(kin: &Kinematics) -> SlipFree {
+    let lateral = kin.contacts().iter().filter(|c| c.kind == ContactKind::Roller).map(|c| c.frame.surface);
+    let w = common_orthogonal(lateral);
+    // Travel directions (ω_y, −ω_x) of the basis; their span decides the headings.
+    let travel: Vec<[f64; 2]> = w.iter().map(|w| [w.y, -w.x]).collect();
+    let gram = travel.iter().fold(nalgebra::Matrix2::zeros(), |m, t| {
+        let v = nalgebra::Vector2::new(t[0], t[1]);
+        m + v * v.transpose()
+    });
+    let eig = gram.symmetric_eigen();
+    let (hi, lo) = (eig.eigenvalues.max(), eig.eigenvalues.min());
+    let all_headings = hi > 1e-12 && lo > 1e-12 * hi.max(1.0);
+    let headings = if !all_headings && hi > 1e-12 {
+        let k = eig.eigenvalues.imax();
+        let d = eig.eigenvectors.column(k);
+        let phi = crate::simulation::degrees_in_circle(d[1].atan2(d[0]).to_degrees());
+        let mut pair = vec![phi, crate::simulation::degrees_in_circle(phi + 180.0)];
+        pair.sort_by(f64::total_cmp);
+        pair
+    } else {
+        Vec::new()
+    };
+    SlipFree { rotations: w.iter().map(|v| [v.x, v.y, v.z]).collect(), all_headings, headings }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -109,17 +132,37 @@ mod tests {
         assert_eq!(basis.len(), 2);
         // The paper's inputs (sin(φ+240°), sin(φ+120°), sin φ) lie in the span.
         let phi = 0.7f64;
-        let v = [
-            (phi + 240f64.to_radians()).sin(),
-            (phi + 120f64.to_radians()).sin(),
-            phi.sin(),
-        ];
-        let proj: f64 = basis
-            .iter()
-            .map(|b| b.iter().zip(&v).map(|(x, y)| x * y).sum::<f64>().powi(2))
-            .sum();
+        let v = [(phi + 240f64.to_radians()).sin(), (phi + 120f64.to_radians()).sin(), phi.sin()];
+        let proj: f64 = basis.iter().map(|b| b.iter().zip(&v).map(|(x, y)| x * y).sum::<f64>().powi(2)).sum();
         let norm2: f64 = v.iter().map(|x| x * x).sum();
         assert!((proj - norm2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn slip_free_headings() {
+        // Equatorial ψ = 0 rollers: every horizontal ω is slip-free, so every heading.
+        let flat = Layout::symmetric(0.1, 3, Roller::new(0.5, 0.0, 0.0));
+        let f = slip_free(&Kinematics::new(&flat));
+        assert!(f.all_headings && f.rotations.len() == 2);
+        // Two equatorial ψ = 0 rollers have e_i = z; a third at azimuth 0 with ψ = 90° has
+        // η = z and e = x̂ × ẑ = −ŷ. Only ω ∥ x is slip-free: V ∥ y, headings 90° and 270°.
+        let three = Layout::new(
+            0.1,
+            vec![
+                Roller::new(0.0, 0.0, std::f64::consts::FRAC_PI_2),
+                Roller::new(1.0, 0.0, 0.0),
+                Roller::new(2.5, 0.0, 0.0),
+            ],
+        );
+        let f = slip_free(&Kinematics::new(&three));
+        assert!(!f.all_headings);
+        assert_eq!(f.headings.len(), 2);
+        assert!((f.headings[0] - 90.0).abs() < 1e-9 && (f.headings[1] - 270.0).abs() < 1e-9, "{:?}", f.headings);
+        let raised = Layout::symmetric(0.1, 3, Roller::new(0.5, 0.4, 0.0));
+        assert_eq!(
+            slip_free(&Kinematics::new(&raised)),
+            SlipFree { rotations: vec![], all_headings: false, headings: vec![] }
+        );
     }
 
     #[test]

@@ -41,31 +41,17 @@ pub struct PatternResult {
 
 /// The slip table of one pattern from its simulation over the heading sweep.
 pub fn pattern_result(name: &str, layout: &Layout, sim: &Simulation) -> Option<PatternResult> {
-    let rollers = (0..layout.len())
-        .map(|i| sim.slip_extrema(i))
-        .collect::<Option<Vec<_>>>()?;
+    let rollers = (0..layout.len()).map(|i| sim.slip_extrema(i)).collect::<Option<Vec<_>>>()?;
     let elevation = reported_degrees(layout.rollers.first()?.elevation);
-    let speed = SpeedRange {
-        min: sim.summary.min_speed,
-        max: sim.summary.max_speed,
-    };
-    Some(PatternResult {
-        name: name.to_string(),
-        elevation,
-        speed,
-        rollers,
-    })
+    let speed = SpeedRange { min: sim.summary.min_speed, max: sim.summary.max_speed };
+    Some(PatternResult { name: name.to_string(), elevation, speed, rollers })
 }
 
 /// Runs every pattern of a problem whose commands are a heading sweep.
 pub fn slip_table(problem: &Problem) -> Result<Vec<(PatternResult, Simulation)>, CommandFailure> {
     let mut table = Vec::new();
     for named in &problem.layouts {
-        let sim = Simulation::run(
-            &Kinematics::new(&named.layout),
-            &problem.commands,
-            problem.model,
-        )?;
+        let sim = Simulation::run(&Kinematics::new(&named.layout), &problem.commands, problem.model)?;
         if let Some(p) = pattern_result(&named.name, &named.layout, &sim) {
             table.push((p, sim));
         }

@@ -9,7 +9,7 @@ use crate::drive::DrivePolicy;
 use crate::geometry::{Layout, reported_degrees};
 use crate::kinematics::Kinematics;
 use crate::metrics::Summary;
-use crate::noslip::no_slip_basis;
+use crate::noslip::{SlipFree, no_slip_basis, slip_free};
 use crate::paper::PatternResult;
 use crate::simulation::Model;
 use crate::simulation::Simulation;
@@ -44,10 +44,7 @@ impl From<&Layout> for LayoutJson {
                 weight: r.weight,
             })
             .collect();
-        LayoutJson {
-            radius: layout.radius,
-            rollers,
-        }
+        LayoutJson { radius: layout.radius, rollers }
     }
 }
 
@@ -60,10 +57,7 @@ pub struct ModelJson {
 
 impl From<&Model> for ModelJson {
     fn from(m: &Model) -> Self {
-        ModelJson {
-            slip: m.slip.name(),
-            drive: m.drive.name(),
-        }
+        ModelJson { slip: m.slip.name(), drive: m.drive.name() }
     }
 }
 
@@ -141,6 +135,8 @@ pub struct SimulationJson {
     pub summary: Summary,
     /// Orthonormal basis of the no-slip input space, one roller-speed vector each.
     pub no_slip_basis: Vec<Vec<f64>>,
+    /// The rotations and travel directions that slip nowhere.
+    pub slip_free: SlipFree,
     pub warnings: Vec<String>,
 }
 
@@ -156,11 +152,10 @@ pub fn simulation_json(
         name: name.to_string(),
         model: model.into(),
         layout: layout.into(),
-        commands: (0..sim.len())
-            .map(|k| command_json(sim, k, model.drive == DrivePolicy::Exact))
-            .collect(),
+        commands: (0..sim.len()).map(|k| command_json(sim, k, model.drive == DrivePolicy::Exact)).collect(),
         summary: sim.summary.clone(),
         no_slip_basis: no_slip_basis(kin),
+        slip_free: slip_free(kin),
         warnings: warnings(kin),
     }
 }
@@ -170,15 +165,9 @@ pub fn warnings(kin: &Kinematics) -> Vec<String> {
     let dirs = kin.undetermined_directions();
     match dirs.len() {
         0 => Vec::new(),
-        3 => vec![
-            "no contact exerts friction: ω is undetermined in every direction; ω = 0 is reported"
-                .into(),
-        ],
+        3 => vec!["no contact exerts friction: ω is undetermined in every direction; ω = 0 is reported".into()],
         _ => {
-            let list: Vec<String> = dirs
-                .iter()
-                .map(|d| format!("[{:.4}, {:.4}, {:.4}]", d.x, d.y, d.z))
-                .collect();
+            let list: Vec<String> = dirs.iter().map(|d| format!("[{:.4}, {:.4}, {:.4}]", d.x, d.y, d.z)).collect();
             vec![format!(
                 "the contacts exert no torque along {}: ω is undetermined there; the minimum-norm ω is reported",
                 list.join(" and ")
@@ -189,13 +178,7 @@ pub fn warnings(kin: &Kinematics) -> Vec<String> {
 
 /// Per-command data of several simulations as CSV, one row per (candidate, command).
 pub fn commands_csv(entries: &[(&str, &Simulation)]) -> String {
-    let n = entries.first().map_or(0, |(_, s)| {
-        if s.is_empty() {
-            0
-        } else {
-            s.roller_speeds(0).len()
-        }
-    });
+    let n = entries.first().map_or(0, |(_, s)| if s.is_empty() { 0 } else { s.roller_speeds(0).len() });
     let mut out = String::from("candidate,command,heading");
     for i in 1..=n {
         write!(out, ",v{i}").unwrap();
@@ -209,18 +192,10 @@ pub fn commands_csv(entries: &[(&str, &Simulation)]) -> String {
         for k in 0..sim.len() {
             let c = command_json(sim, k, false);
             write!(out, "{},{k},{}", csv_field(name), opt(c.heading)).unwrap();
-            c.roller_speeds
-                .iter()
-                .for_each(|v| write!(out, ",{v}").unwrap());
+            c.roller_speeds.iter().for_each(|v| write!(out, ",{v}").unwrap());
             let [wx, wy, wz] = c.omega;
             let [vx, vy] = c.velocity;
-            write!(
-                out,
-                ",{wx},{wy},{wz},{vx},{vy},{},{}",
-                c.speed,
-                opt(c.direction)
-            )
-            .unwrap();
+            write!(out, ",{wx},{wy},{wz},{vx},{vy},{},{}", c.speed, opt(c.direction)).unwrap();
             for (s, sp) in c.slip.iter().zip(&c.slip_speed) {
                 write!(out, ",{},{},{},{sp}", s[0], s[1], s[2]).unwrap();
             }
@@ -235,11 +210,7 @@ fn opt(x: Option<f64>) -> String {
 }
 
 fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
+    if s.contains([',', '"', '\n']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s.to_string() }
 }
 
 fn fmt_opt(x: Option<f64>, digits: usize) -> String {
@@ -248,22 +219,10 @@ fn fmt_opt(x: Option<f64>, digits: usize) -> String {
 
 /// A human-readable summary and command table of one simulation. At most `rows` commands
 /// are listed (evenly spaced); `--json` or `--out` give all of them.
-pub fn simulation_text(
-    name: &str,
-    layout: &Layout,
-    kin: &Kinematics,
-    sim: &Simulation,
-    rows: usize,
-) -> String {
+pub fn simulation_text(name: &str, layout: &Layout, kin: &Kinematics, sim: &Simulation, rows: usize) -> String {
     let mut out = String::new();
     let s = &sim.summary;
-    writeln!(
-        out,
-        "== {name}: {} contacts, r = {} m",
-        layout.len(),
-        layout.radius
-    )
-    .unwrap();
+    writeln!(out, "== {name}: {} contacts, r = {} m", layout.len(), layout.radius).unwrap();
     for (i, r) in layout.rollers.iter().enumerate() {
         writeln!(
             out,
@@ -305,6 +264,23 @@ pub fn simulation_text(
         s.no_slip_dimension
     )
     .unwrap();
+    let free = slip_free(kin);
+    let headings = if free.all_headings {
+        "every heading".to_string()
+    } else if free.headings.is_empty() {
+        "none".to_string()
+    } else {
+        headings_list(&free.headings)
+    };
+    writeln!(out, "   slip-free travel directions: {headings}").unwrap();
+    if s.infeasible_commands > 0 {
+        writeln!(
+            out,
+            "   {} wanted motions cannot be produced by this layout (marked infeasible)",
+            s.infeasible_commands
+        )
+        .unwrap();
+    }
     for w in warnings(kin) {
         writeln!(out, "   warning: {w}").unwrap();
     }
@@ -327,26 +303,11 @@ fn command_table(sim: &Simulation, rows: usize) -> String {
     let step = sim.len().div_ceil(rows).max(1);
     for k in (0..sim.len()).step_by(step) {
         let c = command_json(sim, k, true);
-        write!(
-            out,
-            "   {:>8} {:>9}",
-            fmt_opt(c.heading, 2),
-            fmt_opt(c.direction, 3)
-        )
-        .unwrap();
-        write!(
-            out,
-            " {:>9.4} {:>9.4} {:>9.4} {:>8.4}",
-            c.omega[0], c.omega[1], c.omega[2], c.speed
-        )
-        .unwrap();
+        write!(out, "   {:>8} {:>9}", fmt_opt(c.heading, 2), fmt_opt(c.direction, 3)).unwrap();
+        write!(out, " {:>9.4} {:>9.4} {:>9.4} {:>8.4}", c.omega[0], c.omega[1], c.omega[2], c.speed).unwrap();
         let sticks = c.sticking.clone().unwrap_or_default();
         for (i, sp) in c.slip_speed.iter().enumerate().take(6) {
-            let mark = if sticks.get(i) == Some(&true) {
-                "*"
-            } else {
-                " "
-            };
+            let mark = if sticks.get(i) == Some(&true) { "*" } else { " " };
             write!(out, " {sp:>8.4}{mark}").unwrap();
         }
         if c.feasible == Some(false) {
@@ -358,12 +319,7 @@ fn command_table(sim: &Simulation, rows: usize) -> String {
         out.push_str("   (* the contact sticks)\n");
     }
     if step > 1 {
-        writeln!(
-            out,
-            "   (every {step}th of {} commands; --json or --out DIR for all)",
-            sim.len()
-        )
-        .unwrap();
+        writeln!(out, "   (every {step}th of {} commands; --json or --out DIR for all)", sim.len()).unwrap();
     }
     out
 }

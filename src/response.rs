@@ -28,6 +28,7 @@ pub struct LinearResponse {
     slipping: Vec<usize>,
     /// P: the wanted rotation actually aimed at, P ω_d (the identity unless the spin is free).
     target: Matrix3<f64>,
+    free_spin: bool,
     /// (M − I) P for the `exact` policy: a non-zero product means ω_d cannot be produced.
     miss: Option<Matrix3<f64>>,
 }
@@ -41,11 +42,7 @@ impl LinearResponse {
     /// feasible ones under `exact`), a linear function of the travel velocity.
     pub fn new(kin: &Kinematics, drive: DrivePolicy, free_spin: bool) -> Self {
         let speeds = drive.speed_rows(kin);
-        let omega = kin
-            .columns()
-            .iter()
-            .zip(&speeds)
-            .fold(Matrix3::zeros(), |m, (k, h)| m + k * h.transpose());
+        let omega = kin.columns().iter().zip(&speeds).fold(Matrix3::zeros(), |m, (k, h)| m + k * h.transpose());
         let r = kin.radius();
         let slips: Vec<Matrix3<f64>> = kin
             .contacts()
@@ -62,18 +59,10 @@ impl LinearResponse {
                 }
             })
             .collect();
-        let slipping = kin
-            .contacts()
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| c.kind != ContactKind::Support);
+        let slipping = kin.contacts().iter().enumerate().filter(|(_, c)| c.kind != ContactKind::Support);
         let slipping = slipping.map(|(i, _)| i).collect();
         let miss = (drive == DrivePolicy::Exact).then(|| omega - Matrix3::identity());
-        let target = if free_spin {
-            spin_choice(kin, &slips, miss.as_ref())
-        } else {
-            Matrix3::identity()
-        };
+        let target = if free_spin { spin_choice(kin, &slips, miss.as_ref()) } else { Matrix3::identity() };
         LinearResponse {
             radius: r,
             speeds: speeds.iter().map(|h| target.transpose() * h).collect(),
@@ -81,20 +70,23 @@ impl LinearResponse {
             slips: slips.iter().map(|s| s * target).collect(),
             slipping,
             target,
+            free_spin,
             miss: miss.map(|m| m * target),
         }
     }
 
     /// The rotation aimed at for a wanted ω_d: ω_d itself, or with the chosen spin.
+    #[inline]
     pub fn target(&self, omega_d: &Vector3<f64>) -> Vector3<f64> {
-        self.target * omega_d
+        if self.free_spin { self.target * omega_d } else { *omega_d }
     }
 
     /// For `exact`: how far the produced ω misses the target, ‖(M − I) P ω_d‖ (rad/s),
     /// when that is more than [`FEASIBILITY_TOL`] of it; `None` when feasible or `tangent`.
+    #[inline]
     pub fn miss(&self, omega_d: &Vector3<f64>) -> Option<Vector3<f64>> {
         let miss = self.miss.as_ref()? * omega_d;
-        let scale = (self.target * omega_d).norm();
+        let scale = self.target(omega_d).norm();
         (miss.norm() > FEASIBILITY_TOL * scale.max(f64::MIN_POSITIVE)).then_some(miss)
     }
 
@@ -103,10 +95,7 @@ impl LinearResponse {
         if self.miss.is_none() {
             return 0;
         }
-        motions
-            .iter()
-            .filter(|m| self.miss(&m.omega(self.radius)).is_some())
-            .count()
+        motions.iter().filter(|m| self.miss(&m.omega(self.radius)).is_some()).count()
     }
 
     /// M, the map ω_d ↦ ω.
@@ -121,12 +110,7 @@ impl LinearResponse {
 
     /// Writes v = H ω_d into `speeds` and Π_i ζ_i = S_i ω_d into `slips`; returns ω = M ω_d.
     #[inline]
-    pub fn apply(
-        &self,
-        omega_d: &Vector3<f64>,
-        speeds: &mut [f64],
-        slips: &mut [Vector3<f64>],
-    ) -> Vector3<f64> {
+    pub fn apply(&self, omega_d: &Vector3<f64>, speeds: &mut [f64], slips: &mut [Vector3<f64>]) -> Vector3<f64> {
         for (v, h) in speeds.iter_mut().zip(&self.speeds) {
             *v = h.dot(omega_d);
         }
@@ -143,24 +127,17 @@ impl LinearResponse {
         let (mut slip, mut ratio) = (SlipSums::default(), SlipSums::default());
         for &i in &self.slipping {
             // Fold 1/r into S_i: S_i ω_d = S_i diag(1/r, 1/r, 1) (a, b, spin).
-            let s = self.slips[i]
-                * Matrix3::from_diagonal(&Vector3::new(1.0 / self.radius, 1.0 / self.radius, 1.0));
+            let s = self.slips[i] * Matrix3::from_diagonal(&Vector3::new(1.0 / self.radius, 1.0 / self.radius, 1.0));
             let (sl, ra) = slip_sums(&s, batch);
             slip.merge(&sl);
             ratio.merge(&ra);
         }
         let infeasible = self.infeasible(motions);
-        SlipStats {
-            slip,
-            ratio,
-            travel: self.travel_sums(motions),
-            infeasible,
-        }
+        SlipStats { slip, ratio, travel: self.travel_sums(motions), infeasible }
     }
 
     fn travel_sums(&self, motions: &Motions) -> TravelSums {
-        let m = self.omega
-            * Matrix3::from_diagonal(&Vector3::new(1.0 / self.radius, 1.0 / self.radius, 1.0));
+        let m = self.omega * Matrix3::from_diagonal(&Vector3::new(1.0 / self.radius, 1.0 / self.radius, 1.0));
         travel_sums(&m, self.radius, motions.batch())
     }
 
@@ -173,18 +150,10 @@ impl LinearResponse {
 /// P for `spin: free`: ω_z = γ · (ω_x, ω_y) from the travel part of ω_d. Under `exact` with
 /// spin it cannot choose (the miss depends on ω_z), γ makes the miss least; otherwise γ
 /// minimises Σ c_i ‖S_i ω_d‖² over ω_z.
-fn spin_choice(
-    kin: &Kinematics,
-    slips: &[Matrix3<f64>],
-    miss: Option<&Matrix3<f64>>,
-) -> Matrix3<f64> {
+fn spin_choice(kin: &Kinematics, slips: &[Matrix3<f64>], miss: Option<&Matrix3<f64>>) -> Matrix3<f64> {
     let z = Vector3::z();
     let gamma = |num: &dyn Fn(usize) -> f64, den: f64| -> [f64; 2] {
-        if den > 0.0 {
-            [-num(0) / den, -num(1) / den]
-        } else {
-            [0.0, 0.0]
-        }
+        if den > 0.0 { [-num(0) / den, -num(1) / den] } else { [0.0, 0.0] }
     };
     let g = match miss.filter(|f| (*f * z).norm() > FEASIBILITY_TOL) {
         Some(f) => {
@@ -194,17 +163,9 @@ fn spin_choice(
         None => {
             let weighted = |j: usize| -> f64 {
                 let col = |s: &Matrix3<f64>, k: usize| s * Vector3::ith(k, 1.0);
-                slips
-                    .iter()
-                    .zip(kin.contacts())
-                    .map(|(s, c)| c.weight * col(s, 2).dot(&col(s, j)))
-                    .sum()
+                slips.iter().zip(kin.contacts()).map(|(s, c)| c.weight * col(s, 2).dot(&col(s, j))).sum()
             };
-            let den: f64 = slips
-                .iter()
-                .zip(kin.contacts())
-                .map(|(s, c)| c.weight * (s * z).norm_squared())
-                .sum();
+            let den: f64 = slips.iter().zip(kin.contacts()).map(|(s, c)| c.weight * (s * z).norm_squared()).sum();
             gamma(&weighted, den)
         }
     };
@@ -290,18 +251,10 @@ fn slip_block(
         let rq = q[l] * inv[l] * inv[l];
         acc.sum[l] += root[l];
         acc.sum_sq[l] += q[l];
-        acc.peak[l] = if q[l] > acc.peak[l] {
-            q[l]
-        } else {
-            acc.peak[l]
-        };
+        acc.peak[l] = if q[l] > acc.peak[l] { q[l] } else { acc.peak[l] };
         acc.ratio_sum[l] += root[l] * inv[l];
         acc.ratio_sum_sq[l] += rq;
-        acc.ratio_peak[l] = if rq > acc.ratio_peak[l] {
-            rq
-        } else {
-            acc.ratio_peak[l]
-        };
+        acc.ratio_peak[l] = if rq > acc.ratio_peak[l] { rq } else { acc.ratio_peak[l] };
     }
 }
 
@@ -309,12 +262,7 @@ fn slip_block(
 fn slip_sums_generic(s: &Matrix3<f64>, batch: &MotionBatch) -> (SlipSums, SlipSums) {
     let m: [f64; 9] = std::array::from_fn(|k| s[k]);
     let mut acc = SlipLanes::default();
-    let (a, b, c, inv) = (
-        cut(&batch.a),
-        cut(&batch.b),
-        cut(&batch.spin),
-        cut(&batch.inverse_speed),
-    );
+    let (a, b, c, inv) = (cut(&batch.a), cut(&batch.b), cut(&batch.spin), cut(&batch.inverse_speed));
     for (((a, b), c), inv) in a.0.iter().zip(b.0).zip(c.0).zip(inv.0) {
         slip_block(&mut acc, &m, a, b, c, inv);
     }
@@ -324,12 +272,8 @@ fn slip_sums_generic(s: &Matrix3<f64>, batch: &MotionBatch) -> (SlipSums, SlipSu
     let moving = batch.inverse_speed.iter().filter(|&&x| x > 0.0).count();
     let total = |x: [f64; LANES]| x.iter().sum::<f64>();
     let top = |x: [f64; LANES]| x.iter().copied().fold(0.0, f64::max);
-    let slip = SlipSums {
-        samples: batch.a.len(),
-        sum: total(acc.sum),
-        sum_sq: total(acc.sum_sq),
-        peak_sq: top(acc.peak),
-    };
+    let slip =
+        SlipSums { samples: batch.a.len(), sum: total(acc.sum), sum_sq: total(acc.sum_sq), peak_sq: top(acc.peak) };
     let ratio = SlipSums {
         samples: moving,
         sum: total(acc.ratio_sum),
@@ -386,23 +330,11 @@ fn travel_block(acc: &mut TravelLanes, m: &[f64; 6], r: f64, cols: [&[f64; LANES
         let lo = if moving { tr } else { inf };
         let hi = if moving { tr } else { ninf };
         let c_lo = if moving { cos[l] } else { inf };
-        acc.speed_min[l] = if speed[l] < acc.speed_min[l] {
-            speed[l]
-        } else {
-            acc.speed_min[l]
-        };
-        acc.speed_max[l] = if speed[l] > acc.speed_max[l] {
-            speed[l]
-        } else {
-            acc.speed_max[l]
-        };
+        acc.speed_min[l] = if speed[l] < acc.speed_min[l] { speed[l] } else { acc.speed_min[l] };
+        acc.speed_max[l] = if speed[l] > acc.speed_max[l] { speed[l] } else { acc.speed_max[l] };
         acc.t_min[l] = if lo < acc.t_min[l] { lo } else { acc.t_min[l] };
         acc.t_max[l] = if hi > acc.t_max[l] { hi } else { acc.t_max[l] };
-        acc.cos_min[l] = if c_lo < acc.cos_min[l] {
-            c_lo
-        } else {
-            acc.cos_min[l]
-        };
+        acc.cos_min[l] = if c_lo < acc.cos_min[l] { c_lo } else { acc.cos_min[l] };
     }
 }
 
@@ -416,38 +348,17 @@ fn travel_sums_generic(m: &Matrix3<f64>, r: f64, batch: &MotionBatch) -> TravelS
         t_max: [ninf; LANES],
         cos_min: [inf; LANES],
     };
-    let mm = [
-        m[(0, 0)],
-        m[(0, 1)],
-        m[(0, 2)],
-        m[(1, 0)],
-        m[(1, 1)],
-        m[(1, 2)],
-    ];
-    let columns = [
-        &batch.a,
-        &batch.b,
-        &batch.spin,
-        &batch.inverse_speed,
-        &batch.dir_x,
-        &batch.dir_y,
-    ];
+    let mm = [m[(0, 0)], m[(0, 1)], m[(0, 2)], m[(1, 0)], m[(1, 1)], m[(1, 2)]];
+    let columns = [&batch.a, &batch.b, &batch.spin, &batch.inverse_speed, &batch.dir_x, &batch.dir_y];
     let cuts = columns.map(|v| cut(v));
     let [a, b, c, inv, dx, dy] = cuts;
-    for (((((a, b), c), inv), dx), dy) in
-        a.0.iter().zip(b.0).zip(c.0).zip(inv.0).zip(dx.0).zip(dy.0)
-    {
+    for (((((a, b), c), inv), dx), dy) in a.0.iter().zip(b.0).zip(c.0).zip(inv.0).zip(dx.0).zip(dy.0) {
         travel_block(&mut acc, &mm, r, [a, b, c, inv, dx, dy]);
     }
     if let Some(last) = cuts[0].1.len().checked_sub(1) {
         // Repeats of the last command change no minimum or maximum.
         let tail = cuts.map(|c| padded(c.1, c.1[last]));
-        travel_block(
-            &mut acc,
-            &mm,
-            r,
-            [&tail[0], &tail[1], &tail[2], &tail[3], &tail[4], &tail[5]],
-        );
+        travel_block(&mut acc, &mm, r, [&tail[0], &tail[1], &tail[2], &tail[3], &tail[4], &tail[5]]);
     }
     let low = |x: [f64; LANES]| x.iter().copied().fold(inf, f64::min);
     let high = |x: [f64; LANES]| x.iter().copied().fold(ninf, f64::max);

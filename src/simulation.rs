@@ -21,10 +21,7 @@ pub struct Model {
 
 impl Default for Model {
     fn default() -> Self {
-        Model {
-            slip: SlipModel::LeastSquares,
-            drive: DrivePolicy::Tangent,
-        }
+        Model { slip: SlipModel::LeastSquares, drive: DrivePolicy::Tangent }
     }
 }
 
@@ -84,9 +81,7 @@ impl<'a> CommandEvaluator<'a> {
         let omega_d = wanted.omega(self.kin.radius());
         let miss = self.response.miss(&omega_d);
         let target = Some(self.response.target(&omega_d));
-        let omega = self
-            .response
-            .apply(&omega_d, &mut self.speeds, &mut self.slips);
+        let omega = self.response.apply(&omega_d, &mut self.speeds, &mut self.slips);
         if self.slip == SlipModel::LeastSquares {
             let (speeds, slips) = (&self.speeds, &self.slips);
             return Ok(Outcome {
@@ -209,11 +204,7 @@ fn add(stats: &mut SlipStats, kin: &Kinematics, o: &Outcome) {
 
 /// Summary metrics only, nothing stored (the optimiser's path). Least squares over wanted
 /// motions takes the column-wise linear path; everything else goes command by command.
-pub fn summarize(
-    kin: &Kinematics,
-    commands: &CommandSet,
-    model: Model,
-) -> Result<Summary, CommandFailure> {
+pub fn summarize(kin: &Kinematics, commands: &CommandSet, model: Model) -> Result<Summary, CommandFailure> {
     if let (SlipModel::LeastSquares, CommandSet::Motions(motions)) = (model.slip, commands) {
         return Ok(LinearResponse::new(kin, model.drive, motions.free_spin).summary(kin, motions));
     }
@@ -247,11 +238,7 @@ pub struct Simulation {
 
 impl Simulation {
     /// Runs the command set on the layout behind `kin` under `model`.
-    pub fn run(
-        kin: &Kinematics,
-        commands: &CommandSet,
-        model: Model,
-    ) -> Result<Self, CommandFailure> {
+    pub fn run(kin: &Kinematics, commands: &CommandSet, model: Model) -> Result<Self, CommandFailure> {
         let (k, n) = (commands.len(), kin.len());
         let mut stats = SlipStats::default();
         let mut sim = Simulation {
@@ -322,10 +309,7 @@ impl Simulation {
     /// sphere does not travel (‖V‖ at round-off level of the roller speeds).
     pub fn direction(&self, k: usize) -> Option<f64> {
         let v = self.velocity(k);
-        let scale = self
-            .roller_speeds(k)
-            .iter()
-            .fold(0.0f64, |m, x| m.max(x.abs()));
+        let scale = self.roller_speeds(k).iter().fold(0.0f64, |m, x| m.max(x.abs()));
         (v.norm() > 1e-12 * scale).then(|| degrees_in_circle(v.y.atan2(v.x).to_degrees()))
     }
 
@@ -355,15 +339,7 @@ impl Simulation {
             return None;
         }
         let headings: Vec<f64> = self.wanted.iter().map(|w| w.heading).collect();
-        let scale = self
-            .wanted
-            .iter()
-            .map(|w| w.speed)
-            .fold(self.summary.peak_slip, f64::max);
-        Some(SlipExtrema::find(
-            &headings,
-            |k| self.slips(k)[i].norm(),
-            1e-9 * scale,
-        ))
+        let scale = self.wanted.iter().map(|w| w.speed).fold(self.summary.peak_slip, f64::max);
+        Some(SlipExtrema::find(&headings, |k| self.slips(k)[i].norm(), 1e-9 * scale))
     }
 }

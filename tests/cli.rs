@@ -15,21 +15,14 @@ fn problem(name: &str) -> String {
 
 fn json_of(args: &[&str]) -> Value {
     let out = bin().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
 }
 
 fn failure(args: &[&str]) -> (i32, String) {
     let out = bin().args(args).output().unwrap();
     assert!(out.stdout.is_empty(), "nothing on stdout for a failure");
-    (
-        out.status.code().unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
+    (out.status.code().unwrap(), String::from_utf8(out.stderr).unwrap())
 }
 
 #[test]
@@ -53,11 +46,7 @@ fn paper_json_has_the_contract_fields_and_values() {
     assert_eq!(roller1["min_at"], serde_json::json!([30.0, 210.0]));
     assert_eq!(roller1["max_at"], serde_json::json!([120.0, 300.0]));
     assert!((roller1["max_slip"].as_f64().unwrap() - 0.4).abs() < 1e-12);
-    assert!(
-        (p[1]["speed"]["min"].as_f64().unwrap() - 1.0 / (1.0 + 10f64.to_radians().sin().powi(2)))
-            .abs()
-            < 1e-12
-    );
+    assert!((p[1]["speed"]["min"].as_f64().unwrap() - 1.0 / (1.0 + 10f64.to_radians().sin().powi(2))).abs() < 1e-12);
 }
 
 #[test]
@@ -74,42 +63,18 @@ fn simulate_json_follows_the_contract() {
     }
     let commands = iv["commands"].as_array().unwrap();
     assert_eq!(commands.len(), 360);
-    for key in [
-        "heading",
-        "roller_speeds",
-        "omega",
-        "velocity",
-        "speed",
-        "direction",
-        "slip",
-        "slip_speed",
-    ] {
+    for key in ["heading", "roller_speeds", "omega", "velocity", "speed", "direction", "slip", "slip_speed"] {
         assert!(commands[0].get(key).is_some(), "{key}");
     }
     // Heading 90°: v = (sin 330°, sin 210°, sin 90°) (paper §3 inputs), achieved speed 0.8.
     let c = &commands[90];
     assert_eq!(c["heading"], 90.0);
-    let v3: Vec<f64> = c["roller_speeds"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
-    assert!(
-        (v3[0] + 0.5).abs() < 1e-12 && (v3[1] + 0.5).abs() < 1e-12 && (v3[2] - 1.0).abs() < 1e-12
-    );
+    let v3: Vec<f64> = c["roller_speeds"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    assert!((v3[0] + 0.5).abs() < 1e-12 && (v3[1] + 0.5).abs() < 1e-12 && (v3[2] - 1.0).abs() < 1e-12);
     assert!((c["speed"].as_f64().unwrap() - 0.8).abs() < 1e-12);
     assert!((c["direction"].as_f64().unwrap() - 90.0).abs() < 1e-9);
     let s = &iv["summary"];
-    for key in [
-        "peak_slip",
-        "mean_slip",
-        "rms_slip",
-        "min_speed",
-        "max_speed",
-        "rank",
-        "no_slip_dimension",
-    ] {
+    for key in ["peak_slip", "mean_slip", "rms_slip", "min_speed", "max_speed", "rank", "no_slip_dimension"] {
         assert!(s.get(key).is_some(), "{key}");
     }
     assert!((s["peak_slip"].as_f64().unwrap() - 0.4).abs() < 1e-12);
@@ -123,10 +88,7 @@ fn simulate_single_layout_and_explicit_speeds() {
     assert_eq!(v["name"], "Pattern IV from measured roller speeds");
     let commands = v["commands"].as_array().unwrap();
     assert_eq!(commands.len(), 4);
-    assert!(
-        commands[0].get("heading").is_none(),
-        "explicit speeds have no wanted heading"
-    );
+    assert!(commands[0].get("heading").is_none(), "explicit speeds have no wanted heading");
     // Equal speeds on ψ = 0 rollers: no travel, so no direction, and all of it is slip.
     assert!(commands[3]["direction"].is_null());
     assert!((commands[3]["slip_speed"][0].as_f64().unwrap() - 0.3).abs() < 1e-12);
@@ -135,34 +97,16 @@ fn simulate_single_layout_and_explicit_speeds() {
 #[test]
 fn simulate_text_and_out_folder() {
     let dir = tempfile::tempdir().unwrap();
-    let out = bin()
-        .args(["simulate", &problem("paper.yaml"), "--out"])
-        .arg(dir.path())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = bin().args(["simulate", &problem("paper.yaml"), "--out"]).arg(dir.path()).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("== IV") && text.contains("rank 2"), "{text}");
-    let json: Value =
-        serde_json::from_str(&fs::read_to_string(dir.path().join("simulate.json")).unwrap())
-            .unwrap();
+    let json: Value = serde_json::from_str(&fs::read_to_string(dir.path().join("simulate.json")).unwrap()).unwrap();
     assert_eq!(json["candidates"].as_array().unwrap().len(), 4);
     let csv = fs::read_to_string(dir.path().join("commands.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 4 * 360);
-    assert!(
-        csv.lines()
-            .next()
-            .unwrap()
-            .starts_with("candidate,command,heading,v1,v2,v3,omega_x")
-    );
-    let names: Vec<_> = fs::read_dir(dir.path())
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
+    assert!(csv.lines().next().unwrap().starts_with("candidate,command,heading,v1,v2,v3,omega_x"));
+    let names: Vec<_> = fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(names.len(), 2, "no temporary files left: {names:?}");
 }
 
@@ -180,21 +124,12 @@ fn check_accepts_every_shipped_problem() {
 fn a_bad_file_gives_a_located_error_and_exit_code_2() {
     let dir = tempfile::tempdir().unwrap();
     let bad = dir.path().join("bad.yaml");
-    fs::write(
-        &bad,
-        "sphere: {radius: 0.1}\nlayout:\n  rollers:\n    - {azimuth: 0, elevation: 100}\n",
-    )
-    .unwrap();
+    fs::write(&bad, "sphere: {radius: 0.1}\nlayout:\n  rollers:\n    - {azimuth: 0, elevation: 100}\n").unwrap();
     let bad = bad.display().to_string();
     for args in [vec!["simulate", bad.as_str()], vec!["check", bad.as_str()]] {
         let (code, err) = failure(&args);
         assert_eq!(code, 2);
-        assert!(
-            err.contains(&format!(
-                "{bad}:4:31: layout.rollers[0].elevation must be within [-90, 90]"
-            )),
-            "{err}"
-        );
+        assert!(err.contains(&format!("{bad}:4:31: layout.rollers[0].elevation must be within [-90, 90]")), "{err}");
     }
 }
 
@@ -213,12 +148,7 @@ fn missing_files_folders_and_bad_out_are_input_errors() {
     assert_eq!(code, 2);
     assert!(err.contains(":1:10: the file is not UTF-8"), "{err}");
     let missing_out = dir.path().join("nope");
-    let (code, err) = failure(&[
-        "simulate",
-        &problem("paper.yaml"),
-        "--out",
-        missing_out.to_str().unwrap(),
-    ]);
+    let (code, err) = failure(&["simulate", &problem("paper.yaml"), "--out", missing_out.to_str().unwrap()]);
     assert_eq!(code, 2);
     assert!(err.contains("no such folder"), "{err}");
     let (code, _) = failure(&["simulate"]);
@@ -229,29 +159,75 @@ fn missing_files_folders_and_bad_out_are_input_errors() {
 fn an_undetermined_rotation_is_a_warning_not_nan() {
     let dir = tempfile::tempdir().unwrap();
     let one = dir.path().join("one.yaml");
-    fs::write(
-        &one,
-        "sphere: {radius: 0.1}\nlayout:\n  rollers:\n    - {azimuth: 0, elevation: 20, tilt: 10}\n",
-    )
-    .unwrap();
-    let out = bin()
-        .args(["simulate", one.to_str().unwrap(), "--json"])
-        .output()
+    fs::write(&one, "sphere: {radius: 0.1}\nlayout:\n  rollers:\n    - {azimuth: 0, elevation: 20, tilt: 10}\n")
         .unwrap();
+    let out = bin().args(["simulate", one.to_str().unwrap(), "--json"]).output().unwrap();
     assert!(out.status.success());
     let stderr = String::from_utf8(out.stderr).unwrap();
     // One roller cannot fix the spin about its own contact normal q̂ = (cos 20°, 0, sin 20°).
     assert!(
-        stderr.contains(
-            "warning: layout: the contacts exert no torque along [0.9397, 0.0000, 0.3420]"
-        ),
+        stderr.contains("warning: layout: the contacts exert no torque along [0.9397, 0.0000, 0.3420]"),
         "{stderr}"
     );
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(
-        !text.contains("NaN") && !text.contains("null,\n      \"slip\""),
-        "finite output"
-    );
+    assert!(!text.contains("NaN") && !text.contains("null,\n      \"slip\""), "finite output");
     let v: Value = serde_json::from_str(&text).unwrap();
     assert_eq!(v["warnings"].as_array().unwrap().len(), 1);
+}
+
+#[test]
+fn coulomb_simulation_reports_forces_and_sticking() {
+    let v = json_of(&["simulate", &problem("paper-coulomb.yaml"), "--json"]);
+    let iv = &v["candidates"][2];
+    assert_eq!(iv["model"]["slip"], "coulomb");
+    let c = &iv["commands"][0];
+    let forces = c["friction_force"].as_array().unwrap();
+    let sticking = c["sticking"].as_array().unwrap();
+    assert_eq!((forces.len(), sticking.len()), (3, 3));
+    assert!(sticking.iter().any(|s| s == true), "one roller sticks: {sticking:?}");
+    assert!((c["speed"].as_f64().unwrap() - 1.0).abs() < 1e-6, "dry friction keeps 1 m/s");
+}
+
+#[test]
+fn inverse_reports_speeds_and_feasibility() {
+    let v = json_of(&["inverse", &problem("holder-exact.yaml"), "--json"]);
+    let commands = v["commands"].as_array().unwrap();
+    assert_eq!(commands.len(), 12);
+    for c in commands {
+        assert_eq!(c["feasible"], true);
+        for key in ["heading", "roller_speeds", "omega", "speed", "slip_speed", "wanted_omega"] {
+            assert!(c.get(key).is_some(), "{key}");
+        }
+        // Exact drive: the achieved rotation is the wanted one, so the speed is 1 m/s.
+        assert!((c["speed"].as_f64().unwrap() - 1.0).abs() < 1e-9);
+    }
+    // The paper's layout asked to spin: every command infeasible, with a reason.
+    let dir = tempfile::tempdir().unwrap();
+    let spin = dir.path().join("spin.yaml");
+    fs::write(&spin, "sphere: {radius: 0.1}\ncommands: {speed: 1, spin: 2, headings: [0, 90]}\nlayout: {symmetric: {count: 3, azimuth: 30, elevation: 20}}\n").unwrap();
+    let v = json_of(&["inverse", spin.to_str().unwrap(), "--json"]);
+    for c in v["commands"].as_array().unwrap() {
+        assert_eq!(c["feasible"], false);
+        assert!(c["reason"].as_str().unwrap().contains("cannot produce"), "{c}");
+    }
+}
+
+#[test]
+fn inverse_needs_wanted_motions_and_least_squares() {
+    let (code, err) = failure(&["inverse", &problem("paper-measured.yaml")]);
+    assert_eq!(code, 2);
+    assert!(err.contains("needs wanted motions"), "{err}");
+    let (code, err) = failure(&["inverse", &problem("paper-coulomb.yaml")]);
+    assert_eq!(code, 2);
+    assert!(err.contains("not available yet"), "{err}");
+    let dir = tempfile::tempdir().unwrap();
+    let both = dir.path().join("both.yaml");
+    fs::write(
+        &both,
+        "sphere: {radius: 0.1}\nmodel: {slip: coulomb, drive: exact}\nlayout: {symmetric: {count: 3, elevation: 20}}\n",
+    )
+    .unwrap();
+    let (code, err) = failure(&["check", both.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains(":2:31: model.drive `exact`"), "{err}");
 }

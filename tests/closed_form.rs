@@ -17,11 +17,7 @@ fn dot(a: V3, b: V3) -> f64 {
 
 /// Eqs. (5)-(7): contact point q (|q| = r) and roller axis η.
 fn contact(r: f64, t1: f64, t2: f64, psi: f64) -> (V3, V3) {
-    let q = [
-        r * t2.cos() * t1.cos(),
-        r * t2.cos() * t1.sin(),
-        r * t2.sin(),
-    ];
+    let q = [r * t2.cos() * t1.cos(), r * t2.cos() * t1.sin(), r * t2.sin()];
     let x = [-t1.sin(), t1.cos(), 0.0];
     let y = [-t2.sin() * t1.cos(), -t2.sin() * t1.sin(), t2.cos()];
     let eta = [0, 1, 2].map(|k| x[k] * psi.cos() + y[k] * psi.sin());
@@ -63,8 +59,7 @@ fn paper_omega(r: f64, contacts: &[(V3, V3)], v: &[f64]) -> V3 {
     let c9 = b9 - b5 * b8 / (2. * b2);
     let z0 = -c9 / (2. * c3);
     let y0 = (b5 * c9 - 2. * c3 * b8) / (4. * b2 * c3);
-    let x0 = (-a4 * b5 * c9 + 2. * a4 * b8 * c3 + 2. * a6 * b2 * c9 - 4. * a7 * b2 * c3)
-        / (8. * a1 * b2 * c3);
+    let x0 = (-a4 * b5 * c9 + 2. * a4 * b8 * c3 + 2. * a6 * b2 * c9 - 4. * a7 * b2 * c3) / (8. * a1 * b2 * c3);
     [x0, y0, z0]
 }
 

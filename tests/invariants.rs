@@ -11,23 +11,13 @@ fn kind() -> impl Strategy<Value = ContactKind> {
 }
 
 fn roller() -> impl Strategy<Value = Roller> {
-    (
-        -180.0f64..180.0,
-        -89.0f64..89.0,
-        -180.0f64..180.0,
-        kind(),
-        0.0f64..3.0,
-    )
-        .prop_map(|(a, e, t, k, w)| {
-            Roller::new(a.to_radians(), e.to_radians(), t.to_radians())
-                .with_kind(k)
-                .with_weight(w)
-        })
+    (-180.0f64..180.0, -89.0f64..89.0, -180.0f64..180.0, kind(), 0.0f64..3.0).prop_map(|(a, e, t, k, w)| {
+        Roller::new(a.to_radians(), e.to_radians(), t.to_radians()).with_kind(k).with_weight(w)
+    })
 }
 
 fn layout(max: usize) -> impl Strategy<Value = Layout> {
-    (0.01f64..1.0, prop::collection::vec(roller(), 1..max))
-        .prop_map(|(r, rollers)| Layout::new(r, rollers))
+    (0.01f64..1.0, prop::collection::vec(roller(), 1..max)).prop_map(|(r, rollers)| Layout::new(r, rollers))
 }
 
 fn speeds(n: usize) -> impl Strategy<Value = Vec<f64>> {

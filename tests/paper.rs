@@ -7,25 +7,17 @@ use spheredrive::paper::{self, PatternResult};
 use spheredrive::problem;
 
 /// (pattern, elevation, paper's rounded min, paper's rounded max) from paper §3.
-const PAPER: [(&str, f64, f64, f64); 3] = [
-    ("II", 10.0, 0.03, 0.16),
-    ("III", 20.0, 0.10, 0.30),
-    ("IV", 30.0, 0.19, 0.40),
-];
+const PAPER: [(&str, f64, f64, f64); 3] =
+    [("II", 10.0, 0.03, 0.16), ("III", 20.0, 0.10, 0.30), ("IV", 30.0, 0.19, 0.40)];
 
 /// Headings (degrees) of minimum and maximum slip for rollers 1-3 (paper §3).
 const MIN_AT: [[f64; 2]; 3] = [[30.0, 210.0], [150.0, 330.0], [90.0, 270.0]];
 const MAX_AT: [[f64; 2]; 3] = [[120.0, 300.0], [60.0, 240.0], [0.0, 180.0]];
 
 fn shipped_file() -> Vec<PatternResult> {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/problems/paper.yaml"))
-        .unwrap();
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/problems/paper.yaml")).unwrap();
     let problem = problem::parse(&text).unwrap();
-    paper::slip_table(&problem)
-        .unwrap()
-        .into_iter()
-        .map(|(p, _)| p)
-        .collect()
+    paper::slip_table(&problem).unwrap().into_iter().map(|(p, _)| p).collect()
 }
 
 fn check(patterns: &[PatternResult]) {
@@ -41,38 +33,14 @@ fn check(patterns: &[PatternResult]) {
         assert_eq!(p.elevation, elevation);
         let s = elevation.to_radians().sin();
         let transmission = 1.0 / (1.0 + s * s);
-        assert!(
-            (p.speed.min - transmission).abs() < 1e-12,
-            "{name}: speed {:?}",
-            p.speed
-        );
-        assert!(
-            (p.speed.max - transmission).abs() < 1e-12,
-            "{name}: speed {:?}",
-            p.speed
-        );
+        assert!((p.speed.min - transmission).abs() < 1e-12, "{name}: speed {:?}", p.speed);
+        assert!((p.speed.max - transmission).abs() < 1e-12, "{name}: speed {:?}", p.speed);
         for (i, r) in p.rollers.iter().enumerate() {
-            assert!(
-                (r.min_slip - s * s / (1.0 + s * s)).abs() < 1e-12,
-                "{name} roller {i}: {}",
-                r.min_slip
-            );
-            assert!(
-                (r.max_slip - s / (1.0 + s * s)).abs() < 1e-12,
-                "{name} roller {i}: {}",
-                r.max_slip
-            );
+            assert!((r.min_slip - s * s / (1.0 + s * s)).abs() < 1e-12, "{name} roller {i}: {}", r.min_slip);
+            assert!((r.max_slip - s / (1.0 + s * s)).abs() < 1e-12, "{name} roller {i}: {}", r.max_slip);
             // The paper rounds (0.169 is printed as 0.16, 0.200 as 0.19): within 0.011.
-            assert!(
-                (r.min_slip - paper_min).abs() <= 0.011,
-                "{name}: {} vs paper {paper_min}",
-                r.min_slip
-            );
-            assert!(
-                (r.max_slip - paper_max).abs() <= 0.011,
-                "{name}: {} vs paper {paper_max}",
-                r.max_slip
-            );
+            assert!((r.min_slip - paper_min).abs() <= 0.011, "{name}: {} vs paper {paper_min}", r.min_slip);
+            assert!((r.max_slip - paper_max).abs() <= 0.011, "{name}: {} vs paper {paper_max}", r.max_slip);
             assert_eq!(r.min_at, MIN_AT[i], "{name} roller {}", i + 1);
             assert_eq!(r.max_at, MAX_AT[i], "{name} roller {}", i + 1);
         }
@@ -86,11 +54,7 @@ fn shipped_file_reproduces_the_paper() {
 
 #[test]
 fn paper_command_data_reproduces_the_paper() {
-    let patterns: Vec<_> = paper::slip_table(&paper::problem())
-        .unwrap()
-        .into_iter()
-        .map(|(p, _)| p)
-        .collect();
+    let patterns: Vec<_> = paper::slip_table(&paper::problem()).unwrap().into_iter().map(|(p, _)| p).collect();
     check(&patterns);
 }
 
@@ -99,10 +63,6 @@ fn paper_transmissions_match_the_quoted_speeds() {
     // 0.971 / 0.895 / 0.800 (DESIGN §2, issue 7).
     let p = shipped_file();
     for (pattern, quoted) in p[1..].iter().zip([0.971, 0.895, 0.800]) {
-        assert!(
-            (pattern.speed.min - quoted).abs() < 5e-4,
-            "{} vs {quoted}",
-            pattern.speed.min
-        );
+        assert!((pattern.speed.min - quoted).abs() < 5e-4, "{} vs {quoted}", pattern.speed.min);
     }
 }

@@ -13,20 +13,10 @@ fn reference_omega(layout: &Layout, v: &[f64]) -> [f64; 3] {
         let f = ro.frame();
         let w = ro.weight.sqrt();
         if ro.kind != ContactKind::Support {
-            rows.push((
-                [f.axis.x * r * w, f.axis.y * r * w, f.axis.z * r * w],
-                -vi * w,
-            ));
+            rows.push(([f.axis.x * r * w, f.axis.y * r * w, f.axis.z * r * w], -vi * w));
         }
         if ro.kind == ContactKind::Roller {
-            rows.push((
-                [
-                    f.surface.x * r * w,
-                    f.surface.y * r * w,
-                    f.surface.z * r * w,
-                ],
-                0.0,
-            ));
+            rows.push(([f.surface.x * r * w, f.surface.y * r * w, f.surface.z * r * w], 0.0));
         }
     }
     if rows.is_empty() {
@@ -39,23 +29,10 @@ fn reference_omega(layout: &Layout, v: &[f64]) -> [f64; 3] {
 }
 
 fn roller() -> impl Strategy<Value = Roller> {
-    let kind = prop_oneof![
-        Just(ContactKind::Roller),
-        Just(ContactKind::Omni),
-        Just(ContactKind::Support)
-    ];
-    (
-        -180.0f64..180.0,
-        -89.0f64..89.0,
-        -180.0f64..180.0,
-        kind,
-        0.1f64..3.0,
-    )
-        .prop_map(|(a, e, t, k, w)| {
-            Roller::new(a.to_radians(), e.to_radians(), t.to_radians())
-                .with_kind(k)
-                .with_weight(w)
-        })
+    let kind = prop_oneof![Just(ContactKind::Roller), Just(ContactKind::Omni), Just(ContactKind::Support)];
+    (-180.0f64..180.0, -89.0f64..89.0, -180.0f64..180.0, kind, 0.1f64..3.0).prop_map(|(a, e, t, k, w)| {
+        Roller::new(a.to_radians(), e.to_radians(), t.to_radians()).with_kind(k).with_weight(w)
+    })
 }
 
 proptest! {

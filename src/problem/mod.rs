@@ -11,9 +11,7 @@ use serde_saphyr::Spanned;
 use crate::contact::{ContactKind, SlipModel};
 use crate::drive::{CommandSet, DrivePolicy, Motions, WantedMotion};
 use crate::geometry::{Layout, Roller};
-use schema::{
-    AngleSpec, CommandsSpec, FileSpec, HeadingsSpec, RollerSpec, SpinSpec, SymmetricSpec,
-};
+use schema::{AngleSpec, CommandsSpec, FileSpec, HeadingsSpec, RollerSpec, SpinSpec, SymmetricSpec};
 
 /// Most contacts a layout may have, and most commands a set may have.
 pub const MAX_CONTACTS: usize = 100_000;
@@ -81,42 +79,22 @@ pub fn parse(text: &str) -> Result<Problem, ProblemError> {
 /// A YAML/serde error with the field path it happened at.
 fn yaml_error(e: &serde_saphyr::Error, path: &str) -> ProblemError {
     use serde_saphyr::MessageFormatter;
-    let (line, column) = e.location().map_or((1, 1), |l| {
-        (l.line().max(1) as usize, l.column().max(1) as usize)
-    });
-    let message = serde_saphyr::UserMessageFormatter
-        .format_message(e.without_snippet())
-        .replace('\n', " ");
+    let (line, column) = e.location().map_or((1, 1), |l| (l.line().max(1) as usize, l.column().max(1) as usize));
+    let message = serde_saphyr::UserMessageFormatter.format_message(e.without_snippet()).replace('\n', " ");
     // `Spanned` adds a `value` step to the path; no field of the schema has that name.
     let path = path.replace(".value", "");
-    let path: Vec<&str> = path
-        .split('.')
-        .filter(|s| *s != "value" && *s != "?" && !s.is_empty())
-        .collect();
+    let path: Vec<&str> = path.split('.').filter(|s| *s != "value" && *s != "?" && !s.is_empty()).collect();
     let message = match unknown_field(&message) {
         Some((field, expected)) => {
             let at = path[..path.len().saturating_sub(1)].join(".");
-            let hint = did_you_mean(field, &expected)
-                .map(|s| format!(" (did you mean `{s}`?)"))
-                .unwrap_or_default();
-            let place = if at.is_empty() {
-                "top level".to_string()
-            } else {
-                format!("`{at}`")
-            };
-            format!(
-                "unknown field `{field}` in {place}{hint}; allowed: {}",
-                expected.join(", ")
-            )
+            let hint = did_you_mean(field, &expected).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
+            let place = if at.is_empty() { "top level".to_string() } else { format!("`{at}`") };
+            format!("unknown field `{field}` in {place}{hint}; allowed: {}", expected.join(", "))
         }
         None if path.is_empty() => message,
         None => format!("{}: {message}", path.join(".")),
     };
-    ProblemError {
-        line,
-        column,
-        message,
-    }
+    ProblemError { line, column, message }
 }
 
 /// Splits serde's "unknown field `x`, expected one of a, b" into the field and the choices.
@@ -125,11 +103,7 @@ fn unknown_field(message: &str) -> Option<(&str, Vec<String>)> {
     let (field, rest) = rest.split_once('`')?;
     let list = rest.split_once("expected ").map_or("", |(_, l)| l);
     let list = list.strip_prefix("one of ").unwrap_or(list);
-    let expected = list
-        .split(", ")
-        .map(|s| s.trim_matches('`').to_string())
-        .filter(|s| !s.is_empty())
-        .collect();
+    let expected = list.split(", ").map(|s| s.trim_matches('`').to_string()).filter(|s| !s.is_empty()).collect();
     Some((field, expected))
 }
 
@@ -148,31 +122,21 @@ fn located<T>(s: &Spanned<T>, message: String) -> ProblemError {
 }
 
 fn located_at(l: serde_saphyr::Location, message: String) -> ProblemError {
-    ProblemError {
-        line: l.line().max(1) as usize,
-        column: l.column().max(1) as usize,
-        message,
-    }
+    ProblemError { line: l.line().max(1) as usize, column: l.column().max(1) as usize, message }
 }
 
 fn finite(s: &Spanned<f64>, field: &str) -> Result<f64, ProblemError> {
     if s.value.is_finite() {
         Ok(s.value)
     } else {
-        Err(located(
-            s,
-            format!("{field} must be a finite number, found {}", s.value),
-        ))
+        Err(located(s, format!("{field} must be a finite number, found {}", s.value)))
     }
 }
 
 fn validate(spec: FileSpec) -> Result<Problem, ProblemError> {
     let radius = finite(&spec.sphere.value.radius, "sphere.radius")?;
     if radius <= 0.0 {
-        return Err(located(
-            &spec.sphere.value.radius,
-            format!("sphere.radius must be > 0 m, found {radius}"),
-        ));
+        return Err(located(&spec.sphere.value.radius, format!("sphere.radius must be > 0 m, found {radius}")));
     }
     let model = validate_model(spec.model.as_ref())?;
     let layouts = validate_layouts(&spec, radius)?;
@@ -182,10 +146,7 @@ fn validate(spec: FileSpec) -> Result<Problem, ProblemError> {
         None => CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360),
     };
     Ok(Problem {
-        name: spec
-            .name
-            .clone()
-            .unwrap_or_else(|| "unnamed problem".to_string()),
+        name: spec.name.clone().unwrap_or_else(|| "unnamed problem".to_string()),
         model,
         commands,
         layouts,
@@ -194,53 +155,38 @@ fn validate(spec: FileSpec) -> Result<Problem, ProblemError> {
 }
 
 fn validate_model(spec: Option<&schema::ModelSpec>) -> Result<Model, ProblemError> {
-    let mut model = Model {
-        slip: SlipModel::LeastSquares,
-        drive: DrivePolicy::Tangent,
-    };
+    let mut model = Model { slip: SlipModel::LeastSquares, drive: DrivePolicy::Tangent };
     let Some(spec) = spec else { return Ok(model) };
     if let Some(s) = &spec.slip {
         model.slip = match s.value.as_str() {
             "least-squares" => SlipModel::LeastSquares,
-            "coulomb" | "creep" => {
-                return Err(located(
-                    s,
-                    format!(
-                        "model.slip `{}` is not available yet; allowed: least-squares",
-                        s.value
-                    ),
-                ));
+            "coulomb" => SlipModel::Coulomb,
+            "creep" => {
+                let message = "model.slip `creep` is not available yet; allowed: least-squares, coulomb";
+                return Err(located(s, message.into()));
             }
             other => {
-                return Err(located(
-                    s,
-                    format!("model.slip `{other}` is unknown; allowed: least-squares"),
-                ));
+                let message = format!("model.slip `{other}` is unknown; allowed: least-squares, coulomb");
+                return Err(located(s, message));
             }
         };
     }
     if let Some(d) = &spec.drive {
         model.drive = match d.value.as_str() {
             "tangent" => DrivePolicy::Tangent,
-            "exact" => {
-                return Err(located(
-                    d,
-                    "model.drive `exact` is not available yet; allowed: tangent".into(),
-                ));
-            }
+            "exact" => DrivePolicy::Exact,
             other => {
-                return Err(located(
-                    d,
-                    format!("model.drive `{other}` is unknown; allowed: tangent"),
-                ));
+                let message = format!("model.drive `{other}` is unknown; allowed: tangent, exact");
+                return Err(located(d, message));
             }
         };
+        if model.drive == DrivePolicy::Exact && model.slip == SlipModel::Coulomb {
+            let message = "model.drive `exact` is available with model.slip: least-squares only (exact under coulomb is not implemented yet)";
+            return Err(located(d, message.into()));
+        }
     }
     if let Some(s) = &spec.creep_speed {
-        return Err(located(
-            s,
-            "model.creep_speed only applies to model.slip: creep".into(),
-        ));
+        return Err(located(s, "model.creep_speed only applies to model.slip: creep".into()));
     }
     Ok(model)
 }
@@ -248,24 +194,15 @@ fn validate_model(spec: Option<&schema::ModelSpec>) -> Result<Model, ProblemErro
 fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Vec<NamedLayout>, ProblemError> {
     let name = spec.name.clone().unwrap_or_else(|| "layout".to_string());
     match (&spec.layout, &spec.candidates) {
-        (Some(_), Some(c)) => Err(located(
-            c,
-            "give either `layout:` or `candidates:`, not both".into(),
-        )),
-        (None, None) => Err(located(
-            &spec.sphere,
-            "the file needs a `layout:` or a `candidates:` list".into(),
-        )),
+        (Some(_), Some(c)) => Err(located(c, "give either `layout:` or `candidates:`, not both".into())),
+        (None, None) => Err(located(&spec.sphere, "the file needs a `layout:` or a `candidates:` list".into())),
         (Some(l), None) => {
             let layout = validate_layout(&l.value.layout(), l, "layout", radius)?;
             Ok(vec![NamedLayout { name, layout }])
         }
         (None, Some(list)) => {
             if list.value.is_empty() {
-                return Err(located(
-                    list,
-                    "candidates must list at least one layout".into(),
-                ));
+                return Err(located(list, "candidates must list at least one layout".into()));
             }
             let mut out: Vec<NamedLayout> = Vec::new();
             for (k, c) in list.value.iter().enumerate() {
@@ -281,11 +218,7 @@ fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Vec<NamedLayout>, Pr
                         ),
                     ));
                 }
-                let name = c
-                    .value
-                    .name
-                    .clone()
-                    .unwrap_or_else(|| format!("candidate {}", k + 1));
+                let name = c.value.name.clone().unwrap_or_else(|| format!("candidate {}", k + 1));
                 out.push(NamedLayout { name, layout });
             }
             Ok(out)
@@ -293,48 +226,24 @@ fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Vec<NamedLayout>, Pr
     }
 }
 
-type LayoutParts<'a> = (
-    &'a Option<Spanned<Vec<Spanned<RollerSpec>>>>,
-    &'a Option<Spanned<SymmetricSpec>>,
-);
+type LayoutParts<'a> = (&'a Option<Spanned<Vec<Spanned<RollerSpec>>>>, &'a Option<Spanned<SymmetricSpec>>);
 
-fn validate_layout<T>(
-    parts: &LayoutParts,
-    at: &Spanned<T>,
-    field: &str,
-    radius: f64,
-) -> Result<Layout, ProblemError> {
+fn validate_layout<T>(parts: &LayoutParts, at: &Spanned<T>, field: &str, radius: f64) -> Result<Layout, ProblemError> {
     let layout = match parts {
         (Some(_), Some(s)) => {
-            return Err(located(
-                s,
-                format!("{field}: give either `rollers:` or `symmetric:`, not both"),
-            ));
+            return Err(located(s, format!("{field}: give either `rollers:` or `symmetric:`, not both")));
         }
         (None, None) => {
-            return Err(located(
-                at,
-                format!("{field} needs `rollers:` or `symmetric:`"),
-            ));
+            return Err(located(at, format!("{field} needs `rollers:` or `symmetric:`")));
         }
         (Some(rollers), None) => {
             if rollers.value.is_empty() {
-                return Err(located(
-                    rollers,
-                    format!("{field}.rollers is empty; a layout needs at least one contact"),
-                ));
+                return Err(located(rollers, format!("{field}.rollers is empty; a layout needs at least one contact")));
             }
             if rollers.value.len() > MAX_CONTACTS {
-                return Err(located(
-                    rollers,
-                    format!("{field}.rollers has more than {MAX_CONTACTS} contacts"),
-                ));
+                return Err(located(rollers, format!("{field}.rollers has more than {MAX_CONTACTS} contacts")));
             }
-            let list = rollers
-                .value
-                .iter()
-                .enumerate()
-                .map(|(i, r)| roller(r, &format!("{field}.rollers[{i}]")));
+            let list = rollers.value.iter().enumerate().map(|(i, r)| roller(r, &format!("{field}.rollers[{i}]")));
             Layout::new(radius, list.collect::<Result<_, _>>()?)
         }
         (None, Some(s)) => symmetric(s, &format!("{field}.symmetric"), radius)?,
@@ -345,24 +254,15 @@ fn validate_layout<T>(
 fn angle(s: &Spanned<AngleSpec>, field: &str) -> Result<f64, ProblemError> {
     match s.value {
         AngleSpec::Fixed(x) if x.is_finite() => Ok(x),
-        AngleSpec::Fixed(x) => Err(located(
-            s,
-            format!("{field} must be a finite angle in degrees, found {x}"),
-        )),
-        AngleSpec::Range(..) => Err(located(
-            s,
-            format!("{field}: a range [lo, hi] is only allowed under `design:`"),
-        )),
+        AngleSpec::Fixed(x) => Err(located(s, format!("{field} must be a finite angle in degrees, found {x}"))),
+        AngleSpec::Range(..) => Err(located(s, format!("{field}: a range [lo, hi] is only allowed under `design:`"))),
     }
 }
 
 fn elevation(s: &Spanned<AngleSpec>, field: &str) -> Result<f64, ProblemError> {
     let x = angle(s, field)?;
     if !(-90.0..=90.0).contains(&x) {
-        return Err(located(
-            s,
-            format!("{field} must be within [-90, 90] degrees, found {x}"),
-        ));
+        return Err(located(s, format!("{field} must be within [-90, 90] degrees, found {x}")));
     }
     Ok(x)
 }
@@ -371,13 +271,7 @@ fn kind(s: &Option<Spanned<String>>, field: &str) -> Result<ContactKind, Problem
     match s {
         None => Ok(ContactKind::Roller),
         Some(k) => ContactKind::from_name(&k.value).ok_or_else(|| {
-            located(
-                k,
-                format!(
-                    "{field}.kind `{}` is unknown; allowed: roller, omni, support",
-                    k.value
-                ),
-            )
+            located(k, format!("{field}.kind `{}` is unknown; allowed: roller, omni, support", k.value))
         }),
     }
 }
@@ -386,10 +280,7 @@ fn weight(s: &Option<Spanned<f64>>, field: &str) -> Result<f64, ProblemError> {
     let Some(w) = s else { return Ok(1.0) };
     let x = finite(w, &format!("{field}.weight"))?;
     if x < 0.0 {
-        return Err(located(
-            w,
-            format!("{field}.weight must be >= 0 (μN in newtons), found {x}"),
-        ));
+        return Err(located(w, format!("{field}.weight must be >= 0 (μN in newtons), found {x}")));
     }
     Ok(x)
 }
@@ -409,18 +300,11 @@ fn roller(spec: &Spanned<RollerSpec>, field: &str) -> Result<Roller, ProblemErro
     })
 }
 
-fn symmetric(
-    spec: &Spanned<SymmetricSpec>,
-    field: &str,
-    radius: f64,
-) -> Result<Layout, ProblemError> {
+fn symmetric(spec: &Spanned<SymmetricSpec>, field: &str, radius: f64) -> Result<Layout, ProblemError> {
     let s = &spec.value;
     let count = s.count.value;
     if count < 1 || count as usize > MAX_CONTACTS {
-        return Err(located(
-            &s.count,
-            format!("{field}.count must be within 1..={MAX_CONTACTS}, found {count}"),
-        ));
+        return Err(located(&s.count, format!("{field}.count must be within 1..={MAX_CONTACTS}, found {count}")));
     }
     let first = Roller {
         azimuth: optional_angle(&s.azimuth, &format!("{field}.azimuth"))?.to_radians(),
@@ -432,19 +316,14 @@ fn symmetric(
     Ok(Layout::symmetric(radius, count as usize, first))
 }
 
-fn validate_commands(
-    spec: &Spanned<CommandsSpec>,
-    rollers: usize,
-) -> Result<CommandSet, ProblemError> {
+fn validate_commands(spec: &Spanned<CommandsSpec>, rollers: usize) -> Result<CommandSet, ProblemError> {
     let c = &spec.value;
     if let Some(rows) = &c.roller_speeds {
-        let motion = [
-            c.speed.as_ref().map(|s| s.referenced),
-            c.headings.as_ref().map(|h| h.referenced),
-        ];
+        let motion = [c.speed.as_ref().map(|s| s.referenced), c.headings.as_ref().map(|h| h.referenced)];
         let spin = c.spin.as_ref().map(|s| s.referenced);
         if let Some(at) = motion.into_iter().chain([spin]).flatten().next() {
-            let message = "commands: give either `roller_speeds:` or wanted motions (`speed`, `spin`, `headings`), not both";
+            let message =
+                "commands: give either `roller_speeds:` or wanted motions (`speed`, `spin`, `headings`), not both";
             return Err(located_at(at, message.into()));
         }
         return roller_speeds(rows, rollers);
@@ -454,10 +333,7 @@ fn validate_commands(
         Some(s) => {
             let x = finite(s, "commands.speed")?;
             if x < 0.0 {
-                return Err(located(
-                    s,
-                    format!("commands.speed must be >= 0 m/s, found {x}"),
-                ));
+                return Err(located(s, format!("commands.speed must be >= 0 m/s, found {x}")));
             }
             x
         }
@@ -467,10 +343,7 @@ fn validate_commands(
         Some(s) => match s.value {
             SpinSpec::Value(x) if x.is_finite() => x,
             SpinSpec::Value(x) => {
-                return Err(located(
-                    s,
-                    format!("commands.spin must be finite, found {x}"),
-                ));
+                return Err(located(s, format!("commands.spin must be finite, found {x}")));
             }
             SpinSpec::Free => 0.0,
         },
@@ -480,10 +353,7 @@ fn validate_commands(
         Some(h) => headings(h)?,
     };
     let free_spin = matches!(c.spin.as_ref().map(|s| &s.value), Some(SpinSpec::Free));
-    let list = headings
-        .into_iter()
-        .map(|h| WantedMotion::new(speed, h, spin))
-        .collect();
+    let list = headings.into_iter().map(|h| WantedMotion::new(speed, h, spin)).collect();
     let mut motions = Motions::new(list);
     motions.free_spin = free_spin;
     Ok(CommandSet::Motions(motions))
@@ -502,28 +372,18 @@ fn headings(h: &Spanned<HeadingsSpec>) -> Result<Vec<f64>, ProblemError> {
                 return Err(located(h, "commands.headings is an empty list".into()));
             }
             if let Some(x) = list.iter().find(|x| !x.is_finite()) {
-                return Err(located(
-                    h,
-                    format!("commands.headings must be finite degrees, found {x}"),
-                ));
+                return Err(located(h, format!("commands.headings must be finite degrees, found {x}")));
             }
             Ok(list.clone())
         }
         HeadingsSpec::Sweep(s) => {
-            let from = s
-                .from
-                .as_ref()
-                .map_or(Ok(0.0), |f| finite(f, "commands.headings.from"))?;
-            let to =
-                s.to.as_ref()
-                    .map_or(Ok(360.0), |t| finite(t, "commands.headings.to"))?;
+            let from = s.from.as_ref().map_or(Ok(0.0), |f| finite(f, "commands.headings.from"))?;
+            let to = s.to.as_ref().map_or(Ok(360.0), |t| finite(t, "commands.headings.to"))?;
             let count = s.count.value;
             if count < 1 || count as usize > MAX_COMMANDS {
                 return Err(located(
                     &s.count,
-                    format!(
-                        "commands.headings.count must be within 1..={MAX_COMMANDS}, found {count}"
-                    ),
+                    format!("commands.headings.count must be within 1..={MAX_COMMANDS}, found {count}"),
                 ));
             }
             Ok(sweep_headings(from, to, count as usize))
@@ -531,18 +391,12 @@ fn headings(h: &Spanned<HeadingsSpec>) -> Result<Vec<f64>, ProblemError> {
     }
 }
 
-fn roller_speeds(
-    rows: &Spanned<Vec<Spanned<Vec<Spanned<f64>>>>>,
-    rollers: usize,
-) -> Result<CommandSet, ProblemError> {
+fn roller_speeds(rows: &Spanned<Vec<Spanned<Vec<Spanned<f64>>>>>, rollers: usize) -> Result<CommandSet, ProblemError> {
     if rows.value.is_empty() {
         return Err(located(rows, "commands.roller_speeds has no rows".into()));
     }
     if rows.value.len() > MAX_COMMANDS {
-        return Err(located(
-            rows,
-            format!("commands.roller_speeds has more than {MAX_COMMANDS} rows"),
-        ));
+        return Err(located(rows, format!("commands.roller_speeds has more than {MAX_COMMANDS} rows")));
     }
     let mut speeds = Vec::with_capacity(rows.value.len() * rollers);
     for (k, row) in rows.value.iter().enumerate() {

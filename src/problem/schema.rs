@@ -147,16 +147,10 @@ impl<'de> Deserialize<'de> for AngleSpec {
                 Ok(AngleSpec::Fixed(x as f64))
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<AngleSpec, A::Error> {
-                let lo: f64 = seq
-                    .next_element()?
-                    .ok_or_else(|| de::Error::invalid_length(0, &self))?;
-                let hi: f64 = seq
-                    .next_element()?
-                    .ok_or_else(|| de::Error::invalid_length(1, &self))?;
+                let lo: f64 = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(0, &self))?;
+                let hi: f64 = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(1, &self))?;
                 if seq.next_element::<f64>()?.is_some() {
-                    return Err(de::Error::custom(
-                        "a range has exactly two numbers [lo, hi]",
-                    ));
+                    return Err(de::Error::custom("a range has exactly two numbers [lo, hi]"));
                 }
                 Ok(AngleSpec::Range(lo, hi))
             }
@@ -185,9 +179,7 @@ impl<'de> Deserialize<'de> for SpinSpec {
             fn visit_str<E: de::Error>(self, s: &str) -> Result<SpinSpec, E> {
                 match s {
                     "free" => Ok(SpinSpec::Free),
-                    _ => Err(E::custom(format!(
-                        "spin must be a number (rad/s) or `free`, found `{s}`"
-                    ))),
+                    _ => Err(E::custom(format!("spin must be a number (rad/s) or `free`, found `{s}`"))),
                 }
             }
         }
@@ -219,8 +211,7 @@ impl<'de> Deserialize<'de> for HeadingsSpec {
                 Ok(HeadingsSpec::List(list))
             }
             fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<HeadingsSpec, A::Error> {
-                SweepSpec::deserialize(de::value::MapAccessDeserializer::new(map))
-                    .map(HeadingsSpec::Sweep)
+                SweepSpec::deserialize(de::value::MapAccessDeserializer::new(map)).map(HeadingsSpec::Sweep)
             }
         }
         d.deserialize_any(V)

@@ -29,10 +29,7 @@ fn a_good_file_parses_with_defaults() {
 fn unknown_key_names_the_field_and_suggests() {
     let e = err("sphere: {radius: 0.1}\nlayout:\n  rollers:\n    - {azimuth: 0, elevaton: 10}\n");
     assert_eq!((e.line, e.column), (4, 20), "{e}");
-    assert!(
-        e.message.contains("elevaton") && e.message.contains("did you mean `elevation`"),
-        "{e}"
-    );
+    assert!(e.message.contains("elevaton") && e.message.contains("did you mean `elevation`"), "{e}");
 }
 
 #[test]
@@ -44,22 +41,12 @@ fn wrong_type_names_the_field_path() {
         8,
         "layout.rollers[0].azimuth",
     );
-    assert_err(
-        "sphere: {radius: x}\nlayout: {symmetric: {count: 3, elevation: 1}}\n",
-        1,
-        18,
-        "sphere.radius",
-    );
+    assert_err("sphere: {radius: x}\nlayout: {symmetric: {count: 3, elevation: 1}}\n", 1, 18, "sphere.radius");
 }
 
 #[test]
 fn nan_and_infinite_values_are_rejected_where_they_stand() {
-    assert_err(
-        "sphere: {radius: .nan}\nlayout: {symmetric: {count: 3, elevation: 1}}\n",
-        1,
-        18,
-        "sphere.radius",
-    );
+    assert_err("sphere: {radius: .nan}\nlayout: {symmetric: {count: 3, elevation: 1}}\n", 1, 18, "sphere.radius");
     assert_err(
         "sphere: {radius: 1}\nlayout: {symmetric: {count: 3, elevation: 1, tilt: .inf}}\n",
         2,
@@ -76,40 +63,20 @@ fn nan_and_infinite_values_are_rejected_where_they_stand() {
 
 #[test]
 fn negative_radius_and_bad_angles() {
-    assert_err(
-        "sphere: {radius: -1}\nlayout: {symmetric: {count: 3, elevation: 1}}\n",
-        1,
-        18,
-        "sphere.radius",
-    );
+    assert_err("sphere: {radius: -1}\nlayout: {symmetric: {count: 3, elevation: 1}}\n", 1, 18, "sphere.radius");
     assert_err(
         "sphere: {radius: 1}\nlayout: {symmetric: {count: 3, elevation: 91}}\n",
         2,
         43,
         "layout.symmetric.elevation",
     );
-    assert_err(
-        "sphere: {radius: 1}\nlayout: {symmetric: {count: 0, elevation: 1}}\n",
-        2,
-        29,
-        "layout.symmetric.count",
-    );
-    assert_err(
-        "sphere: {radius: 1}\nlayout: {symmetric: {count: 3, elevation: [10, 20]}}\n",
-        2,
-        43,
-        "design:",
-    );
+    assert_err("sphere: {radius: 1}\nlayout: {symmetric: {count: 0, elevation: 1}}\n", 2, 29, "layout.symmetric.count");
+    assert_err("sphere: {radius: 1}\nlayout: {symmetric: {count: 3, elevation: [10, 20]}}\n", 2, 43, "design:");
 }
 
 #[test]
 fn empty_layout_and_both_forms() {
-    assert_err(
-        "sphere: {radius: 1}\nlayout: {rollers: []}\n",
-        2,
-        19,
-        "layout.rollers",
-    );
+    assert_err("sphere: {radius: 1}\nlayout: {rollers: []}\n", 2, 19, "layout.rollers");
     assert_err("sphere: {radius: 1}\n", 1, 9, "layout");
     let both = "sphere: {radius: 1}\nlayout: {symmetric: {count: 3, elevation: 1}}\ncandidates: [{symmetric: {count: 3, elevation: 1}}]\n";
     assert_err(both, 3, 13, "candidates");
@@ -131,12 +98,7 @@ fn unknown_names_list_what_is_allowed() {
         15,
         "least-squares",
     );
-    assert_err(
-        "sphere: {radius: 1}\nlayout: {symmetric: {count: 3, elevation: 1, kind: wheel}}\n",
-        2,
-        52,
-        "omni",
-    );
+    assert_err("sphere: {radius: 1}\nlayout: {symmetric: {count: 3, elevation: 1, kind: wheel}}\n", 2, 52, "omni");
 }
 
 #[test]
@@ -151,30 +113,12 @@ fn malformed_and_empty_yaml_are_located_errors() {
 fn headings_forms() {
     let base = "sphere: {radius: 1}\nlayout: {symmetric: {count: 3, elevation: 1}}\ncommands:\n";
     let p = parse(&format!("{base}  headings: [0, 90, 450]\n")).unwrap();
-    let CommandSet::Motions(m) = &p.commands else {
-        panic!()
-    };
-    assert_eq!(
-        m.iter().map(|w| w.heading).collect::<Vec<_>>(),
-        vec![0.0, 90.0, 90.0]
-    );
-    let p = parse(&format!(
-        "{base}  headings: {{from: 10, to: 20, count: 4}}\n"
-    ))
-    .unwrap();
-    let CommandSet::Motions(m) = &p.commands else {
-        panic!()
-    };
-    assert_eq!(
-        m.iter().map(|w| w.heading).collect::<Vec<_>>(),
-        vec![10.0, 12.5, 15.0, 17.5]
-    );
-    assert_err(
-        &format!("{base}  headings: {{count: 0}}\n"),
-        4,
-        21,
-        "commands.headings.count",
-    );
+    let CommandSet::Motions(m) = &p.commands else { panic!() };
+    assert_eq!(m.iter().map(|w| w.heading).collect::<Vec<_>>(), vec![0.0, 90.0, 90.0]);
+    let p = parse(&format!("{base}  headings: {{from: 10, to: 20, count: 4}}\n")).unwrap();
+    let CommandSet::Motions(m) = &p.commands else { panic!() };
+    assert_eq!(m.iter().map(|w| w.heading).collect::<Vec<_>>(), vec![10.0, 12.5, 15.0, 17.5]);
+    assert_err(&format!("{base}  headings: {{count: 0}}\n"), 4, 21, "commands.headings.count");
     assert_err(&format!("{base}  headings: some\n"), 4, 13, "headings");
 }
 
