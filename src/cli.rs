@@ -6,6 +6,8 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand};
+
+mod optimize;
 use serde::Serialize;
 
 use spheredrive::problem::{self, Problem};
@@ -49,13 +51,13 @@ struct Cli {
 }
 
 #[derive(Args)]
-struct Output {
+pub struct Output {
     /// Machine-readable result on stdout, nothing else there.
     #[arg(long)]
-    json: bool,
+    pub json: bool,
     /// Folder (must exist) for the data files (JSON and per-command CSV).
     #[arg(long, value_name = "DIR")]
-    out: Option<PathBuf>,
+    pub out: Option<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -85,6 +87,22 @@ enum Command {
         #[arg(long, default_value_t = 12)]
         rows: usize,
     },
+    /// Run the file's design problem: the layout that slips least under its constraints.
+    Optimize {
+        /// Problem file (YAML) with a `design:` section.
+        file: Option<PathBuf>,
+        #[command(flatten)]
+        output: Output,
+        /// Seed for the search (overrides design.solver.seed).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+        /// Trade-off sweep: re-solve for each value, e.g. `holding.min=10:60:5` (from:to:step).
+        #[arg(long, value_name = "NAME=FROM:TO:STEP")]
+        sweep: Option<String>,
+    },
     /// Validate problem files without running them.
     Check {
         /// Problem files (YAML).
@@ -109,6 +127,9 @@ pub fn run() -> Result<(), Failure> {
         Command::Simulate { file, output, rows } => simulate_command(&file, &output, rows, None),
         Command::Inverse { file, output, rows } => simulate_command(&file, &output, rows, Some(DrivePolicy::Exact)),
         Command::Check { files } => check_command(&files),
+        Command::Optimize { file, output, seed, quiet, sweep } => {
+            optimize::run(file.as_deref(), &output, seed, quiet, sweep.as_deref())
+        }
     }
 }
 
@@ -229,12 +250,12 @@ fn paper_command(output: &Output) -> Result<(), Failure> {
     Ok(())
 }
 
-fn to_json<T: Serialize>(value: &T) -> Result<String, Failure> {
+pub fn to_json<T: Serialize>(value: &T) -> Result<String, Failure> {
     serde_json::to_string_pretty(value).map_err(|e| Failure::Other(format!("cannot encode JSON: {e}")))
 }
 
 /// Fails early, before any work, when `--out` is not a writable folder.
-fn check_out_dir(dir: Option<&Path>) -> Result<(), Failure> {
+pub fn check_out_dir(dir: Option<&Path>) -> Result<(), Failure> {
     let Some(dir) = dir else { return Ok(()) };
     if !dir.is_dir() {
         return Err(Failure::Input(format!("--out {}: no such folder (create it first)", dir.display())));
@@ -246,7 +267,7 @@ fn check_out_dir(dir: Option<&Path>) -> Result<(), Failure> {
 }
 
 /// Writes a file whole or not at all: a temporary file in the same folder, then a rename.
-fn write_atomic(path: &Path, contents: &str) -> Result<(), Failure> {
+pub fn write_atomic(path: &Path, contents: &str) -> Result<(), Failure> {
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
     let result = fs::File::create(&tmp)

@@ -20,6 +20,7 @@
 //! ```
 
 pub mod contact;
+pub mod design;
 pub mod drive;
 pub mod friction;
 pub mod geometry;

@@ -5,6 +5,8 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use crate::design::search::DesignResult;
+use crate::design::{Design, Evaluation, SolverSettings};
 use crate::drive::DrivePolicy;
 use crate::geometry::{Layout, reported_degrees};
 use crate::kinematics::Kinematics;
@@ -356,6 +358,114 @@ fn headings_list(at: &[f64]) -> String {
     if at.len() > 8 {
         return format!("every heading ({} samples)", at.len());
     }
-    let list: Vec<String> = at.iter().map(|h| format!("{h}°")).collect();
+    let degrees = |h: f64| if (h - h.round()).abs() < 1e-9 { format!("{}°", h.round()) } else { format!("{h:.3}°") };
+    let list: Vec<String> = at.iter().map(|h| degrees(*h)).collect();
     list.join(", ")
+}
+
+/// One design as written in JSON (`best`, `candidates[]`).
+#[derive(Debug, Clone, Serialize)]
+pub struct DesignJson {
+    pub layout: LayoutJson,
+    pub objective: f64,
+    pub feasible: bool,
+    /// Total constraint violation (degrees; 0 when feasible).
+    pub violation: f64,
+    pub summary: Option<Summary>,
+}
+
+impl From<&Evaluation> for DesignJson {
+    fn from(e: &Evaluation) -> Self {
+        let finite = |x: f64| if x.is_finite() { x } else { f64::MAX };
+        DesignJson {
+            layout: (&e.layout).into(),
+            objective: finite(e.objective),
+            feasible: e.feasible(),
+            violation: finite(e.violation),
+            summary: e.summary.clone(),
+        }
+    }
+}
+
+/// Solver settings and status as written in JSON.
+#[derive(Debug, Clone, Serialize)]
+pub struct SolverJson {
+    #[serde(flatten)]
+    pub settings: SolverSettings,
+    pub status: String,
+}
+
+/// The `optimize --json` document.
+#[derive(Debug, Clone, Serialize)]
+pub struct OptimizeJson {
+    pub name: String,
+    pub objective: &'static str,
+    pub model: ModelJson,
+    pub best: DesignJson,
+    pub candidates: Vec<DesignJson>,
+    pub evaluations: usize,
+    pub elapsed_s: f64,
+    pub feasible: bool,
+    pub solver: SolverJson,
+}
+
+/// Builds the `optimize` JSON of one search.
+pub fn optimize_json(name: &str, design: &Design, result: &DesignResult, elapsed_s: f64) -> OptimizeJson {
+    OptimizeJson {
+        name: name.to_string(),
+        objective: design.objective.name(),
+        model: (&design.model).into(),
+        best: (&result.best).into(),
+        candidates: result.candidates.iter().map(DesignJson::from).collect(),
+        evaluations: result.evaluations,
+        elapsed_s,
+        feasible: result.best.feasible(),
+        solver: SolverJson { settings: design.solver, status: result.status.clone() },
+    }
+}
+
+/// A human-readable report of one search.
+pub fn optimize_text(name: &str, design: &Design, result: &DesignResult, elapsed_s: f64) -> String {
+    let mut out = String::new();
+    let b = &result.best;
+    let verdict = if b.feasible() { "best feasible layout" } else { "NO FEASIBLE LAYOUT FOUND; closest" };
+    writeln!(out, "== {name}: {verdict}, {} {:.6}", design.objective.name(), b.objective).unwrap();
+    writeln!(out, "   {} evaluations in {elapsed_s:.3} s; {}", result.evaluations, result.status).unwrap();
+    for (i, r) in b.layout.rollers.iter().enumerate() {
+        writeln!(
+            out,
+            "   contact {}: {:<7} azimuth {:8.3}°  elevation {:7.3}°  tilt {:8.3}°",
+            i + 1,
+            r.kind.name(),
+            r.azimuth.to_degrees(),
+            r.elevation.to_degrees(),
+            r.tilt.to_degrees()
+        )
+        .unwrap();
+    }
+    if let Some(s) = &b.summary {
+        writeln!(
+            out,
+            "   slip ratio peak {}, mean {}, rms {}; transmission {}..{}; separation {}°",
+            fmt_opt(s.peak_slip_ratio, 4),
+            fmt_opt(s.mean_slip_ratio, 4),
+            fmt_opt(s.rms_slip_ratio, 4),
+            fmt_opt(s.min_transmission, 4),
+            fmt_opt(s.max_transmission, 4),
+            fmt_opt(b.layout.min_separation().map(f64::to_degrees), 2)
+        )
+        .unwrap();
+    }
+    if !b.feasible() {
+        writeln!(out, "   constraint violation {:.4}", b.violation).unwrap();
+    }
+    if result.candidates.len() > 1 {
+        writeln!(out, "   other distinct candidates:").unwrap();
+        for c in &result.candidates[1..] {
+            let angles: Vec<String> = c.params.iter().map(|x| format!("{:.2}°", x.to_degrees())).collect();
+            let state = if c.feasible() { "" } else { " (infeasible)" };
+            writeln!(out, "     {:.6}{state}  [{}]", c.objective, angles.join(", ")).unwrap();
+        }
+    }
+    out
 }

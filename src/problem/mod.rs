@@ -2,6 +2,7 @@
 //!
 //! The library reads text, not files: the caller names the source in its messages.
 
+mod design;
 mod schema;
 
 use std::fmt;
@@ -9,6 +10,7 @@ use std::fmt;
 use serde_saphyr::Spanned;
 
 use crate::contact::{ContactKind, SlipModel};
+use crate::design::Design;
 use crate::drive::{CommandSet, DrivePolicy, Motions, WantedMotion};
 use crate::geometry::{Layout, Roller};
 use schema::{AngleSpec, CommandsSpec, FileSpec, HeadingsSpec, RollerSpec, SpinSpec, SymmetricSpec};
@@ -61,6 +63,8 @@ pub struct Problem {
     pub layouts: Vec<NamedLayout>,
     /// True when the file gave `candidates:` rather than `layout:`.
     pub from_candidates: bool,
+    /// The design problem of `design:`, if any.
+    pub design: Option<Design>,
 }
 
 /// Parses and validates a problem file's text.
@@ -117,7 +121,7 @@ fn did_you_mean<'a>(field: &str, expected: &'a [String]) -> Option<&'a str> {
         .map(|(_, e)| e.as_str())
 }
 
-fn located<T>(s: &Spanned<T>, message: String) -> ProblemError {
+pub(super) fn located<T>(s: &Spanned<T>, message: String) -> ProblemError {
     located_at(s.referenced, message)
 }
 
@@ -139,18 +143,32 @@ fn validate(spec: FileSpec) -> Result<Problem, ProblemError> {
         return Err(located(&spec.sphere.value.radius, format!("sphere.radius must be > 0 m, found {radius}")));
     }
     let model = validate_model(spec.model.as_ref())?;
-    let layouts = validate_layouts(&spec, radius)?;
-    let n = layouts[0].layout.len();
+    let design = spec.design.as_ref().map(design::validate).transpose()?;
+    let layouts = match (&spec.layout, &spec.candidates, &design) {
+        (None, None, Some(_)) => Vec::new(),
+        _ => validate_layouts(&spec, radius)?,
+    };
+    let n = layouts.first().map_or_else(|| design.as_ref().map_or(0, |d| d.contacts()), |l| l.layout.len());
     let commands = match &spec.commands {
         Some(c) => validate_commands(c, n)?,
         None => CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360),
     };
+    let design = design.map(|d| Design {
+        radius,
+        template: d.template,
+        constraints: d.constraints,
+        objective: d.objective,
+        solver: d.solver,
+        commands: commands.clone(),
+        model,
+    });
     Ok(Problem {
         name: spec.name.clone().unwrap_or_else(|| "unnamed problem".to_string()),
         model,
         commands,
         layouts,
         from_candidates: spec.candidates.is_some(),
+        design,
     })
 }
 
@@ -195,7 +213,9 @@ fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Vec<NamedLayout>, Pr
     let name = spec.name.clone().unwrap_or_else(|| "layout".to_string());
     match (&spec.layout, &spec.candidates) {
         (Some(_), Some(c)) => Err(located(c, "give either `layout:` or `candidates:`, not both".into())),
-        (None, None) => Err(located(&spec.sphere, "the file needs a `layout:` or a `candidates:` list".into())),
+        (None, None) => {
+            Err(located(&spec.sphere, "the file needs a `layout:`, a `candidates:` list or a `design:`".into()))
+        }
         (Some(l), None) => {
             let layout = validate_layout(&l.value.layout(), l, "layout", radius)?;
             Ok(vec![NamedLayout { name, layout }])
@@ -267,7 +287,7 @@ fn elevation(s: &Spanned<AngleSpec>, field: &str) -> Result<f64, ProblemError> {
     Ok(x)
 }
 
-fn kind(s: &Option<Spanned<String>>, field: &str) -> Result<ContactKind, ProblemError> {
+pub(super) fn kind(s: &Option<Spanned<String>>, field: &str) -> Result<ContactKind, ProblemError> {
     match s {
         None => Ok(ContactKind::Roller),
         Some(k) => ContactKind::from_name(&k.value).ok_or_else(|| {
@@ -276,7 +296,7 @@ fn kind(s: &Option<Spanned<String>>, field: &str) -> Result<ContactKind, Problem
     }
 }
 
-fn weight(s: &Option<Spanned<f64>>, field: &str) -> Result<f64, ProblemError> {
+pub(super) fn weight(s: &Option<Spanned<f64>>, field: &str) -> Result<f64, ProblemError> {
     let Some(w) = s else { return Ok(1.0) };
     let x = finite(w, &format!("{field}.weight"))?;
     if x < 0.0 {

@@ -24,6 +24,43 @@ pub struct FileSpec {
     pub commands: Option<Spanned<CommandsSpec>>,
     pub layout: Option<Spanned<LayoutSpec>>,
     pub candidates: Option<Spanned<Vec<Spanned<CandidateSpec>>>>,
+    pub design: Option<Spanned<DesignSpec>>,
+}
+
+/// `design:` a layout template with free ranges, constraints, objective and solver.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignSpec {
+    pub rollers: Option<RollerList>,
+    pub symmetric: Option<Spanned<SymmetricSpec>>,
+    pub constraints: Option<ConstraintsSpec>,
+    pub objective: Option<Spanned<String>>,
+    pub solver: Option<SolverSpec>,
+}
+
+impl DesignSpec {
+    /// The layout part.
+    pub fn layout(&self) -> LayoutParts<'_> {
+        (&self.rollers, &self.symmetric)
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ConstraintsSpec {
+    pub holding: Option<Spanned<AngleSpec>>,
+    pub min_separation: Option<Spanned<f64>>,
+    pub min_transmission: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSpec {
+    pub method: Option<Spanned<String>>,
+    pub iterations: Option<Spanned<i64>>,
+    pub population: Option<Spanned<i64>>,
+    pub restarts: Option<Spanned<i64>>,
+    pub seed: Option<Spanned<i64>>,
 }
 
 #[derive(Debug, Deserialize)]

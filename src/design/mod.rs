@@ -1,0 +1,287 @@
+//! Design optimisation (DESIGN §5): which arrangement minimises slip over the motions the
+//! machine must make, under hard holding constraints.
+//!
+//! A [`Design`] names a layout template whose angles are fixed or free in a range, the
+//! constraints, the objective and the solver settings. [`Design::evaluate`] scores one
+//! parameter vector; [`search::optimize`] finds the best.
+
+pub mod search;
+
+use serde::Serialize;
+
+use crate::contact::ContactKind;
+use crate::drive::CommandSet;
+use crate::geometry::{Layout, Roller};
+use crate::kinematics::Kinematics;
+use crate::metrics::Summary;
+use crate::simulation::{Model, summarize};
+
+/// An angle of the template (radians): fixed, or free within [lo, hi].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Angle {
+    /// A fixed value.
+    Fixed(f64),
+    /// A free parameter within the range.
+    Free(f64, f64),
+}
+
+/// One contact of the template.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RollerTemplate {
+    /// θ1.
+    pub azimuth: Angle,
+    /// θ2, the holding angle.
+    pub elevation: Angle,
+    /// ψ.
+    pub tilt: Angle,
+    /// Contact kind.
+    pub kind: ContactKind,
+    /// c_i = μ_i N_i.
+    pub weight: f64,
+}
+
+/// The layout family searched.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Template {
+    /// N-fold symmetry: azimuths offset + 360°·j/N, one elevation and one tilt for all.
+    Symmetric { count: usize, first: RollerTemplate },
+    /// Every contact with its own angles.
+    Rollers(Vec<RollerTemplate>),
+}
+
+/// Hard constraints (radians where angles).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Constraints {
+    /// Every elevation within [min, max].
+    pub holding: Option<(f64, f64)>,
+    /// Smallest great-circle angle between contact points.
+    pub min_separation: Option<f64>,
+    /// Smallest achieved / commanded speed over the commands.
+    pub min_transmission: Option<f64>,
+}
+
+/// What is minimised, over the command set: slip divided by commanded speed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Objective {
+    /// max over commands and contacts.
+    PeakSlip,
+    /// mean over commands and contacts.
+    MeanSlip,
+    /// root mean square over commands and contacts.
+    RmsSlip,
+    /// Condition number σ_max/σ_min of K (1 = isotropic map from roller speeds to ω);
+    /// a layout that cannot make every ω (rank < 3) violates it.
+    Condition,
+}
+
+impl Objective {
+    /// The name used in files and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Objective::PeakSlip => "peak-slip",
+            Objective::MeanSlip => "mean-slip",
+            Objective::RmsSlip => "rms-slip",
+            Objective::Condition => "condition",
+        }
+    }
+
+    /// The objective's value from a summary (absolute slip where there is no commanded speed).
+    pub fn of(self, s: &Summary) -> f64 {
+        match self {
+            Objective::PeakSlip => s.peak_slip_ratio.unwrap_or(s.peak_slip),
+            Objective::MeanSlip => s.mean_slip_ratio.unwrap_or(s.mean_slip),
+            Objective::RmsSlip => s.rms_slip_ratio.unwrap_or(s.rms_slip),
+            Objective::Condition => s.condition.unwrap_or(f64::INFINITY),
+        }
+    }
+}
+
+/// Which search to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Particle swarm over the box, then Nelder-Mead polish from the best points.
+    ParticleSwarm,
+    /// Nelder-Mead from `restarts` seeded random starts.
+    NelderMead,
+}
+
+impl Method {
+    /// The name used in files and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::ParticleSwarm => "particle-swarm",
+            Method::NelderMead => "nelder-mead",
+        }
+    }
+}
+
+/// Solver settings (`design.solver`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SolverSettings {
+    /// Search method.
+    #[serde(serialize_with = "method_name")]
+    pub method: Method,
+    /// Iterations of the swarm, and of each Nelder-Mead run.
+    pub iterations: u64,
+    /// Particles in the swarm.
+    pub population: usize,
+    /// Nelder-Mead starts.
+    pub restarts: usize,
+    /// Seed of every random choice: the same seed gives the same result.
+    pub seed: u64,
+}
+
+fn method_name<S: serde::Serializer>(m: &Method, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(m.name())
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        SolverSettings { method: Method::ParticleSwarm, iterations: 200, population: 40, restarts: 8, seed: 1 }
+    }
+}
+
+/// A complete design problem.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Design {
+    /// Sphere radius (m).
+    pub radius: f64,
+    /// The layout family.
+    pub template: Template,
+    /// Hard constraints.
+    pub constraints: Constraints,
+    /// What is minimised.
+    pub objective: Objective,
+    /// How.
+    pub solver: SolverSettings,
+    /// The motions the machine must make.
+    pub commands: CommandSet,
+    /// Slip model and drive policy.
+    pub model: Model,
+}
+
+/// Designs that violate a constraint cost this much more than any feasible one.
+pub const INFEASIBLE: f64 = 1e6;
+
+/// One scored parameter vector.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// The free parameters (radians).
+    pub params: Vec<f64>,
+    /// The layout they give.
+    pub layout: Layout,
+    /// Metrics over the command set (`None` if the friction solve failed).
+    pub summary: Option<Summary>,
+    /// The objective (slip ratio).
+    pub objective: f64,
+    /// Total constraint violation (degrees, or 100 × transmission shortfall); 0 = feasible.
+    pub violation: f64,
+}
+
+impl Evaluation {
+    /// True when every constraint holds.
+    pub fn feasible(&self) -> bool {
+        self.violation == 0.0
+    }
+
+    /// What the search minimises: the objective if feasible, else [`INFEASIBLE`] + violation.
+    pub fn cost(&self) -> f64 {
+        if self.feasible() { self.objective } else { INFEASIBLE + self.violation }
+    }
+}
+
+impl Design {
+    /// Bounds [lo, hi] of the free parameters, in template order (azimuth, elevation, tilt).
+    pub fn bounds(&self) -> Vec<(f64, f64)> {
+        let free = |t: &RollerTemplate| {
+            [t.azimuth, t.elevation, t.tilt].into_iter().filter_map(|a| match a {
+                Angle::Free(lo, hi) => Some((lo, hi)),
+                Angle::Fixed(_) => None,
+            })
+        };
+        match &self.template {
+            Template::Symmetric { first, .. } => free(first).collect(),
+            Template::Rollers(list) => list.iter().flat_map(free).collect(),
+        }
+    }
+
+    /// The layout of a parameter vector (values clamped into their bounds).
+    pub fn layout(&self, params: &[f64]) -> Layout {
+        let mut next = params.iter().copied();
+        let mut take = |a: Angle| match a {
+            Angle::Fixed(x) => x,
+            Angle::Free(lo, hi) => next.next().unwrap_or(lo).clamp(lo, hi),
+        };
+        let mut roller = |t: &RollerTemplate| {
+            let (azimuth, elevation, tilt) = (take(t.azimuth), take(t.elevation), take(t.tilt));
+            Roller { azimuth, elevation, tilt, kind: t.kind, weight: t.weight }
+        };
+        match &self.template {
+            Template::Symmetric { count, first } => Layout::symmetric(self.radius, *count, roller(first)),
+            Template::Rollers(list) => Layout::new(self.radius, list.iter().map(roller).collect()),
+        }
+    }
+
+    /// Scores one parameter vector: layout, summary, objective and constraint violation.
+    pub fn evaluate(&self, params: &[f64]) -> Evaluation {
+        let layout = self.layout(params);
+        let params: Vec<f64> = self.bounds().iter().zip(params).map(|((lo, hi), x)| x.clamp(*lo, *hi)).collect();
+        let mut violation = self.geometric_violation(&layout);
+        let summary = summarize(&Kinematics::new(&layout), &self.commands, self.model).ok();
+        let objective = match &summary {
+            Some(s) => {
+                violation += s.infeasible_commands as f64;
+                if self.objective == Objective::Condition {
+                    violation += 3usize.saturating_sub(s.rank) as f64;
+                }
+                if let (Some(min), Some(t)) = (self.constraints.min_transmission, s.min_transmission) {
+                    violation += 100.0 * (min - t).max(0.0);
+                }
+                self.objective.of(s)
+            }
+            None => {
+                violation += INFEASIBLE;
+                f64::INFINITY
+            }
+        };
+        Evaluation { params, layout, summary, objective, violation }
+    }
+
+    /// Holding and separation shortfalls in degrees.
+    fn geometric_violation(&self, layout: &Layout) -> f64 {
+        let mut v = 0.0;
+        if let Some((lo, hi)) = self.constraints.holding {
+            for r in &layout.rollers {
+                v += (lo - r.elevation).max(0.0).to_degrees() + (r.elevation - hi).max(0.0).to_degrees();
+            }
+        }
+        if let Some(min) = self.constraints.min_separation {
+            let normals: Vec<_> = layout.rollers.iter().map(|r| r.frame().normal).collect();
+            for (i, a) in normals.iter().enumerate() {
+                for b in &normals[i + 1..] {
+                    v += (min - a.cross(b).norm().atan2(a.dot(b))).max(0.0).to_degrees();
+                }
+            }
+        }
+        v
+    }
+}
+
+/// Names of the design settings a trade-off sweep can vary.
+pub const SWEEPABLE: [&str; 4] = ["holding.min", "holding.max", "min_separation", "min_transmission"];
+
+impl Design {
+    /// Sets one constraint by name (angles in degrees), for trade-off sweeps.
+    pub fn set(&mut self, parameter: &str, value: f64) -> Result<(), String> {
+        let c = &mut self.constraints;
+        let holding = c.holding.unwrap_or((-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2));
+        match parameter {
+            "holding.min" => c.holding = Some((value.to_radians(), holding.1)),
+            "holding.max" => c.holding = Some((holding.0, value.to_radians())),
+            "min_separation" => c.min_separation = Some(value.to_radians()),
+            "min_transmission" => c.min_transmission = Some(value),
+            other => return Err(format!("`{other}` cannot be swept; allowed: {}", SWEEPABLE.join(", "))),
+        }
+        Ok(())
+    }
+}

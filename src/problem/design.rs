@@ -1,0 +1,183 @@
+//! Validation of `design:` (DESIGN §5-§6): template, constraints, objective, solver.
+
+use serde_saphyr::Spanned;
+
+use super::schema::{AngleSpec, ConstraintsSpec, DesignSpec, RollerSpec, SolverSpec, SymmetricSpec};
+use super::{MAX_CONTACTS, ProblemError, kind, located, weight};
+use crate::design::{Angle, Constraints, Method, Objective, RollerTemplate, SolverSettings, Template};
+
+/// The validated parts of `design:` that do not depend on the rest of the file.
+pub struct DesignParts {
+    pub template: Template,
+    pub constraints: Constraints,
+    pub objective: Objective,
+    pub solver: SolverSettings,
+}
+
+impl DesignParts {
+    /// Number of contacts of the template.
+    pub fn contacts(&self) -> usize {
+        match &self.template {
+            Template::Symmetric { count, .. } => *count,
+            Template::Rollers(list) => list.len(),
+        }
+    }
+}
+
+pub fn validate(spec: &Spanned<DesignSpec>) -> Result<DesignParts, ProblemError> {
+    let d = &spec.value;
+    let template = match d.layout() {
+        (Some(_), Some(s)) => {
+            return Err(located(s, "design: give either `rollers:` or `symmetric:`, not both".into()));
+        }
+        (None, None) => return Err(located(spec, "design needs `rollers:` or `symmetric:`".into())),
+        (Some(list), None) => {
+            if list.value.is_empty() || list.value.len() > MAX_CONTACTS {
+                return Err(located(list, format!("design.rollers needs 1..={MAX_CONTACTS} contacts")));
+            }
+            let rollers = list.value.iter().enumerate().map(|(i, r)| roller(r, &format!("design.rollers[{i}]")));
+            Template::Rollers(rollers.collect::<Result<_, _>>()?)
+        }
+        (None, Some(s)) => symmetric(s)?,
+    };
+    Ok(DesignParts {
+        template,
+        constraints: constraints(d.constraints.as_ref())?,
+        objective: objective(d.objective.as_ref())?,
+        solver: solver(d.solver.as_ref())?,
+    })
+}
+
+/// An angle that may be a range; `elevation` ranges must stay within [-90, 90].
+fn angle(s: &Spanned<AngleSpec>, field: &str, elevation: bool) -> Result<Angle, ProblemError> {
+    let check = |x: f64| -> Result<f64, ProblemError> {
+        if !x.is_finite() {
+            return Err(located(s, format!("{field} must be finite degrees, found {x}")));
+        }
+        if elevation && !(-90.0..=90.0).contains(&x) {
+            return Err(located(s, format!("{field} must be within [-90, 90] degrees, found {x}")));
+        }
+        Ok(x.to_radians())
+    };
+    match s.value {
+        AngleSpec::Fixed(x) => Ok(Angle::Fixed(check(x)?)),
+        AngleSpec::Range(lo, hi) => {
+            let (lo, hi) = (check(lo)?, check(hi)?);
+            if lo > hi {
+                let (a, b) = (lo.to_degrees(), hi.to_degrees());
+                return Err(located(s, format!("{field}: range [{a}, {b}] has lo > hi")));
+            }
+            Ok(if lo == hi { Angle::Fixed(lo) } else { Angle::Free(lo, hi) })
+        }
+    }
+}
+
+fn optional(s: &Option<Spanned<AngleSpec>>, field: &str) -> Result<Angle, ProblemError> {
+    s.as_ref().map_or(Ok(Angle::Fixed(0.0)), |a| angle(a, field, false))
+}
+
+fn roller(spec: &Spanned<RollerSpec>, field: &str) -> Result<RollerTemplate, ProblemError> {
+    let r = &spec.value;
+    Ok(RollerTemplate {
+        azimuth: angle(&r.azimuth, &format!("{field}.azimuth"), false)?,
+        elevation: angle(&r.elevation, &format!("{field}.elevation"), true)?,
+        tilt: optional(&r.tilt, &format!("{field}.tilt"))?,
+        kind: kind(&r.kind, field)?,
+        weight: weight(&r.weight, field)?,
+    })
+}
+
+fn symmetric(spec: &Spanned<SymmetricSpec>) -> Result<Template, ProblemError> {
+    let s = &spec.value;
+    let field = "design.symmetric";
+    let count = s.count.value;
+    if count < 1 || count as usize > MAX_CONTACTS {
+        return Err(located(&s.count, format!("{field}.count must be within 1..={MAX_CONTACTS}, found {count}")));
+    }
+    let first = RollerTemplate {
+        azimuth: optional(&s.azimuth, &format!("{field}.azimuth"))?,
+        elevation: angle(&s.elevation, &format!("{field}.elevation"), true)?,
+        tilt: optional(&s.tilt, &format!("{field}.tilt"))?,
+        kind: kind(&s.kind, field)?,
+        weight: weight(&s.weight, field)?,
+    };
+    Ok(Template::Symmetric { count: count as usize, first })
+}
+
+fn constraints(spec: Option<&ConstraintsSpec>) -> Result<Constraints, ProblemError> {
+    let Some(c) = spec else { return Ok(Constraints::default()) };
+    let holding = match &c.holding {
+        None => None,
+        Some(h) => match angle(h, "design.constraints.holding", true)? {
+            Angle::Free(lo, hi) => Some((lo, hi)),
+            Angle::Fixed(x) if matches!(h.value, AngleSpec::Range(..)) => Some((x, x)),
+            Angle::Fixed(_) => {
+                return Err(located(h, "design.constraints.holding must be a range [min, max] in degrees".into()));
+            }
+        },
+    };
+    let nonnegative = |s: &Option<Spanned<f64>>, field: &str, max: f64| -> Result<Option<f64>, ProblemError> {
+        let Some(x) = s else { return Ok(None) };
+        if !x.value.is_finite() || x.value < 0.0 || x.value > max {
+            return Err(located(x, format!("{field} must be within [0, {max}], found {}", x.value)));
+        }
+        Ok(Some(x.value))
+    };
+    Ok(Constraints {
+        holding,
+        min_separation: nonnegative(&c.min_separation, "design.constraints.min_separation", 180.0)?
+            .map(f64::to_radians),
+        min_transmission: nonnegative(&c.min_transmission, "design.constraints.min_transmission", 10.0)?,
+    })
+}
+
+fn objective(spec: Option<&Spanned<String>>) -> Result<Objective, ProblemError> {
+    let Some(o) = spec else { return Ok(Objective::PeakSlip) };
+    match o.value.as_str() {
+        "peak-slip" => Ok(Objective::PeakSlip),
+        "mean-slip" => Ok(Objective::MeanSlip),
+        "rms-slip" => Ok(Objective::RmsSlip),
+        "condition" => Ok(Objective::Condition),
+        other => {
+            let message =
+                format!("design.objective `{other}` is unknown; allowed: peak-slip, mean-slip, rms-slip, condition");
+            Err(located(o, message))
+        }
+    }
+}
+
+fn solver(spec: Option<&SolverSpec>) -> Result<SolverSettings, ProblemError> {
+    let mut s = SolverSettings::default();
+    let Some(spec) = spec else { return Ok(s) };
+    if let Some(m) = &spec.method {
+        s.method = match m.value.as_str() {
+            "particle-swarm" => Method::ParticleSwarm,
+            "nelder-mead" => Method::NelderMead,
+            other => {
+                let message =
+                    format!("design.solver.method `{other}` is unknown; allowed: particle-swarm, nelder-mead");
+                return Err(located(m, message));
+            }
+        };
+    }
+    let count = |x: &Option<Spanned<i64>>, field: &str, min: i64, max: i64| -> Result<Option<i64>, ProblemError> {
+        let Some(v) = x else { return Ok(None) };
+        if v.value < min || v.value > max {
+            return Err(located(v, format!("design.solver.{field} must be within {min}..={max}, found {}", v.value)));
+        }
+        Ok(Some(v.value))
+    };
+    if let Some(n) = count(&spec.iterations, "iterations", 1, 1_000_000)? {
+        s.iterations = n as u64;
+    }
+    if let Some(n) = count(&spec.population, "population", 2, 100_000)? {
+        s.population = n as usize;
+    }
+    if let Some(n) = count(&spec.restarts, "restarts", 0, 10_000)? {
+        s.restarts = n as usize;
+    }
+    if let Some(n) = count(&spec.seed, "seed", 0, i64::MAX)? {
+        s.seed = n as u64;
+    }
+    Ok(s)
+}
