@@ -43,7 +43,7 @@ impl CostFunction for Cost<'_> {
 
     fn cost(&self, params: &Vec<f64>) -> Result<f64, Error> {
         let n = self.evaluations.fetch_add(1, Ordering::Relaxed) + 1;
-        if n % 256 == 0 {
+        if n.is_multiple_of(256) {
             (self.progress)(n);
         }
         Ok(self.design.evaluate(params).cost())
