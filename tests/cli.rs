@@ -231,3 +231,72 @@ fn inverse_needs_wanted_motions_and_least_squares() {
     assert_eq!(code, 2);
     assert!(err.contains(":2:31: model.drive `exact`"), "{err}");
 }
+
+/// The optimize JSON without its one run-dependent field, the wall time.
+fn without_elapsed(mut v: Value) -> Value {
+    v.as_object_mut().unwrap().remove("elapsed_s");
+    v
+}
+
+#[test]
+fn optimize_finds_the_closed_form_and_is_reproducible() {
+    let file = problem("design-paper-holder.yaml");
+    let a = json_of(&["optimize", &file, "--json"]);
+    assert_eq!(a["feasible"], true);
+    assert!((a["best"]["objective"].as_f64().unwrap() / 20f64.to_radians().sin() - 1.0).abs() < 1e-3);
+    assert!((a["best"]["layout"]["rollers"][0]["elevation"].as_f64().unwrap() - 20.0).abs() < 0.01);
+    for key in ["name", "best", "evaluations", "elapsed_s", "feasible", "solver", "candidates"] {
+        assert!(a.get(key).is_some(), "{key}");
+    }
+    let b = json_of(&["optimize", &file, "--json"]);
+    assert_eq!(without_elapsed(a.clone()), without_elapsed(b), "same file and seed, same result");
+    let c = json_of(&["optimize", &file, "--json", "--seed", "5"]);
+    assert_eq!(c["solver"]["seed"], 5);
+}
+
+#[test]
+fn optimize_without_a_feasible_layout_exits_1_with_the_closest() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("impossible.yaml");
+    let roller = "    - {azimuth: [0, 360], elevation: [50, 60]}\n";
+    fs::write(&f, format!("sphere: {{radius: 0.1}}\ndesign:\n  rollers:\n{roller}{roller}{roller}  constraints: {{holding: [50, 60], min_separation: 170}}\n  solver: {{iterations: 20, population: 10, restarts: 1}}\n")).unwrap();
+    let out = bin().args(["optimize", f.to_str().unwrap(), "--json"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["feasible"], false);
+    assert!(v["best"]["violation"].as_f64().unwrap() > 0.0);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no feasible layout"));
+}
+
+#[test]
+fn optimize_explains_a_missing_file_and_a_missing_design() {
+    let (code, err) = failure(&["optimize"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("needs a problem file with a `design:` section"), "{err}");
+    let (code, err) = failure(&["optimize", &problem("paper.yaml")]);
+    assert_eq!(code, 2);
+    assert!(err.contains("no `design:` section"), "{err}");
+}
+
+#[test]
+fn optimize_sweeps_the_holding_angle() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = bin()
+        .args(["optimize", &problem("design-paper-holder.yaml"), "--sweep", "holding.min=20:40:10", "--json", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3);
+    // Closed form: the best peak slip ratio is sin(holding.min).
+    for p in points {
+        let want = p["value"].as_f64().unwrap().to_radians().sin();
+        assert!((p["objective"].as_f64().unwrap() / want - 1.0).abs() < 1e-3, "{p}");
+    }
+    assert!(dir.path().join("sweep.json").exists());
+    let (code, err) = failure(&["optimize", &problem("design-paper-holder.yaml"), "--sweep", "holding.min=20"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("NAME=FROM:TO:STEP"), "{err}");
+}

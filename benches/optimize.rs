@@ -1,0 +1,43 @@
+//! The design search (issue 4): the nine-parameter free three-roller holder (every azimuth,
+//! elevation and tilt free, min_separation 30°, 180 headings, exact drive), and every
+//! shipped design problem.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use spheredrive::design::search::optimize;
+use spheredrive::problem;
+
+const FREE9: &str = "sphere: {radius: 0.1}
+model: {slip: least-squares, drive: exact}
+commands: {speed: 1.0, headings: {from: 0, to: 360, count: 180}}
+design:
+  rollers:
+    - {azimuth: [0, 360], elevation: [20, 60], tilt: [-90, 90]}
+    - {azimuth: [0, 360], elevation: [20, 60], tilt: [-90, 90]}
+    - {azimuth: [0, 360], elevation: [20, 60], tilt: [-90, 90]}
+  constraints: {holding: [20, 60], min_separation: 30}
+  solver: {method: particle-swarm, iterations: 150, population: 40, restarts: 8, seed: 1}
+";
+
+fn searches(c: &mut Criterion) {
+    let mut group = c.benchmark_group("optimize");
+    group.sample_size(10);
+    let design = problem::parse(FREE9).unwrap().design.unwrap();
+    let r = optimize(&design, &|_| {});
+    let gap = r.best.objective / 20f64.to_radians().sin() - 1.0;
+    eprintln!(
+        "nine free angles: objective {:.6} ({:+.4}% from sin 20°), {} evaluations",
+        r.best.objective,
+        100.0 * gap,
+        r.evaluations
+    );
+    group.bench_function("nine free angles, 180 headings", |b| b.iter(|| optimize(&design, &|_| {})));
+    for name in ["design-paper-holder", "design-dribbler", "design-ballbot", "design-four-roller"] {
+        let text = std::fs::read_to_string(format!("{}/problems/{name}.yaml", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        let design = problem::parse(&text).unwrap().design.unwrap();
+        group.bench_function(name, |b| b.iter(|| optimize(&design, &|_| {})));
+    }
+    group.finish();
+}
+
+criterion_group!(benches, searches);
+criterion_main!(benches);
