@@ -219,25 +219,30 @@ fn fmt_opt(x: Option<f64>, digits: usize) -> String {
     x.map_or_else(|| "-".to_string(), |v| format!("{v:.digits$}"))
 }
 
+/// One line per contact: kind, angles in degrees, weight.
+fn contact_lines(layout: &Layout) -> String {
+    let mut out = String::new();
+    for (i, r) in layout.rollers.iter().enumerate() {
+        let (a, e, t) = (r.azimuth.to_degrees(), r.elevation.to_degrees(), r.tilt.to_degrees());
+        let kind = r.kind.name();
+        writeln!(
+            out,
+            "   contact {}: {kind:<7} azimuth {a:8.3}°  elevation {e:7.3}°  tilt {t:8.3}°  weight {}",
+            i + 1,
+            r.weight
+        )
+        .unwrap();
+    }
+    out
+}
+
 /// A human-readable summary and command table of one simulation. At most `rows` commands
 /// are listed (evenly spaced); `--json` or `--out` give all of them.
 pub fn simulation_text(name: &str, layout: &Layout, kin: &Kinematics, sim: &Simulation, rows: usize) -> String {
     let mut out = String::new();
     let s = &sim.summary;
     writeln!(out, "== {name}: {} contacts, r = {} m", layout.len(), layout.radius).unwrap();
-    for (i, r) in layout.rollers.iter().enumerate() {
-        writeln!(
-            out,
-            "   contact {}: {:<7} azimuth {:8.3}°  elevation {:7.3}°  tilt {:8.3}°  weight {}",
-            i + 1,
-            r.kind.name(),
-            r.azimuth.to_degrees(),
-            r.elevation.to_degrees(),
-            r.tilt.to_degrees(),
-            r.weight
-        )
-        .unwrap();
-    }
+    out.push_str(&contact_lines(layout));
     writeln!(
         out,
         "   slip: peak {:.4} m/s, mean {:.4}, rms {:.4}; slip ratio peak {}, mean {}",
@@ -431,18 +436,7 @@ pub fn optimize_text(name: &str, design: &Design, result: &DesignResult, elapsed
     let verdict = if b.feasible() { "best feasible layout" } else { "NO FEASIBLE LAYOUT FOUND; closest" };
     writeln!(out, "== {name}: {verdict}, {} {:.6}", design.objective.name(), b.objective).unwrap();
     writeln!(out, "   {} evaluations in {elapsed_s:.3} s; {}", result.evaluations, result.status).unwrap();
-    for (i, r) in b.layout.rollers.iter().enumerate() {
-        writeln!(
-            out,
-            "   contact {}: {:<7} azimuth {:8.3}°  elevation {:7.3}°  tilt {:8.3}°",
-            i + 1,
-            r.kind.name(),
-            r.azimuth.to_degrees(),
-            r.elevation.to_degrees(),
-            r.tilt.to_degrees()
-        )
-        .unwrap();
-    }
+    out.push_str(&contact_lines(&b.layout));
     if let Some(s) = &b.summary {
         writeln!(
             out,

@@ -40,6 +40,23 @@ pub struct RollerTemplate {
     pub weight: f64,
 }
 
+impl Angle {
+    /// The value, or the lower bound of a range.
+    pub fn lower(self) -> f64 {
+        match self {
+            Angle::Fixed(x) | Angle::Free(x, _) => x,
+        }
+    }
+}
+
+impl RollerTemplate {
+    /// The contact with every free angle at its lower bound (exact for fixed templates).
+    pub fn at_lower_bounds(&self) -> Roller {
+        let (azimuth, elevation, tilt) = (self.azimuth.lower(), self.elevation.lower(), self.tilt.lower());
+        Roller { azimuth, elevation, tilt, kind: self.kind, weight: self.weight }
+    }
+}
+
 /// The layout family searched.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Template {

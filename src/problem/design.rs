@@ -35,10 +35,13 @@ pub fn validate(spec: &Spanned<DesignSpec>) -> Result<DesignParts, ProblemError>
             if list.value.is_empty() || list.value.len() > MAX_CONTACTS {
                 return Err(located(list, format!("design.rollers needs 1..={MAX_CONTACTS} contacts")));
             }
-            let rollers = list.value.iter().enumerate().map(|(i, r)| roller(r, &format!("design.rollers[{i}]")));
+            let rollers = list.value.iter().enumerate().map(|(i, r)| roller(r, &format!("design.rollers[{i}]"), true));
             Template::Rollers(rollers.collect::<Result<_, _>>()?)
         }
-        (None, Some(s)) => symmetric(s)?,
+        (None, Some(s)) => {
+            let (count, first) = symmetric(s, "design.symmetric", true)?;
+            Template::Symmetric { count, first }
+        }
     };
     Ok(DesignParts {
         template,
@@ -48,8 +51,11 @@ pub fn validate(spec: &Spanned<DesignSpec>) -> Result<DesignParts, ProblemError>
     })
 }
 
-/// An angle that may be a range; `elevation` ranges must stay within [-90, 90].
-fn angle(s: &Spanned<AngleSpec>, field: &str, elevation: bool) -> Result<Angle, ProblemError> {
+/// An angle in degrees, or a range if `ranges` (under `design:`); elevations within [-90, 90].
+fn angle(s: &Spanned<AngleSpec>, field: &str, elevation: bool, ranges: bool) -> Result<Angle, ProblemError> {
+    if !ranges && matches!(s.value, AngleSpec::Range(..)) {
+        return Err(located(s, format!("{field}: a range [lo, hi] is only allowed under `design:`")));
+    }
     let check = |x: f64| -> Result<f64, ProblemError> {
         if !x.is_finite() {
             return Err(located(s, format!("{field} must be finite degrees, found {x}")));
@@ -72,43 +78,48 @@ fn angle(s: &Spanned<AngleSpec>, field: &str, elevation: bool) -> Result<Angle, 
     }
 }
 
-fn optional(s: &Option<Spanned<AngleSpec>>, field: &str) -> Result<Angle, ProblemError> {
-    s.as_ref().map_or(Ok(Angle::Fixed(0.0)), |a| angle(a, field, false))
+fn optional(s: &Option<Spanned<AngleSpec>>, field: &str, ranges: bool) -> Result<Angle, ProblemError> {
+    s.as_ref().map_or(Ok(Angle::Fixed(0.0)), |a| angle(a, field, false, ranges))
 }
 
-fn roller(spec: &Spanned<RollerSpec>, field: &str) -> Result<RollerTemplate, ProblemError> {
+/// One contact (`rollers[i]`); `ranges` allows free angles (only under `design:`).
+pub(super) fn roller(spec: &Spanned<RollerSpec>, field: &str, ranges: bool) -> Result<RollerTemplate, ProblemError> {
     let r = &spec.value;
     Ok(RollerTemplate {
-        azimuth: angle(&r.azimuth, &format!("{field}.azimuth"), false)?,
-        elevation: angle(&r.elevation, &format!("{field}.elevation"), true)?,
-        tilt: optional(&r.tilt, &format!("{field}.tilt"))?,
+        azimuth: angle(&r.azimuth, &format!("{field}.azimuth"), false, ranges)?,
+        elevation: angle(&r.elevation, &format!("{field}.elevation"), true, ranges)?,
+        tilt: optional(&r.tilt, &format!("{field}.tilt"), ranges)?,
         kind: kind(&r.kind, field)?,
         weight: weight(&r.weight, field)?,
     })
 }
 
-fn symmetric(spec: &Spanned<SymmetricSpec>) -> Result<Template, ProblemError> {
+/// `symmetric:` as a contact count and the first contact.
+pub(super) fn symmetric(
+    spec: &Spanned<SymmetricSpec>,
+    field: &str,
+    ranges: bool,
+) -> Result<(usize, RollerTemplate), ProblemError> {
     let s = &spec.value;
-    let field = "design.symmetric";
     let count = s.count.value;
     if count < 1 || count as usize > MAX_CONTACTS {
         return Err(located(&s.count, format!("{field}.count must be within 1..={MAX_CONTACTS}, found {count}")));
     }
     let first = RollerTemplate {
-        azimuth: optional(&s.azimuth, &format!("{field}.azimuth"))?,
-        elevation: angle(&s.elevation, &format!("{field}.elevation"), true)?,
-        tilt: optional(&s.tilt, &format!("{field}.tilt"))?,
+        azimuth: optional(&s.azimuth, &format!("{field}.azimuth"), ranges)?,
+        elevation: angle(&s.elevation, &format!("{field}.elevation"), true, ranges)?,
+        tilt: optional(&s.tilt, &format!("{field}.tilt"), ranges)?,
         kind: kind(&s.kind, field)?,
         weight: weight(&s.weight, field)?,
     };
-    Ok(Template::Symmetric { count: count as usize, first })
+    Ok((count as usize, first))
 }
 
 fn constraints(spec: Option<&ConstraintsSpec>) -> Result<Constraints, ProblemError> {
     let Some(c) = spec else { return Ok(Constraints::default()) };
     let holding = match &c.holding {
         None => None,
-        Some(h) => match angle(h, "design.constraints.holding", true)? {
+        Some(h) => match angle(h, "design.constraints.holding", true, true)? {
             Angle::Free(lo, hi) => Some((lo, hi)),
             Angle::Fixed(x) if matches!(h.value, AngleSpec::Range(..)) => Some((x, x)),
             Angle::Fixed(_) => {

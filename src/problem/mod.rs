@@ -13,7 +13,7 @@ use crate::contact::{ContactKind, SlipModel};
 use crate::design::Design;
 use crate::drive::{CommandSet, DrivePolicy, Motions, WantedMotion};
 use crate::geometry::{Layout, Roller};
-use schema::{AngleSpec, CommandsSpec, FileSpec, HeadingsSpec, RollerSpec, SpinSpec, SymmetricSpec};
+use schema::{CommandsSpec, FileSpec, HeadingsSpec, RollerSpec, SpinSpec, SymmetricSpec};
 
 /// Most contacts a layout may have, and most commands a set may have.
 pub const MAX_CONTACTS: usize = 100_000;
@@ -271,22 +271,6 @@ fn validate_layout<T>(parts: &LayoutParts, at: &Spanned<T>, field: &str, radius:
     Ok(layout)
 }
 
-fn angle(s: &Spanned<AngleSpec>, field: &str) -> Result<f64, ProblemError> {
-    match s.value {
-        AngleSpec::Fixed(x) if x.is_finite() => Ok(x),
-        AngleSpec::Fixed(x) => Err(located(s, format!("{field} must be a finite angle in degrees, found {x}"))),
-        AngleSpec::Range(..) => Err(located(s, format!("{field}: a range [lo, hi] is only allowed under `design:`"))),
-    }
-}
-
-fn elevation(s: &Spanned<AngleSpec>, field: &str) -> Result<f64, ProblemError> {
-    let x = angle(s, field)?;
-    if !(-90.0..=90.0).contains(&x) {
-        return Err(located(s, format!("{field} must be within [-90, 90] degrees, found {x}")));
-    }
-    Ok(x)
-}
-
 pub(super) fn kind(s: &Option<Spanned<String>>, field: &str) -> Result<ContactKind, ProblemError> {
     match s {
         None => Ok(ContactKind::Roller),
@@ -305,35 +289,14 @@ pub(super) fn weight(s: &Option<Spanned<f64>>, field: &str) -> Result<f64, Probl
     Ok(x)
 }
 
-fn optional_angle(s: &Option<Spanned<AngleSpec>>, field: &str) -> Result<f64, ProblemError> {
-    s.as_ref().map_or(Ok(0.0), |a| angle(a, field))
-}
-
+/// A contact of `layout:` or `candidates:`: parsed as a design template that may not have ranges.
 fn roller(spec: &Spanned<RollerSpec>, field: &str) -> Result<Roller, ProblemError> {
-    let r = &spec.value;
-    Ok(Roller {
-        azimuth: angle(&r.azimuth, &format!("{field}.azimuth"))?.to_radians(),
-        elevation: elevation(&r.elevation, &format!("{field}.elevation"))?.to_radians(),
-        tilt: optional_angle(&r.tilt, &format!("{field}.tilt"))?.to_radians(),
-        kind: kind(&r.kind, field)?,
-        weight: weight(&r.weight, field)?,
-    })
+    design::roller(spec, field, false).map(|t| t.at_lower_bounds())
 }
 
 fn symmetric(spec: &Spanned<SymmetricSpec>, field: &str, radius: f64) -> Result<Layout, ProblemError> {
-    let s = &spec.value;
-    let count = s.count.value;
-    if count < 1 || count as usize > MAX_CONTACTS {
-        return Err(located(&s.count, format!("{field}.count must be within 1..={MAX_CONTACTS}, found {count}")));
-    }
-    let first = Roller {
-        azimuth: optional_angle(&s.azimuth, &format!("{field}.azimuth"))?.to_radians(),
-        elevation: elevation(&s.elevation, &format!("{field}.elevation"))?.to_radians(),
-        tilt: optional_angle(&s.tilt, &format!("{field}.tilt"))?.to_radians(),
-        kind: kind(&s.kind, field)?,
-        weight: weight(&s.weight, field)?,
-    };
-    Ok(Layout::symmetric(radius, count as usize, first))
+    let (count, first) = design::symmetric(spec, field, false)?;
+    Ok(Layout::symmetric(radius, count, first.at_lower_bounds()))
 }
 
 fn validate_commands(spec: &Spanned<CommandsSpec>, rollers: usize) -> Result<CommandSet, ProblemError> {
