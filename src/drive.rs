@@ -55,6 +55,9 @@ pub struct Motions {
     batch: MotionBatch,
     /// `spin: free`: each layout picks the spin that minimises its slip (exact drive).
     pub free_spin: bool,
+    /// `headings: all`: the list samples the circle, and the peak slip is taken over every
+    /// heading exactly where the model allows (DESIGN §5).
+    pub all_headings: bool,
 }
 
 /// Wanted motions column by column: ω_d = (a/r, b/r, spin) with (a, b) = (−V_y, V_x), and
@@ -87,7 +90,7 @@ impl Motions {
             dir_x: col(|m| m.direction.x),
             dir_y: col(|m| m.direction.y),
         };
-        Motions { list, batch, free_spin: false }
+        Motions { list, batch, free_spin: false, all_headings: false }
     }
 
     /// The column-wise data.

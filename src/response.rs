@@ -132,6 +132,10 @@ impl LinearResponse {
             slip.merge(&sl);
             ratio.merge(&ra);
         }
+        if let Some((peak_sq, ratio_peak_sq)) = self.exact_peak(motions) {
+            slip.peak_sq = peak_sq;
+            ratio.peak_sq = ratio_peak_sq;
+        }
         let infeasible = self.infeasible(motions);
         SlipStats { slip, ratio, travel: self.travel_sums(motions), infeasible }
     }
@@ -139,6 +143,30 @@ impl LinearResponse {
     fn travel_sums(&self, motions: &Motions) -> TravelSums {
         let m = self.omega * Matrix3::from_diagonal(&Vector3::new(1.0 / self.radius, 1.0 / self.radius, 1.0));
         travel_sums(&m, self.radius, motions.batch())
+    }
+
+    /// Under `headings: all` at one speed and no spin (or free spin): the exact peak of
+    /// ‖Π_i ζ_i‖² and of the squared slip ratio over every heading (DESIGN §5). With
+    /// ω_d = (|V|/r) R u, u = (cos φ, sin φ), R u = (−u_y, u_x, 0):
+    /// max_φ ‖S_i ω_d‖² = (|V|/r)² λ_max(Rᵀ S_iᵀ S_i R), a 2×2 eigenvalue per contact.
+    pub fn exact_peak(&self, motions: &Motions) -> Option<(f64, f64)> {
+        let first = motions.first()?;
+        let same_speed = motions.iter().all(|m| m.speed == first.speed);
+        let spinless = motions.free_spin || motions.iter().all(|m| m.spin == 0.0);
+        if !(motions.all_headings && same_speed && spinless && first.speed > 0.0) {
+            return None;
+        }
+        let rot = nalgebra::Matrix3x2::new(0.0, -1.0, 1.0, 0.0, 0.0, 0.0);
+        let largest = self
+            .slipping
+            .iter()
+            .map(|&i| {
+                let m = self.slips[i] * rot;
+                (m.transpose() * m).symmetric_eigenvalues().max()
+            })
+            .fold(0.0f64, f64::max);
+        let ratio_sq = largest / (self.radius * self.radius);
+        Some((ratio_sq * first.speed * first.speed, ratio_sq))
     }
 
     /// The summary of a layout over wanted motions.

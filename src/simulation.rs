@@ -265,6 +265,11 @@ impl Simulation {
             sim.sticking.extend_from_slice(o.sticking.unwrap_or(&[]));
             sim.misses.push(o.miss);
         })?;
+        if let (SlipModel::LeastSquares, CommandSet::Motions(m)) = (model.slip, commands)
+            && let Some((peak_sq, ratio_peak_sq)) = LinearResponse::new(kin, model.drive, m.free_spin).exact_peak(m)
+        {
+            (stats.slip.peak_sq, stats.ratio.peak_sq) = (peak_sq, ratio_peak_sq);
+        }
         sim.summary = Summary::new(kin, &stats);
         Ok(sim)
     }

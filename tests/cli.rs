@@ -245,6 +245,8 @@ fn optimize_finds_the_closed_form_and_is_reproducible() {
     assert_eq!(a["feasible"], true);
     assert!((a["best"]["objective"].as_f64().unwrap() / 20f64.to_radians().sin() - 1.0).abs() < 1e-3);
     assert!((a["best"]["layout"]["rollers"][0]["elevation"].as_f64().unwrap() - 20.0).abs() < 0.01);
+    // `headings: all` makes the peak exact, so the flat-but-not-zero tilt is pinned too.
+    assert!(a["best"]["layout"]["rollers"][0]["tilt"].as_f64().unwrap().abs() < 0.01, "{}", a["best"]["layout"]);
     for key in ["name", "best", "evaluations", "elapsed_s", "feasible", "solver", "candidates"] {
         assert!(a.get(key).is_some(), "{key}");
     }

@@ -134,3 +134,36 @@ fn free_spin_never_slips_more_than_zero_spin() {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(60))]
+
+    /// `headings: all`: the exact peak over the circle (2×2 eigenvalues, DESIGN §5) is at
+    /// least the peak of a dense 36 000-heading sweep and no more than 1e-6 above it.
+    #[test]
+    fn exact_peak_over_all_headings_matches_a_dense_sweep(
+        rollers in prop::collection::vec(roller(), 2..6), speed in 0.2f64..3.0, free in proptest::bool::ANY, exact in proptest::bool::ANY,
+    ) {
+        let layout = Layout::new(0.1, rollers);
+        let kin = Kinematics::new(&layout);
+        let model = Model { drive: if exact { DrivePolicy::Exact } else { DrivePolicy::Tangent }, ..EXACT };
+        let with = |count: usize, all: bool| {
+            let CommandSet::Motions(mut m) = CommandSet::sweep(speed, 0.0, 0.0, 360.0, count) else { unreachable!() };
+            m.free_spin = free;
+            m.all_headings = all;
+            summarize(&kin, &CommandSet::Motions(m), model).unwrap()
+        };
+        let exact_peak = with(36, true);
+        let dense = with(36_000, false);
+        let (e, d) = (exact_peak.peak_slip, dense.peak_slip);
+        prop_assert!(e >= d * (1.0 - 1e-12) && e <= d * (1.0 + 1e-6) + 1e-15, "exact {} vs dense {}", e, d);
+        let (er, dr) = (exact_peak.peak_slip_ratio.unwrap(), dense.peak_slip_ratio.unwrap());
+        prop_assert!((er - e / speed).abs() <= 1e-12 * (1.0 + er) && er >= dr * (1.0 - 1e-12));
+        // simulate's per-command path reports the same exact peak.
+        let CommandSet::Motions(mut m) = CommandSet::sweep(speed, 0.0, 0.0, 360.0, 36) else { unreachable!() };
+        m.free_spin = free;
+        m.all_headings = true;
+        let sim = Simulation::run(&kin, &CommandSet::Motions(m), model).unwrap();
+        prop_assert!((sim.summary.peak_slip - e).abs() <= 1e-12 * (1.0 + e));
+    }
+}

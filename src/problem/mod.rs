@@ -339,6 +339,7 @@ fn validate_commands(spec: &Spanned<CommandsSpec>, rollers: usize) -> Result<Com
     let list = headings.into_iter().map(|h| WantedMotion::new(speed, h, spin)).collect();
     let mut motions = Motions::new(list);
     motions.free_spin = free_spin;
+    motions.all_headings = matches!(c.headings.as_ref().map(|h| &h.value), Some(HeadingsSpec::All));
     Ok(CommandSet::Motions(motions))
 }
 
