@@ -1,0 +1,149 @@
+//! Table-driven bad problem files (issue 6): each gets exit code 2 and one line
+//! `FILE:LINE:COL: message` naming the field, on stderr, with nothing on stdout.
+
+use std::fs;
+
+use assert_cmd::Command;
+
+const OK_LAYOUT: &str = "layout: {symmetric: {count: 3, elevation: 20}}\n";
+
+/// (what, file text, line, column, words the message must contain)
+fn cases() -> Vec<(&'static str, String, usize, usize, &'static str)> {
+    let s = "sphere: {radius: 0.1}\n";
+    vec![
+        ("malformed YAML", "sphere: {radius: 0.1\n".into(), 1, 9, "unclosed bracket"),
+        ("wrong type", format!("sphere: {{radius: fast}}\n{OK_LAYOUT}"), 1, 18, "sphere.radius"),
+        (
+            "unknown key, did-you-mean",
+            format!("{s}layout: {{symetric: {{count: 3, elevation: 20}}}}\n"),
+            2,
+            10,
+            "did you mean `symmetric`",
+        ),
+        ("missing required field", format!("{s}layout: {{symmetric: {{count: 3}}}}\n"), 2, 22, "elevation"),
+        (
+            "NaN",
+            format!("{s}layout: {{symmetric: {{count: 3, elevation: .nan}}}}\n"),
+            2,
+            43,
+            "layout.symmetric.elevation",
+        ),
+        ("infinity", format!("{s}commands: {{speed: .inf}}\n{OK_LAYOUT}"), 2, 19, "commands.speed"),
+        (
+            "out-of-range angle",
+            format!("{s}layout: {{rollers: [{{azimuth: 0, elevation: -95}}]}}\n"),
+            2,
+            44,
+            "layout.rollers[0].elevation",
+        ),
+        ("range lo > hi", format!("{s}design: {{symmetric: {{count: 3, elevation: [60, 20]}}}}\n"), 2, 43, "lo > hi"),
+        (
+            "range outside design",
+            format!("{s}layout: {{symmetric: {{count: 3, elevation: [10, 20]}}}}\n"),
+            2,
+            43,
+            "only allowed under `design:`",
+        ),
+        ("zero radius", format!("sphere: {{radius: 0}}\n{OK_LAYOUT}"), 1, 18, "sphere.radius must be > 0"),
+        ("negative radius", format!("sphere: {{radius: -0.1}}\n{OK_LAYOUT}"), 1, 18, "sphere.radius must be > 0"),
+        (
+            "zero count",
+            format!("{s}layout: {{symmetric: {{count: 0, elevation: 20}}}}\n"),
+            2,
+            29,
+            "layout.symmetric.count",
+        ),
+        (
+            "zero headings",
+            format!("{s}commands: {{headings: {{count: 0}}}}\n{OK_LAYOUT}"),
+            2,
+            30,
+            "commands.headings.count",
+        ),
+        (
+            "row of the wrong length",
+            format!("{s}commands: {{roller_speeds: [[1, 2]]}}\n{OK_LAYOUT}"),
+            2,
+            28,
+            "commands.roller_speeds[0] has 2 speeds",
+        ),
+        ("empty layout", format!("{s}layout: {{rollers: []}}\n"), 2, 19, "layout.rollers is empty"),
+        (
+            "both layout and candidates",
+            format!("{s}{OK_LAYOUT}candidates: [{{symmetric: {{count: 3, elevation: 1}}}}]\n"),
+            3,
+            13,
+            "either `layout:` or `candidates:`",
+        ),
+        ("no layout at all", s.to_string(), 1, 9, "needs a `layout:`"),
+        (
+            "unknown contact kind",
+            format!("{s}layout: {{symmetric: {{count: 3, elevation: 20, kind: wheel}}}}\n"),
+            2,
+            53,
+            "allowed: roller, omni, support",
+        ),
+        (
+            "negative weight",
+            format!("{s}layout: {{symmetric: {{count: 3, elevation: 20, weight: -1}}}}\n"),
+            2,
+            55,
+            "weight must be >= 0",
+        ),
+        ("unknown slip model", format!("{s}model: {{slip: viscous}}\n{OK_LAYOUT}"), 2, 15, "model.slip `viscous`"),
+        (
+            "unknown objective",
+            format!("{s}design: {{symmetric: {{count: 3, elevation: 20}}, objective: least}}\n"),
+            2,
+            59,
+            "design.objective",
+        ),
+        ("empty file", String::new(), 1, 1, ""),
+        // The strict schema refuses both before any alias is expanded or any depth is reached.
+        ("alias bomb", alias_bomb(), 1, 1, "unknown field `a0`"),
+        (
+            "deep nesting",
+            format!("{s}name: {}{}\n{OK_LAYOUT}", "[".repeat(5000), "]".repeat(5000)),
+            2,
+            7,
+            "name: expected string",
+        ),
+    ]
+}
+
+/// The "billion laughs": nine levels of nine aliases each.
+fn alias_bomb() -> String {
+    let mut t = String::from("a0: &a0 [x, x, x, x, x, x, x, x, x]\n");
+    for k in 1..10 {
+        let p = k - 1;
+        t += &format!("a{k}: &a{k} [*a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}]\n");
+    }
+    t + "sphere: {radius: 0.1}\n"
+}
+
+#[test]
+fn every_bad_file_gets_a_located_one_line_error_and_exit_code_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut wrong = Vec::new();
+    for (what, text, line, column, words) in cases() {
+        let f = dir.path().join("bad.yaml");
+        fs::write(&f, &text).unwrap();
+        let out = Command::cargo_bin("spheredrive").unwrap().args(["check", f.to_str().unwrap()]).output().unwrap();
+        let err = String::from_utf8(out.stderr).unwrap();
+        let first = err.lines().next().unwrap_or_default().to_string();
+        let prefix = format!("{}:", f.display());
+        let at = first.strip_prefix(&prefix).and_then(|rest| {
+            let mut parts = rest.splitn(3, ':');
+            Some((parts.next()?.parse::<usize>().ok()?, parts.next()?.parse::<usize>().ok()?))
+        });
+        let ok = out.status.code() == Some(2)
+            && out.stdout.is_empty()
+            && at.is_some_and(|lc| (line == 1 && column == 1) || lc == (line, column))
+            && first.contains(words)
+            && err.lines().filter(|l| l.contains(&prefix)).count() == 1;
+        if !ok {
+            wrong.push(format!("{what} (want {line}:{column} `{words}`): code {:?}: {first}", out.status.code()));
+        }
+    }
+    assert!(wrong.is_empty(), "\n{}", wrong.join("\n"));
+}
