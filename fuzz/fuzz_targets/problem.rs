@@ -1,0 +1,38 @@
+//! Fuzz target: any bytes as a problem file. Parsing must give a problem or a located error;
+//! a problem must evaluate to finite numbers under its own model (or a solver failure),
+//! and a design must score without panicking. Sizes are capped so that one input stays fast.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+use spheredrive::simulation::summarize;
+use spheredrive::{CommandSet, Kinematics, problem};
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else { return };
+    let p = match problem::parse(text) {
+        Ok(p) => p,
+        Err(e) => {
+            assert!(e.line >= 1 && e.column >= 1 && !e.message.is_empty());
+            return;
+        }
+    };
+    let small = |n: usize| n <= 64;
+    if !small(p.commands.len()) {
+        return;
+    }
+    for named in p.layouts.iter().filter(|l| small(l.layout.len())) {
+        let kin = Kinematics::new(&named.layout);
+        if let Ok(s) = summarize(&kin, &p.commands, p.model) {
+            for x in [s.peak_slip, s.mean_slip, s.rms_slip, s.min_speed, s.max_speed] {
+                assert!(x.is_finite(), "non-finite summary {s:?}");
+            }
+        }
+    }
+    if let Some(d) = &p.design {
+        if matches!(d.commands, CommandSet::Motions(_)) && small(d.bounds().len()) {
+            let mid: Vec<f64> = d.bounds().iter().map(|(lo, hi)| 0.5 * (lo + hi)).collect();
+            let e = d.evaluate(&mid);
+            assert!(!e.cost().is_nan());
+        }
+    }
+});
