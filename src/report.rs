@@ -223,7 +223,9 @@ fn fmt_opt(x: Option<f64>, digits: usize) -> String {
 fn contact_lines(layout: &Layout) -> String {
     let mut out = String::new();
     for (i, r) in layout.rollers.iter().enumerate() {
-        let (a, e, t) = (r.azimuth.to_degrees(), r.elevation.to_degrees(), r.tilt.to_degrees());
+        // Values that print as 0.000 print without a sign.
+        let shown = |x: f64| if x.abs() < 5e-4 { 0.0 } else { x };
+        let (a, e, t) = (shown(r.azimuth.to_degrees()), shown(r.elevation.to_degrees()), shown(r.tilt.to_degrees()));
         let kind = r.kind.name();
         writeln!(
             out,
