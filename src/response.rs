@@ -98,16 +98,6 @@ impl LinearResponse {
         motions.iter().filter(|m| self.miss(&m.omega(self.radius)).is_some()).count()
     }
 
-    /// M, the map ω_d ↦ ω.
-    pub fn omega_map(&self) -> &Matrix3<f64> {
-        &self.omega
-    }
-
-    /// S_i, the map ω_d ↦ Π_i ζ_i of contact i.
-    pub fn slip_map(&self, i: usize) -> &Matrix3<f64> {
-        &self.slips[i]
-    }
-
     /// Writes v = H ω_d into `speeds` and Π_i ζ_i = S_i ω_d into `slips`; returns ω = M ω_d.
     #[inline]
     pub fn apply(&self, omega_d: &Vector3<f64>, speeds: &mut [f64], slips: &mut [Vector3<f64>]) -> Vector3<f64> {
