@@ -5,6 +5,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use spheredrive::drive::{CommandSet, WantedMotion};
+use spheredrive::dry_drive::{dry_exact, dry_free_spin};
 use spheredrive::friction::coulomb;
 use spheredrive::simulation::{CommandEvaluator, summarize};
 use spheredrive::{Kinematics, Layout, Model, Roller, Simulation, SlipModel};
@@ -54,5 +55,26 @@ fn dry_friction(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, layout_over_headings, single_command, dry_friction);
+fn dry_inverse(c: &mut Criterion) {
+    let kin = Kinematics::new(&pattern_iv());
+    let tilted = Kinematics::new(&Layout::symmetric(
+        0.1,
+        3,
+        Roller::new(30f64.to_radians(), 30f64.to_radians(), 20f64.to_radians()),
+    ));
+    let held = WantedMotion::new(1.0, 30.0, 0.0).omega(0.1);
+    let projected = WantedMotion::new(1.0, 37.0, 0.0).omega(0.1);
+    let free = WantedMotion::new(1.0, 37.0, 0.0).omega(0.1);
+    c.bench_function("dry exact: one heading, tight relaxation (Pattern IV, 30°)", |b| {
+        b.iter(|| dry_exact(&kin, black_box(&held)).unwrap())
+    });
+    c.bench_function("dry exact: one heading, Newton projection (tilt 20°, 37°)", |b| {
+        b.iter(|| dry_exact(&tilted, black_box(&projected)).unwrap())
+    });
+    c.bench_function("dry exact: one heading, free spin (Pattern IV, 37°)", |b| {
+        b.iter(|| dry_free_spin(&kin, black_box(&free)).unwrap())
+    });
+}
+
+criterion_group!(benches, layout_over_headings, single_command, dry_friction, dry_inverse);
 criterion_main!(benches);

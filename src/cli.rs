@@ -11,7 +11,7 @@ mod optimize;
 use serde::Serialize;
 
 use spheredrive::problem::{self, Problem};
-use spheredrive::{CommandSet, DrivePolicy, Kinematics, Simulation, SlipModel, paper, report};
+use spheredrive::{CommandSet, DrivePolicy, Kinematics, Simulation, paper, report};
 
 /// A failure, with the exit code it maps to.
 #[derive(Debug)]
@@ -219,13 +219,6 @@ fn inverse_applies(file: &Path, problem: &Problem) -> Result<(), Failure> {
         return Err(Failure::Input(format!(
             "{}: `inverse` needs wanted motions (commands.speed / headings / spin), not commands.roller_speeds",
             file.display()
-        )));
-    }
-    if problem.model.slip != SlipModel::LeastSquares {
-        return Err(Failure::Input(format!(
-            "{}: `inverse` under model.slip: {} is not available yet; use model.slip: least-squares",
-            file.display(),
-            problem.model.slip.name()
         )));
     }
     Ok(())

@@ -137,7 +137,7 @@ pub fn coulomb(kin: &Kinematics, v: &[f64]) -> Result<CoulombSolution, SolveFail
 }
 
 /// A CSC matrix from sparse columns of (row, value), rows ascending within a column.
-fn csc(rows: usize, columns: &[Vec<(usize, f64)>]) -> CscMatrix<f64> {
+pub(crate) fn csc(rows: usize, columns: &[Vec<(usize, f64)>]) -> CscMatrix<f64> {
     let mut colptr = vec![0];
     let mut rowval = Vec::new();
     let mut nzval = Vec::new();

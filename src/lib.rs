@@ -22,6 +22,7 @@
 pub mod contact;
 pub mod design;
 pub mod drive;
+pub mod dry_drive;
 pub mod friction;
 pub mod geometry;
 pub mod kinematics;

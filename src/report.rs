@@ -8,13 +8,14 @@ use serde::Serialize;
 use crate::design::search::DesignResult;
 use crate::design::{Design, Evaluation, SolverSettings};
 use crate::drive::DrivePolicy;
+use crate::dry_drive::Infeasibility;
 use crate::geometry::{Layout, reported_degrees};
 use crate::kinematics::Kinematics;
 use crate::metrics::Summary;
 use crate::noslip::{SlipFree, no_slip_basis, slip_free};
 use crate::paper::PatternResult;
-use crate::simulation::Model;
 use crate::simulation::Simulation;
+use crate::simulation::{Miss, Model};
 
 /// One contact as written in JSON (angles in degrees).
 #[derive(Debug, Clone, Serialize)]
@@ -114,16 +115,19 @@ pub fn command_json(sim: &Simulation, k: usize, exact: bool) -> CommandJson {
         friction_force: sim.forces(k).map(|f| f.iter().map(triple).collect()),
         sticking: sim.sticking(k).map(<[bool]>::to_vec),
         feasible: (exact && sim.wanted(k).is_some()).then_some(miss.is_none()),
-        reason: miss.map(|m| {
-            let d = m / m.norm();
-            format!(
-                "the layout cannot produce this rotation: ω misses it by {:.3e} rad/s along [{:.4}, {:.4}, {:.4}], outside the range of K",
-                m.norm(),
-                d.x,
-                d.y,
-                d.z
-            )
-        }),
+        reason: miss.map(|m| miss_reason(&m)),
+    }
+}
+
+/// Why a wanted motion is infeasible, with how far the speeds given instead miss it.
+fn miss_reason(m: &Miss) -> String {
+    let (n, d) = (m.by.norm(), m.by.normalize());
+    match m.why {
+        Infeasibility::OutOfRange => format!(
+            "the layout cannot produce this rotation: ω misses it by {n:.3e} rad/s along [{:.4}, {:.4}, {:.4}], outside the range of K",
+            d.x, d.y, d.z
+        ),
+        why => format!("{}; with the tangent speeds instead, ω misses it by {n:.3e} rad/s", why.reason()),
     }
 }
 
@@ -328,7 +332,7 @@ fn command_table(sim: &Simulation, rows: usize) -> String {
         out.push_str("   (* the contact sticks)\n");
     }
     if step > 1 {
-        writeln!(out, "   (every {step}th of {} commands; --json or --out DIR for all)", sim.len()).unwrap();
+        writeln!(out, "   (1 in {step} of {} commands shown; --json or --out DIR for all)", sim.len()).unwrap();
     }
     out
 }

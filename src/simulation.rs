@@ -5,6 +5,7 @@ use nalgebra::{Vector2, Vector3};
 
 use crate::contact::SlipModel;
 use crate::drive::{CommandSet, DrivePolicy, WantedMotion};
+use crate::dry_drive::{Infeasibility, dry_exact, dry_free_spin};
 use crate::friction::{SolveFailure, coulomb};
 use crate::kinematics::Kinematics;
 use crate::metrics::{SlipExtrema, SlipStats, Summary};
@@ -43,7 +44,17 @@ pub struct Outcome<'a> {
     /// Which contacts stick (`coulomb` only).
     pub sticking: Option<&'a [bool]>,
     /// Under `exact`: how far ω misses the aimed rotation, when the layout cannot produce it.
-    pub miss: Option<Vector3<f64>>,
+    pub miss: Option<Miss>,
+}
+
+/// A wanted rotation the layout cannot produce under `exact`: by how much ω misses it, and why.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Miss {
+    /// ω − ω_d (rad/s) with the speeds given instead (least squares: the least-squares best;
+    /// dry friction: the tangent speeds).
+    pub by: Vector3<f64>,
+    /// Why no speeds produce it.
+    pub why: Infeasibility,
 }
 
 /// Evaluates commands on one layout with buffers allocated once.
@@ -51,6 +62,9 @@ pub struct Outcome<'a> {
 pub struct CommandEvaluator<'a> {
     kin: &'a Kinematics,
     slip: SlipModel,
+    /// `exact` under dry friction (solved per command, not by the linear response).
+    dry_exact: bool,
+    free_spin: bool,
     response: LinearResponse,
     speeds: Vec<f64>,
     slips: Vec<Vector3<f64>>,
@@ -62,11 +76,18 @@ impl<'a> CommandEvaluator<'a> {
     /// An evaluator for the layout behind `kin`; `free_spin` as in `commands.spin: free`.
     pub fn new(kin: &'a Kinematics, model: Model, free_spin: bool) -> Self {
         let n = kin.len();
-        let response = LinearResponse::new(kin, model.drive, free_spin);
+        let dry_exact = model.drive == DrivePolicy::Exact && model.slip == SlipModel::Coulomb;
+        let response = if dry_exact {
+            LinearResponse::new(kin, DrivePolicy::Tangent, false)
+        } else {
+            LinearResponse::new(kin, model.drive, free_spin)
+        };
         let zeros = vec![Vector3::zeros(); n];
         CommandEvaluator {
             kin,
             slip: model.slip,
+            dry_exact,
+            free_spin,
             response,
             speeds: vec![0.0; n],
             slips: zeros.clone(),
@@ -79,7 +100,10 @@ impl<'a> CommandEvaluator<'a> {
     #[inline]
     pub fn motion<'s>(&'s mut self, wanted: &'s WantedMotion) -> Result<Outcome<'s>, SolveFailure> {
         let omega_d = wanted.omega(self.kin.radius());
-        let miss = self.response.miss(&omega_d);
+        if self.dry_exact {
+            return self.dry_motion(wanted, omega_d);
+        }
+        let miss = self.response.miss(&omega_d).map(|by| Miss { by, why: Infeasibility::OutOfRange });
         let target = Some(self.response.target(&omega_d));
         let omega = self.response.apply(&omega_d, &mut self.speeds, &mut self.slips);
         if self.slip == SlipModel::LeastSquares {
@@ -108,6 +132,39 @@ impl<'a> CommandEvaluator<'a> {
             forces: Some(&self.forces),
             sticking: Some(&self.sticking),
             miss,
+        })
+    }
+
+    /// `exact` under dry friction: the least-power speeds that hold ω_d (or the best spin under
+    /// `spin: free`); where none exist, the tangent speeds and the miss with its reason.
+    fn dry_motion<'s>(
+        &'s mut self,
+        wanted: &'s WantedMotion,
+        omega_d: Vector3<f64>,
+    ) -> Result<Outcome<'s>, SolveFailure> {
+        let found = if self.free_spin {
+            dry_free_spin(self.kin, &omega_d).map(|(spin, d)| (Vector3::new(omega_d.x, omega_d.y, spin), d))
+        } else {
+            dry_exact(self.kin, &omega_d).map(|d| (omega_d, d))
+        };
+        let target = found.as_ref().map_or(omega_d, |(t, _)| *t);
+        match &found {
+            Ok((_, d)) => self.speeds.copy_from_slice(&d.speeds),
+            Err(_) => _ = self.response.apply(&omega_d, &mut self.speeds, &mut self.slips),
+        }
+        let v = std::mem::take(&mut self.speeds);
+        let result = self.dry(&v);
+        self.speeds = v;
+        let omega = result?;
+        Ok(Outcome {
+            wanted: Some(wanted),
+            target: Some(target),
+            speeds: &self.speeds,
+            omega,
+            slips: &self.slips,
+            forces: Some(&self.forces),
+            sticking: Some(&self.sticking),
+            miss: found.err().map(|why| Miss { by: omega - target, why }),
         })
     }
 
@@ -231,7 +288,7 @@ pub struct Simulation {
     slips: Vec<Vector3<f64>>,
     forces: Vec<Vector3<f64>>,
     sticking: Vec<bool>,
-    misses: Vec<Option<Vector3<f64>>>,
+    misses: Vec<Option<Miss>>,
     /// Metrics over all commands.
     pub summary: Summary,
 }
@@ -334,7 +391,7 @@ impl Simulation {
     }
 
     /// Under `exact`: how far ω misses the aimed rotation at command k, if infeasible.
-    pub fn miss(&self, k: usize) -> Option<Vector3<f64>> {
+    pub fn miss(&self, k: usize) -> Option<Miss> {
         self.misses[k]
     }
 

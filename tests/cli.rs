@@ -213,23 +213,34 @@ fn inverse_reports_speeds_and_feasibility() {
 }
 
 #[test]
-fn inverse_needs_wanted_motions_and_least_squares() {
+fn inverse_needs_wanted_motions() {
     let (code, err) = failure(&["inverse", &problem("paper-measured.yaml")]);
     assert_eq!(code, 2);
     assert!(err.contains("needs wanted motions"), "{err}");
-    let (code, err) = failure(&["inverse", &problem("paper-coulomb.yaml")]);
-    assert_eq!(code, 2);
-    assert!(err.contains("not available yet"), "{err}");
-    let dir = tempfile::tempdir().unwrap();
-    let both = dir.path().join("both.yaml");
-    fs::write(
-        &both,
-        "sphere: {radius: 0.1}\nmodel: {slip: coulomb, drive: exact}\nlayout: {symmetric: {count: 3, elevation: 20}}\n",
-    )
-    .unwrap();
-    let (code, err) = failure(&["check", both.to_str().unwrap()]);
-    assert_eq!(code, 2);
-    assert!(err.contains(":2:31: model.drive `exact`"), "{err}");
+}
+
+#[test]
+fn inverse_under_dry_friction_reports_feasibility_per_heading() {
+    // ψ = 0 rollers at spin 0 (paper-coulomb.yaml): held only where a roller has no sideways
+    // slip, every 60° from 30°; 24 headings 15° apart give 6 feasible ones.
+    let v = json_of(&["inverse", &problem("paper-coulomb.yaml"), "--json"]);
+    for cand in v["candidates"].as_array().unwrap() {
+        let commands = cand["commands"].as_array().unwrap();
+        let feasible: Vec<f64> =
+            commands.iter().filter(|c| c["feasible"] == true).map(|c| c["heading"].as_f64().unwrap()).collect();
+        assert_eq!(feasible, [30.0, 90.0, 150.0, 210.0, 270.0, 330.0], "{}", cand["name"]);
+        let c = &commands[0];
+        assert!(c["reason"].as_str().unwrap().contains("no roller speeds found"), "{c}");
+    }
+    // With the spin free every heading is held at 1 m/s, with one roller sticking.
+    let v = json_of(&["inverse", &problem("paper-dry-exact.yaml"), "--json"]);
+    for cand in v["candidates"].as_array().unwrap() {
+        for c in cand["commands"].as_array().unwrap() {
+            assert_eq!(c["feasible"], true, "{c}");
+            assert!((c["speed"].as_f64().unwrap() - 1.0).abs() < 1e-5, "{c}");
+            assert!(c["sticking"].as_array().unwrap().iter().any(|s| s == true), "{c}");
+        }
+    }
 }
 
 /// The optimize JSON without its one run-dependent field, the wall time.

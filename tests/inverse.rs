@@ -47,7 +47,7 @@ proptest! {
         match sim.miss(0) {
             None => prop_assert!((got - want).norm() <= 1e-9 * want.norm(), "{:?} vs {:?}", got, want),
             // Infeasible: the report is honest, the rotation really is missed.
-            Some(miss) => prop_assert!((got - want).norm() > 1e-10 * want.norm() && (got - want - miss).norm() <= 1e-9 * want.norm()),
+            Some(miss) => prop_assert!((got - want).norm() > 1e-10 * want.norm() && (got - want - miss.by).norm() <= 1e-9 * want.norm()),
         }
     }
 
@@ -109,7 +109,7 @@ fn a_spin_the_layout_cannot_make_is_infeasible() {
     let kin = Kinematics::new(&layout);
     let sim = Simulation::run(&kin, &sweep(2.0, false), EXACT).unwrap();
     assert_eq!(sim.summary.infeasible_commands, 36);
-    let miss = sim.miss(0).unwrap();
+    let miss = sim.miss(0).unwrap().by;
     assert!((miss.z.abs() - 2.0).abs() < 1e-9 && miss.xy().norm() < 1e-9, "{miss:?}");
     // A tilted layout can spin: the same command is feasible there.
     let tilted = Layout::symmetric(0.1, 3, Roller::new(30f64.to_radians(), 20f64.to_radians(), 25f64.to_radians()));

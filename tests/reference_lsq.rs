@@ -52,8 +52,11 @@ proptest! {
         let want = reference_omega(&layout, &v);
         let got = kin.omega(&v);
         let scale = want.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        // Solving through the 3×3 normal matrix loses about κ(K)² ε (κ ≤ 1e4 here).
+        let kappa = kin.condition().unwrap_or(1.0);
+        let tol = (1e-9 + 1e-15 * kappa * kappa) * scale;
         for k in 0..3 {
-            prop_assert!((got[k] - want[k]).abs() <= 1e-9 * scale, "{:?} vs {:?}", got, want);
+            prop_assert!((got[k] - want[k]).abs() <= tol, "{:?} vs {:?} (κ {kappa:.3e})", got, want);
         }
     }
 }

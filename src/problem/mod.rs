@@ -198,10 +198,6 @@ fn validate_model(spec: Option<&schema::ModelSpec>) -> Result<Model, ProblemErro
                 return Err(located(d, message));
             }
         };
-        if model.drive == DrivePolicy::Exact && model.slip == SlipModel::Coulomb {
-            let message = "model.drive `exact` is available with model.slip: least-squares only (exact under coulomb is not implemented yet)";
-            return Err(located(d, message.into()));
-        }
     }
     if let Some(s) = &spec.creep_speed {
         return Err(located(s, "model.creep_speed only applies to model.slip: creep".into()));
