@@ -7,10 +7,14 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, Parser, Subcommand};
 
+mod compare;
 mod optimize;
 use serde::Serialize;
 
+use spheredrive::figures::Run;
 use spheredrive::problem::{self, Problem};
+use spheredrive::report::document::Document;
+use spheredrive::report::pages;
 use spheredrive::{CommandSet, DrivePolicy, Kinematics, Simulation, paper, report};
 
 /// A failure, with the exit code it maps to.
@@ -55,7 +59,8 @@ pub struct Output {
     /// Machine-readable result on stdout, nothing else there.
     #[arg(long)]
     pub json: bool,
-    /// Folder (must exist) for the data files (JSON and per-command CSV).
+    /// Folder (must exist) for the report (report.md, report.html, one .svg per plot) and the
+    /// data (JSON, per-command CSV); other files in it are left alone.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
 }
@@ -103,6 +108,15 @@ enum Command {
         #[arg(long, value_name = "NAME=FROM:TO:STEP")]
         sweep: Option<String>,
     },
+    /// Candidate layouts side by side over one command set, ranked (problem files and
+    /// `optimize --json` results; the commands and model come from the first problem file).
+    Compare {
+        /// Problem files (YAML) and optimisation results (JSON).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        #[command(flatten)]
+        output: Output,
+    },
     /// Validate problem files without running them.
     Check {
         /// Problem files (YAML).
@@ -127,6 +141,7 @@ pub fn run() -> Result<(), Failure> {
         Command::Simulate { file, output, rows } => simulate_command(&file, &output, rows, None),
         Command::Inverse { file, output, rows } => simulate_command(&file, &output, rows, Some(DrivePolicy::Exact)),
         Command::Check { files } => check_command(&files),
+        Command::Compare { files, output } => compare::run(&files, &output),
         Command::Optimize { file, output, seed, quiet, sweep } => {
             optimize::run(file.as_deref(), &output, seed, quiet, sweep.as_deref())
         }
@@ -209,6 +224,13 @@ fn simulate_command(file: &Path, output: &Output, rows: usize, drive: Option<Dri
         let stem = if drive.is_some() { "inverse" } else { "simulate" };
         write_atomic(&dir.join(format!("{stem}.json")), &json)?;
         write_atomic(&dir.join("commands.csv"), &report::commands_csv(&entries))?;
+        let runs: Vec<Run> = problem
+            .layouts
+            .iter()
+            .zip(&sims)
+            .map(|(named, (name, sim))| Run { name, layout: &named.layout, sim })
+            .collect();
+        write_report(dir, &pages::simulation_document(&problem.name, &problem.model, &runs))?;
     }
     Ok(())
 }
@@ -239,6 +261,13 @@ fn paper_command(output: &Output) -> Result<(), Failure> {
         let entries: Vec<(&str, &Simulation)> = table.iter().map(|(p, s)| (p.name.as_str(), s)).collect();
         write_atomic(&dir.join("paper.json"), &json)?;
         write_atomic(&dir.join("commands.csv"), &report::commands_csv(&entries))?;
+        let runs: Vec<Run> = problem
+            .layouts
+            .iter()
+            .zip(&table)
+            .map(|(named, (p, sim))| Run { name: &p.name, layout: &named.layout, sim })
+            .collect();
+        write_report(dir, &pages::paper_document(&patterns, &runs))?;
     }
     Ok(())
 }
@@ -257,6 +286,11 @@ pub fn check_out_dir(dir: Option<&Path>) -> Result<(), Failure> {
     fs::write(&probe, b"")
         .and_then(|_| fs::remove_file(&probe))
         .map_err(|e| Failure::Input(format!("--out {}: folder is not writable: {e}", dir.display())))
+}
+
+/// Writes every file of a report (report.md, report.html, the plots), each atomically.
+pub fn write_report(dir: &Path, doc: &Document) -> Result<(), Failure> {
+    doc.files().iter().try_for_each(|(name, text)| write_atomic(&dir.join(name), text))
 }
 
 /// Writes a file whole or not at all: a temporary file in the same folder, then a rename.

@@ -19,16 +19,19 @@
 //! assert!((sim.summary.min_speed - 0.8).abs() < 1e-12);
 //! ```
 
+pub mod compare;
 pub mod contact;
 pub mod design;
 pub mod drive;
 pub mod dry_drive;
+pub mod figures;
 pub mod friction;
 pub mod geometry;
 pub mod kinematics;
 pub mod metrics;
 pub mod noslip;
 pub mod paper;
+pub mod plot;
 pub mod problem;
 pub mod report;
 pub mod response;

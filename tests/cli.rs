@@ -106,8 +106,12 @@ fn simulate_text_and_out_folder() {
     let csv = fs::read_to_string(dir.path().join("commands.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 4 * 360);
     assert!(csv.lines().next().unwrap().starts_with("candidate,command,heading,v1,v2,v3,omega_x"));
-    let names: Vec<_> = fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
-    assert_eq!(names.len(), 2, "no temporary files left: {names:?}");
+    let names: Vec<String> =
+        fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert!(names.iter().all(|n| !n.starts_with('.')), "no temporary files left: {names:?}");
+    for want in ["simulate.json", "commands.csv", "report.md", "report.html", "omega.svg", "slip-speed.svg"] {
+        assert!(names.iter().any(|n| n == want), "{want} missing: {names:?}");
+    }
 }
 
 #[test]

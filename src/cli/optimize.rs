@@ -7,9 +7,12 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::Serialize;
 use spheredrive::design::Design;
 use spheredrive::design::search::{DesignResult, optimize};
+use spheredrive::figures::Run;
+use spheredrive::report::pages::{self, SearchFigures};
 use spheredrive::report::{self, DesignJson};
+use spheredrive::{Kinematics, Layout, Simulation};
 
-use super::{Failure, Output, check_out_dir, load, to_json, write_atomic};
+use super::{Failure, Output, check_out_dir, load, to_json, write_atomic, write_report};
 
 const NO_FILE: &str = "optimize needs a problem file with a `design:` section, e.g. \
 `spheredrive optimize problems/design-paper-holder.yaml`; the shipped design problems are problems/design-*.yaml";
@@ -81,6 +84,12 @@ fn single(name: &str, design: &Design, output: &Output, show: bool) -> Result<()
     }
     if let Some(dir) = &output.out {
         write_atomic(&dir.join("optimize.json"), &json)?;
+        let named: Vec<(String, Layout)> =
+            result.candidates.iter().enumerate().map(|(k, e)| (format!("#{}", k + 1), e.layout.clone())).collect();
+        let sims = simulate_all(design, &named)?;
+        let runs: Vec<Run> = named.iter().zip(&sims).map(|((n, l), s)| Run { name: n, layout: l, sim: s }).collect();
+        let search = SearchFigures { history: &result.history, sweep: None };
+        write_report(dir, &pages::optimize_document(name, design.objective.name(), &runs, &search))?;
     }
     if result.best.feasible() {
         Ok(())
@@ -135,10 +144,12 @@ fn swept(
 ) -> Result<(), Failure> {
     let start = Instant::now();
     let mut points = Vec::new();
+    let mut bests = Vec::new();
     for &value in values {
         let mut d = design.clone();
         d.set(parameter, value).map_err(|e| Failure::Input(format!("--sweep: {e}")))?;
         let (result, _) = search(&d, show);
+        bests.push(result.best.layout.clone());
         let best = DesignJson::from(&result.best);
         points.push(SweepPoint {
             value,
@@ -167,6 +178,24 @@ fn swept(
     }
     if let Some(dir) = &output.out {
         write_atomic(&dir.join("sweep.json"), &json)?;
+        let named: Vec<(String, Layout)> =
+            bests.into_iter().zip(values).map(|(l, v)| (format!("{parameter}={v}"), l)).collect();
+        let sims = simulate_all(design, &named)?;
+        let runs: Vec<Run> = named.iter().zip(&sims).map(|((n, l), s)| Run { name: n, layout: l, sim: s }).collect();
+        let points: Vec<[f64; 2]> = doc.points.iter().filter(|p| p.feasible).map(|p| [p.value, p.objective]).collect();
+        let search = SearchFigures { history: &[], sweep: Some((parameter, points)) };
+        write_report(dir, &pages::optimize_document(name, design.objective.name(), &runs, &search))?;
     }
     Ok(())
+}
+
+/// Each layout simulated over the design's command set (for the report's figures).
+fn simulate_all(design: &Design, named: &[(String, Layout)]) -> Result<Vec<Simulation>, Failure> {
+    named
+        .iter()
+        .map(|(n, l)| {
+            Simulation::run(&Kinematics::new(l), &design.commands, design.model)
+                .map_err(|e| Failure::Other(format!("{n}: {e}")))
+        })
+        .collect()
 }

@@ -243,6 +243,11 @@ impl Design {
     pub fn evaluate(&self, params: &[f64]) -> Evaluation {
         let layout = self.layout(params);
         let params: Vec<f64> = self.bounds().iter().zip(params).map(|((lo, hi), x)| x.clamp(*lo, *hi)).collect();
+        Evaluation { params, ..self.judge(layout) }
+    }
+
+    /// Scores a given layout against this design's objective and constraints (no parameters).
+    pub fn judge(&self, layout: Layout) -> Evaluation {
         let mut violation = self.geometric_violation(&layout);
         let summary = summarize(&Kinematics::new(&layout), &self.commands, self.model).ok();
         let objective = match &summary {
@@ -261,7 +266,7 @@ impl Design {
                 f64::INFINITY
             }
         };
-        Evaluation { params, layout, summary, objective, violation }
+        Evaluation { params: Vec::new(), layout, summary, objective, violation }
     }
 
     /// Holding and separation shortfalls in degrees.

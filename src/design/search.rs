@@ -3,6 +3,7 @@
 //! Every random choice comes from the seed, and results are gathered in a fixed order, so the
 //! same design and seed give the same answer.
 
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use argmin::core::{CostFunction, Error, Executor, State};
@@ -28,6 +29,10 @@ pub struct DesignResult {
     pub evaluations: usize,
     /// What the solvers reported.
     pub status: String,
+    /// Convergence: (evaluations so far, best cost so far) at each improvement, with the
+    /// swarm's parallel evaluations counted per generation and the Nelder-Mead runs one after
+    /// another in start order, so that it does not depend on thread timing.
+    pub history: Vec<(usize, f64)>,
 }
 
 /// The objective as argmin sees it, counting evaluations and reporting progress.
@@ -35,6 +40,8 @@ struct Cost<'a> {
     design: &'a Design,
     evaluations: &'a AtomicUsize,
     progress: &'a (dyn Fn(usize) + Sync),
+    /// Every cost in call order (one phase or run).
+    log: &'a Mutex<Vec<f64>>,
 }
 
 impl CostFunction for Cost<'_> {
@@ -46,14 +53,30 @@ impl CostFunction for Cost<'_> {
         if n.is_multiple_of(256) {
             (self.progress)(n);
         }
-        Ok(self.design.evaluate(params).cost())
+        let c = self.design.evaluate(params).cost();
+        if let Ok(mut log) = self.log.lock() {
+            log.push(c);
+        }
+        Ok(c)
+    }
+}
+
+/// Appends a phase's costs to the history: the running best, taken every `chunk` costs (a
+/// swarm generation, whose order within is thread timing) or every cost (`chunk` = 1).
+fn record(history: &mut Vec<(usize, f64)>, count: &mut usize, costs: &[f64], chunk: usize) {
+    for block in costs.chunks(chunk.max(1)) {
+        *count += block.len();
+        let best = block.iter().copied().fold(f64::INFINITY, f64::min);
+        if history.last().is_none_or(|&(_, b)| best < b) {
+            history.push((*count, best));
+        }
     }
 }
 
 /// Runs the design's search; `progress` is called now and then with the evaluation count.
 pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> DesignResult {
     let evaluations = AtomicUsize::new(0);
-    let cost = || Cost { design, evaluations: &evaluations, progress };
+    let (mut history, mut count) = (Vec::new(), 0);
     let bounds = design.bounds();
     let s = design.solver;
     let mut rng = StdRng::seed_from_u64(s.seed);
@@ -62,6 +85,7 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> DesignRes
     if bounds.is_empty() {
         let best = design.evaluate(&[]);
         return DesignResult {
+            history: vec![(1, best.cost())],
             candidates: vec![best.clone()],
             best,
             evaluations: 1,
@@ -73,7 +97,12 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> DesignRes
             let (lo, hi): (Vec<f64>, Vec<f64>) = bounds.iter().copied().unzip();
             let swarm =
                 ParticleSwarm::new((lo, hi), s.population.max(2)).with_rng_generator(StdRng::seed_from_u64(s.seed));
-            match Executor::new(cost(), swarm).configure(|st| st.max_iters(s.iterations)).run() {
+            let log = Mutex::new(Vec::new());
+            let cost = Cost { design, evaluations: &evaluations, progress, log: &log };
+            let result = Executor::new(cost, swarm).configure(|st| st.max_iters(s.iterations)).run();
+            let costs = log.lock().map(|l| l.clone()).unwrap_or_default();
+            record(&mut history, &mut count, &costs, s.population.max(2));
+            match result {
                 Ok(res) => {
                     if let Some(best) = &res.state().best_individual {
                         starts.push(best.position.clone());
@@ -86,8 +115,18 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> DesignRes
         Method::NelderMead => starts.push(bounds.iter().map(|(lo, hi)| 0.5 * (lo + hi)).collect()),
     }
     starts.extend((0..s.restarts).map(|_| bounds.iter().map(|(lo, hi)| rng.random_range(*lo..=*hi)).collect()));
-    let runs: Vec<(Vec<f64>, String)> =
-        starts.par_iter().map(|x0| nelder_mead(cost(), x0, &bounds, s.iterations)).collect();
+    let logs: Vec<Mutex<Vec<f64>>> = starts.iter().map(|_| Mutex::new(Vec::new())).collect();
+    let runs: Vec<(Vec<f64>, String)> = starts
+        .par_iter()
+        .zip(&logs)
+        .map(|(x0, log)| {
+            let cost = Cost { design, evaluations: &evaluations, progress, log };
+            nelder_mead(cost, x0, &bounds, s.iterations)
+        })
+        .collect();
+    for log in logs {
+        record(&mut history, &mut count, &log.into_inner().unwrap_or_default(), 1);
+    }
     let converged = runs.iter().filter(|(_, st)| st.contains("converged")).count();
     status.push(format!("nelder-mead: {} runs, {converged} converged", runs.len()));
     let mut found: Vec<Evaluation> = runs.iter().map(|(x, _)| design.evaluate(x)).collect();
@@ -98,6 +137,7 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> DesignRes
         candidates,
         evaluations: evaluations.load(Ordering::Relaxed),
         status: status.join("; "),
+        history,
     }
 }
 

@@ -1,6 +1,9 @@
 //! Result documents: JSON with the contract's field names (DESIGN §6), CSV, and text tables.
 //! Everything here builds strings or serde values; writing them is the caller's business.
 
+pub mod document;
+pub mod pages;
+
 use std::fmt::Write as _;
 
 use serde::Serialize;
@@ -468,4 +471,61 @@ pub fn optimize_text(name: &str, design: &Design, result: &DesignResult, elapsed
         }
     }
     out
+}
+
+/// One candidate of `compare --json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct ComparedJson {
+    pub rank: usize,
+    pub name: String,
+    pub source: String,
+    /// The value ranked by (lower is better).
+    pub score: f64,
+    /// False when the design's constraints are violated.
+    pub feasible: bool,
+    /// Total constraint violation (degrees) under the design, `null` without one.
+    pub violation: Option<f64>,
+    /// Holding angles (elevations) in degrees, per contact.
+    pub holding: Vec<f64>,
+    /// Smallest angle between two contacts (degrees), `null` for one contact.
+    pub min_separation: Option<f64>,
+    pub layout: LayoutJson,
+    pub summary: Summary,
+}
+
+/// The `compare --json` document.
+#[derive(Debug, Clone, Serialize)]
+pub struct ComparisonJson {
+    pub ranked_by: &'static str,
+    pub model: ModelJson,
+    pub commands: usize,
+    pub candidates: Vec<ComparedJson>,
+}
+
+/// Builds the `compare` JSON.
+pub fn comparison_json(cmp: &crate::compare::Comparison, model: &Model) -> ComparisonJson {
+    let finite = |x: f64| if x.is_finite() { x } else { f64::MAX };
+    let candidates = cmp
+        .entries
+        .iter()
+        .enumerate()
+        .map(|(k, e)| ComparedJson {
+            rank: k + 1,
+            name: e.name.clone(),
+            source: e.source.clone(),
+            score: finite(e.score),
+            feasible: e.feasible(),
+            violation: e.violation.map(finite),
+            holding: e.layout.rollers.iter().map(|r| reported_degrees(r.elevation)).collect(),
+            min_separation: e.layout.min_separation().map(reported_degrees),
+            layout: (&e.layout).into(),
+            summary: e.sim.summary.clone(),
+        })
+        .collect();
+    ComparisonJson {
+        ranked_by: cmp.ranked_by,
+        model: model.into(),
+        commands: cmp.entries.first().map_or(0, |e| e.sim.len()),
+        candidates,
+    }
 }

@@ -1,0 +1,71 @@
+//! Candidate layouts side by side (`spheredrive compare`): every candidate simulated over the
+//! same command set, scored and put in rank order. With a design problem the score is its
+//! objective and infeasible candidates rank last; otherwise the peak slip ratio (DESIGN §5).
+
+use crate::design::{Design, Objective};
+use crate::drive::CommandSet;
+use crate::geometry::Layout;
+use crate::kinematics::Kinematics;
+use crate::simulation::{CommandFailure, Model, Simulation};
+
+/// One candidate's result.
+#[derive(Debug, Clone)]
+pub struct Entry {
+    /// Candidate name.
+    pub name: String,
+    /// Where it came from (a file name), for the report.
+    pub source: String,
+    /// The layout.
+    pub layout: Layout,
+    /// Its simulation over the command set (summary included).
+    pub sim: Simulation,
+    /// The score it is ranked by (lower is better).
+    pub score: f64,
+    /// Constraint status under the design problem: total violation (degrees; 0 = feasible).
+    pub violation: Option<f64>,
+}
+
+impl Entry {
+    /// False only when a design's constraints are violated.
+    pub fn feasible(&self) -> bool {
+        self.violation.is_none_or(|v| v <= 0.0)
+    }
+}
+
+/// Candidates in rank order, best first.
+#[derive(Debug, Clone)]
+pub struct Comparison {
+    /// What the score is.
+    pub ranked_by: &'static str,
+    /// The entries, best first.
+    pub entries: Vec<Entry>,
+}
+
+/// A candidate to compare: name, source, layout.
+pub type Candidate = (String, String, Layout);
+
+/// Simulates and ranks the candidates. The score is `design`'s objective (feasible first),
+/// else the peak slip ratio (the peak slip for explicit roller speeds); ties keep input order.
+pub fn compare(
+    candidates: Vec<Candidate>,
+    commands: &CommandSet,
+    model: Model,
+    design: Option<&Design>,
+) -> Result<Comparison, (String, CommandFailure)> {
+    let mut entries = Vec::with_capacity(candidates.len());
+    for (name, source, layout) in candidates {
+        let kin = Kinematics::new(&layout);
+        let sim = Simulation::run(&kin, commands, model).map_err(|e| (name.clone(), e))?;
+        let (score, violation) = match design {
+            Some(d) => {
+                let e = d.judge(layout.clone());
+                (e.objective, Some(e.violation))
+            }
+            None => (Objective::PeakSlip.of(&sim.summary), None),
+        };
+        entries.push(Entry { name, source, layout, sim, score, violation });
+    }
+    entries.sort_by(|a, b| b.feasible().cmp(&a.feasible()).then(a.score.total_cmp(&b.score)));
+    let ranked_by = design.map_or("peak-slip", |d| d.objective.name());
+    Ok(Comparison { ranked_by, entries })
+}

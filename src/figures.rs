@@ -1,0 +1,238 @@
+//! The report's figures, built from simulations: the paper's Figures 4-9 for any layout
+//! (trajectories of ω, V and every ζ_i, slip speed against heading), a polar plot of the
+//! peak slip against heading, a drawing of the layout, and the optimiser's convergence and
+//! trade-off curves. One series per candidate, in the palette's order.
+
+use nalgebra::Vector3;
+
+use crate::geometry::Layout;
+use crate::plot::{Figure, PALETTE, Panel, Polar, Series, Style};
+use crate::simulation::Simulation;
+
+/// One candidate's simulation, under its name.
+#[derive(Debug, Clone, Copy)]
+pub struct Run<'a> {
+    /// Candidate name (the legend).
+    pub name: &'a str,
+    /// Its layout.
+    pub layout: &'a Layout,
+    /// Its simulation over the command set.
+    pub sim: &'a Simulation,
+}
+
+fn color(k: usize) -> &'static str {
+    PALETTE[k % PALETTE.len()]
+}
+
+/// The x value of command k: its heading in degrees, or its index for explicit speeds.
+fn abscissa(sim: &Simulation, k: usize) -> f64 {
+    sim.wanted(k).map_or(k as f64, |w| w.heading)
+}
+
+/// True when the commands sweep the whole circle evenly (so trajectories close).
+fn full_circle(sim: &Simulation) -> bool {
+    let n = sim.len();
+    if n < 3 || sim.wanted(0).is_none() {
+        return false;
+    }
+    let (first, second, last) = (abscissa(sim, 0), abscissa(sim, 1), abscissa(sim, n - 1));
+    let step = (second - first).rem_euclid(360.0);
+    ((first + 360.0 - last).rem_euclid(360.0) - step).abs() < 1e-6 * step.max(1e-9)
+}
+
+/// The endpoints of a vector per command, closed into a loop over a full heading sweep.
+fn trajectory(sim: &Simulation, vector: impl Fn(usize) -> Vector3<f64>) -> Vec<Vector3<f64>> {
+    let mut pts: Vec<Vector3<f64>> = (0..sim.len()).map(vector).collect();
+    if full_circle(sim) {
+        pts.push(pts[0]);
+    }
+    pts
+}
+
+/// Three projections (xy, yz, zx) of one vector's trajectory per run.
+fn projections(
+    title: &str,
+    symbol: &str,
+    unit: &str,
+    runs: &[Run],
+    vector: impl Fn(&Simulation, usize) -> Vector3<f64>,
+) -> Figure {
+    let axes = [(0, 1, "x", "y"), (1, 2, "y", "z"), (2, 0, "z", "x")];
+    let trajectories: Vec<Vec<Vector3<f64>>> = runs.iter().map(|r| trajectory(r.sim, |k| vector(r.sim, k))).collect();
+    let panels = axes
+        .iter()
+        .map(|&(a, b, na, nb)| Panel {
+            title: format!("{na}{nb} projection"),
+            x_label: format!("{symbol}_{na} ({unit})"),
+            y_label: format!("{symbol}_{nb} ({unit})"),
+            series: runs
+                .iter()
+                .zip(&trajectories)
+                .enumerate()
+                .map(|(k, (r, t))| Series::line(r.name, color(k), t.iter().map(|v| [v[a], v[b]]).collect()))
+                .collect(),
+            equal_aspect: true,
+            ..Panel::default()
+        })
+        .collect();
+    Figure { title: title.into(), panels }
+}
+
+/// Paper Fig. 4: the trajectory of the endpoint of ω, in three projections.
+pub fn omega_figure(runs: &[Run]) -> Figure {
+    projections("Trajectory of the end point of ω", "ω", "rad/s", runs, |s, k| s.omega(k))
+}
+
+/// Paper Fig. 5: the trajectory of the endpoint of the travel velocity V.
+pub fn velocity_figure(runs: &[Run]) -> Figure {
+    let series = runs
+        .iter()
+        .enumerate()
+        .map(|(k, r)| {
+            let t = trajectory(r.sim, |c| {
+                let v = r.sim.velocity(c);
+                Vector3::new(v.x, v.y, 0.0)
+            });
+            Series::line(r.name, color(k), t.iter().map(|v| [v.x, v.y]).collect())
+        })
+        .collect();
+    let panel = Panel {
+        title: "travel velocity".into(),
+        x_label: "V_x (m/s)".into(),
+        y_label: "V_y (m/s)".into(),
+        series,
+        equal_aspect: true,
+        ..Panel::default()
+    };
+    Figure { title: "Trajectory of the end point of V".into(), panels: vec![panel] }
+}
+
+/// Paper Figs. 6-8: the trajectory of the slip vector ζ_i of contact `i` (0-based).
+pub fn slip_figure(runs: &[Run], i: usize) -> Figure {
+    let with: Vec<Run> = runs.iter().copied().filter(|r| i < r.layout.len()).collect();
+    let title = format!("Trajectory of the slip vector ζ{} (contact {})", i + 1, i + 1);
+    projections(&title, &format!("ζ{}", i + 1), "m/s", &with, |s, k| s.slips(k)[i])
+}
+
+/// Paper Fig. 9: slip speed ‖ζ_i‖ against heading, one panel per contact (at most `max`).
+pub fn slip_speed_figure(runs: &[Run], max: usize) -> Figure {
+    let contacts = runs.iter().map(|r| r.layout.len()).max().unwrap_or(0).min(max);
+    let headings = runs.iter().all(|r| r.sim.wanted(0).is_some());
+    let panels = (0..contacts)
+        .map(|i| Panel {
+            title: format!("contact {}", i + 1),
+            x_label: if headings { "heading φ (°)".into() } else { "command".into() },
+            y_label: format!("‖ζ{}‖ (m/s)", i + 1),
+            series: runs
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| i < r.layout.len())
+                .map(|(k, r)| {
+                    let pts = (0..r.sim.len()).map(|c| [abscissa(r.sim, c), r.sim.slips(c)[i].norm()]).collect();
+                    Series::line(r.name, color(k), pts)
+                })
+                .collect(),
+            x_range: headings.then_some([0.0, 360.0]),
+            ..Panel::default()
+        })
+        .collect();
+    Figure { title: "Slip speed against heading".into(), panels }
+}
+
+/// Peak slip speed over the contacts, max_i ‖ζ_i‖, against heading: one curve per run.
+pub fn peak_polar(runs: &[Run]) -> Polar {
+    let series = runs
+        .iter()
+        .enumerate()
+        .map(|(k, r)| {
+            let mut pts: Vec<[f64; 2]> = (0..r.sim.len())
+                .map(|c| [abscissa(r.sim, c), r.sim.slips(c).iter().map(|z| z.norm()).fold(0.0, f64::max)])
+                .collect();
+            if full_circle(r.sim) {
+                pts.push([pts[0][0] + 360.0, pts[0][1]]);
+            }
+            Series::line(r.name, color(k), pts)
+        })
+        .collect();
+    Polar { title: "Peak slip speed against heading".into(), r_label: "max_i ‖ζ_i‖ (m/s)".into(), series }
+}
+
+/// A drawing of the layout: top view (x, y) and side view (x, z) of the sphere, each contact
+/// point, and its roller axis η_i as a segment through the contact (length r/2).
+pub fn layout_figure(name: &str, layout: &Layout) -> Figure {
+    let r = layout.radius;
+    let frames: Vec<_> = layout.rollers.iter().map(|ro| ro.frame()).collect();
+    let view = |title: &str, a: usize, b: usize, names: (&str, &str)| {
+        let mut series = Vec::new();
+        for (i, f) in frames.iter().enumerate() {
+            let q = f.normal * r;
+            let half = f.axis * (0.25 * r);
+            let c = color(i);
+            let label = format!("contact {}", i + 1);
+            let axis = vec![[q[a] - half[a], q[b] - half[b]], [q[a] + half[a], q[b] + half[b]]];
+            series.push(Series::line(&label, c, axis).styled(Style::Segments));
+            series.push(Series::line(&label, c, vec![[q[a], q[b]]]).styled(Style::Markers));
+        }
+        Panel {
+            title: title.into(),
+            x_label: format!("{} (m)", names.0),
+            y_label: format!("{} (m)", names.1),
+            series,
+            equal_aspect: true,
+            circle: Some(r),
+            ..Panel::default()
+        }
+    };
+    let panels = vec![view("top view", 0, 1, ("x", "y")), view("side view", 0, 2, ("x", "z"))];
+    Figure { title: format!("Layout {name}: contact points and roller axes η_i"), panels }
+}
+
+/// The optimiser's best objective against the number of evaluations.
+pub fn convergence_figure(history: &[(usize, f64)], objective: &str) -> Figure {
+    let pts = history.iter().map(|&(n, v)| [n as f64, v]).collect();
+    let panel = Panel {
+        title: "best so far".into(),
+        x_label: "evaluations".into(),
+        y_label: objective.into(),
+        series: vec![Series::line("best objective", color(2), pts)],
+        ..Panel::default()
+    };
+    Figure { title: "Convergence of the search".into(), panels: vec![panel] }
+}
+
+/// The best objective against a swept setting (`optimize --sweep`).
+pub fn tradeoff_figure(setting: &str, objective: &str, points: &[[f64; 2]]) -> Figure {
+    let panel = Panel {
+        title: format!("best {objective} against {setting}"),
+        x_label: setting.into(),
+        y_label: objective.into(),
+        series: vec![
+            Series::line("best layout", color(2), points.to_vec()),
+            Series::line("best layout", color(2), points.to_vec()).styled(Style::Markers),
+        ],
+        ..Panel::default()
+    };
+    Figure { title: "Trade-off".into(), panels: vec![panel] }
+}
+
+/// Every figure of a simulation report, with its file stem: Figs. 4-9, the polar plot and one
+/// drawing per layout.
+pub fn simulation_figures(runs: &[Run]) -> Vec<(String, String)> {
+    let mut out = vec![
+        ("omega".to_string(), omega_figure(runs).to_svg()),
+        ("velocity".to_string(), velocity_figure(runs).to_svg()),
+    ];
+    let contacts = runs.iter().map(|r| r.layout.len()).max().unwrap_or(0).min(MAX_CONTACT_FIGURES);
+    for i in 0..contacts {
+        out.push((format!("slip-{}", i + 1), slip_figure(runs, i).to_svg()));
+    }
+    out.push(("slip-speed".to_string(), slip_speed_figure(runs, MAX_CONTACT_FIGURES).to_svg()));
+    out.push(("peak-slip-polar".to_string(), peak_polar(runs).to_svg()));
+    for (k, r) in runs.iter().enumerate().take(MAX_CONTACT_FIGURES) {
+        out.push((format!("layout-{}", k + 1), layout_figure(r.name, r.layout).to_svg()));
+    }
+    out
+}
+
+/// Per-contact figures (and layout drawings) stop after this many.
+pub const MAX_CONTACT_FIGURES: usize = 8;

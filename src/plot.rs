@@ -1,0 +1,430 @@
+//! Plots as self-contained SVG text: line charts in panels (with equal-aspect axes for
+//! trajectories and drawings) and polar charts. Deterministic output, labelled axes, a legend;
+//! text is `<text>`, rendered by the viewer's fonts, so no font is needed to write a plot.
+//!
+//! Every panel's `<g class="panel">` carries its data ranges and plot box (`data-x`,
+//! `data-y`, `data-box`), and every series is a `<g class="series" data-name=…>`, so a reader
+//! (or a test) can map the drawn points back to data.
+
+use std::fmt::Write as _;
+
+/// Series colours in order; the paper's Patterns I-IV are green, red, blue, violet (§3).
+pub const PALETTE: [&str; 10] =
+    ["#2ca02c", "#d62728", "#1f77b4", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"];
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// A polyline through the points (breaks at non-finite points).
+    Line,
+    /// A dot at every point.
+    Markers,
+    /// A segment between each consecutive pair of points (0-1, 2-3, …).
+    Segments,
+}
+
+/// One named data series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend name.
+    pub name: String,
+    /// (x, y) in data units.
+    pub points: Vec<[f64; 2]>,
+    /// CSS colour.
+    pub color: String,
+    /// Drawing style.
+    pub style: Style,
+}
+
+impl Series {
+    /// A series drawn as a line.
+    pub fn line(name: &str, color: &str, points: Vec<[f64; 2]>) -> Self {
+        Series { name: name.into(), points, color: color.into(), style: Style::Line }
+    }
+
+    /// The same series with another style.
+    pub fn styled(self, style: Style) -> Self {
+        Series { style, ..self }
+    }
+}
+
+/// One set of axes.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Panel {
+    /// Panel title (above the axes).
+    pub title: String,
+    /// x-axis label with unit.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// The data.
+    pub series: Vec<Series>,
+    /// Same scale on both axes (trajectories, drawings).
+    pub equal_aspect: bool,
+    /// A reference circle of this radius about the origin (the sphere in a drawing).
+    pub circle: Option<f64>,
+    /// Fixed x range, instead of the data's.
+    pub x_range: Option<[f64; 2]>,
+}
+
+/// A figure: a title, panels side by side and one legend.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// Figure title.
+    pub title: String,
+    /// Panels, left to right.
+    pub panels: Vec<Panel>,
+}
+
+const PANEL_W: f64 = 340.0;
+const PANEL_H: f64 = 300.0;
+const MARGIN_L: f64 = 62.0;
+const MARGIN_R: f64 = 14.0;
+const MARGIN_T: f64 = 28.0;
+const MARGIN_B: f64 = 44.0;
+const TITLE_H: f64 = 30.0;
+const LEGEND_ROW: f64 = 18.0;
+
+impl Figure {
+    /// The figure as a standalone SVG document.
+    pub fn to_svg(&self) -> String {
+        let names = legend_names(self.panels.iter().flat_map(|p| &p.series));
+        let legend_h = LEGEND_ROW * names.len().div_ceil(4) as f64 + 8.0;
+        let width = PANEL_W * self.panels.len().max(1) as f64;
+        let height = TITLE_H + PANEL_H + legend_h;
+        let mut out = header(width, height, &self.title);
+        for (k, panel) in self.panels.iter().enumerate() {
+            draw_panel(&mut out, panel, PANEL_W * k as f64, TITLE_H);
+        }
+        draw_legend(&mut out, &names, TITLE_H + PANEL_H + 4.0, width);
+        out.push_str("</svg>\n");
+        out
+    }
+}
+
+/// A polar chart of r against an angle in degrees (0° along +x, counter-clockwise).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Polar {
+    /// Figure title.
+    pub title: String,
+    /// What the radius is, with unit.
+    pub r_label: String,
+    /// Series of (angle in degrees, radius).
+    pub series: Vec<Series>,
+}
+
+impl Polar {
+    /// The chart as a standalone SVG document.
+    pub fn to_svg(&self) -> String {
+        let names = legend_names(&self.series);
+        let legend_h = LEGEND_ROW * names.len().div_ceil(4) as f64 + 8.0;
+        let (size, rad) = (460.0, 180.0);
+        let (cx, cy) = (size / 2.0, TITLE_H + 20.0 + rad);
+        let height = TITLE_H + 2.0 * rad + 72.0 + legend_h;
+        let mut out = header(size, height, &self.title);
+        let r_max =
+            self.series.iter().flat_map(|s| &s.points).map(|p| p[1]).filter(|v| v.is_finite()).fold(0.0, f64::max);
+        let ticks = nice_ticks(0.0, if r_max > 0.0 { r_max } else { 1.0 });
+        let top = *ticks.last().unwrap_or(&1.0);
+        let _ = writeln!(
+            out,
+            r#"<g class="panel" data-polar="1" data-r="0 {}" data-center="{cx:.2} {cy:.2}" data-radius="{rad:.2}">"#,
+            num(top)
+        );
+        for t in ticks.iter().filter(|t| **t > 0.0) {
+            let pr = rad * t / top;
+            let _ = writeln!(out, r##"<circle cx="{cx:.2}" cy="{cy:.2}" r="{pr:.2}" fill="none" stroke="#ddd"/>"##);
+            let _ = writeln!(
+                out,
+                r##"<text x="{:.2}" y="{:.2}" font-size="10" fill="#555">{}</text>"##,
+                cx + 3.0,
+                cy - pr - 2.0,
+                num(*t)
+            );
+        }
+        for deg in (0..360).step_by(30) {
+            let (s, c) = f64::to_radians(deg as f64).sin_cos();
+            let (x, y) = (cx + rad * c, cy - rad * s);
+            let _ = writeln!(out, r##"<line x1="{cx:.2}" y1="{cy:.2}" x2="{x:.2}" y2="{y:.2}" stroke="#ddd"/>"##);
+            let (lx, ly) = (cx + (rad + 14.0) * c, cy - (rad + 14.0) * s + 4.0);
+            let _ = writeln!(out, r#"<text x="{lx:.2}" y="{ly:.2}" font-size="11" text-anchor="middle">{deg}°</text>"#);
+        }
+        let _ = writeln!(
+            out,
+            r#"<text x="{cx:.2}" y="{:.2}" font-size="12" text-anchor="middle">radius: {}, angle: heading φ (°)</text>"#,
+            cy + rad + 36.0,
+            esc(&self.r_label)
+        );
+        for s in &self.series {
+            let pts: Vec<[f64; 2]> = s
+                .points
+                .iter()
+                .filter(|p| p[0].is_finite() && p[1].is_finite())
+                .map(|p| {
+                    let (sn, cs) = p[0].to_radians().sin_cos();
+                    [cx + rad * p[1] / top * cs, cy - rad * p[1] / top * sn]
+                })
+                .collect();
+            draw_series(&mut out, s, &[pts]);
+        }
+        out.push_str("</g>\n");
+        draw_legend(&mut out, &names, height - legend_h, size);
+        out.push_str("</svg>\n");
+        out
+    }
+}
+
+fn header(width: f64, height: f64, title: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif">"#
+    );
+    let _ = writeln!(out, "<title>{}</title>", esc(title));
+    let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let _ = writeln!(
+        out,
+        r#"<text x="{:.1}" y="20" font-size="15" text-anchor="middle" font-weight="bold">{}</text>"#,
+        width / 2.0,
+        esc(title)
+    );
+    out
+}
+
+/// Distinct series names with their colours, in first-seen order.
+fn legend_names<'a>(series: impl IntoIterator<Item = &'a Series>) -> Vec<(String, String)> {
+    let mut names: Vec<(String, String)> = Vec::new();
+    for s in series {
+        if !names.iter().any(|(n, _)| *n == s.name) {
+            names.push((s.name.clone(), s.color.clone()));
+        }
+    }
+    names
+}
+
+fn draw_legend(out: &mut String, names: &[(String, String)], top: f64, width: f64) {
+    out.push_str("<g class=\"legend\">\n");
+    let col = width / 4.0;
+    for (k, (name, color)) in names.iter().enumerate() {
+        let (x, y) = (10.0 + col * (k % 4) as f64, top + LEGEND_ROW * (k / 4) as f64 + 12.0);
+        let _ = writeln!(
+            out,
+            r#"<line x1="{x:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{color}" stroke-width="3"/><text x="{:.1}" y="{:.1}" font-size="12">{}</text>"#,
+            y - 4.0,
+            x + 22.0,
+            y - 4.0,
+            x + 28.0,
+            y,
+            esc(name)
+        );
+    }
+    out.push_str("</g>\n");
+}
+
+/// Data range of one axis with 5 % padding; a flat or empty range gets a unit width.
+fn range(values: impl Iterator<Item = f64>) -> [f64; 2] {
+    let (lo, hi) =
+        values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+    if lo > hi {
+        return [-1.0, 1.0];
+    }
+    let span = hi - lo;
+    if span <= 1e-12 * lo.abs().max(hi.abs()).max(1e-300) {
+        let pad = if lo.abs() > 0.0 { 0.1 * lo.abs() } else { 1.0 };
+        return [lo - pad, hi + pad];
+    }
+    [lo - 0.05 * span, hi + 0.05 * span]
+}
+
+fn draw_panel(out: &mut String, panel: &Panel, left: f64, top: f64) {
+    let (bx, by) = (left + MARGIN_L, top + MARGIN_T);
+    let (bw, bh) = (PANEL_W - MARGIN_L - MARGIN_R, PANEL_H - MARGIN_T - MARGIN_B);
+    let pts = || panel.series.iter().flat_map(|s| &s.points);
+    let circle = panel.circle.unwrap_or(0.0);
+    let mut xr = panel.x_range.unwrap_or_else(|| range(pts().map(|p| p[0]).chain([-circle, circle])));
+    let mut yr = range(pts().map(|p| p[1]).chain([-circle, circle]));
+    if panel.equal_aspect {
+        // Same data units per pixel on both axes: widen the tighter one about its centre.
+        let scale = ((xr[1] - xr[0]) / bw).max((yr[1] - yr[0]) / bh);
+        let widen = |r: [f64; 2], px: f64| {
+            let c = 0.5 * (r[0] + r[1]);
+            [c - 0.5 * scale * px, c + 0.5 * scale * px]
+        };
+        (xr, yr) = (widen(xr, bw), widen(yr, bh));
+    }
+    if !panel.equal_aspect && yr[0] < 0.0 && pts().all(|p| !p[1].is_finite() || p[1] >= 0.0) {
+        yr[0] = 0.0; // non-negative data (slip speeds, costs) start at 0
+    }
+    // Headings get ticks every 60°.
+    let xt = if panel.x_range == Some([0.0, 360.0]) {
+        (0..=6).map(|k| 60.0 * k as f64).collect()
+    } else {
+        nice_ticks(xr[0], xr[1])
+    };
+    let yt = nice_ticks(yr[0], yr[1]);
+    if !panel.equal_aspect {
+        // Snap the axes to the outer ticks, so the ticks frame the data.
+        if panel.x_range.is_none() {
+            xr = [xt[0].min(xr[0]), xt[xt.len() - 1].max(xr[1])];
+        }
+        yr = [yt[0].min(yr[0]), yt[yt.len() - 1].max(yr[1])];
+    }
+    let map =
+        |p: &[f64; 2]| [bx + (p[0] - xr[0]) / (xr[1] - xr[0]) * bw, by + bh - (p[1] - yr[0]) / (yr[1] - yr[0]) * bh];
+    let _ = writeln!(
+        out,
+        r#"<g class="panel" data-x="{} {}" data-y="{} {}" data-box="{bx:.2} {by:.2} {bw:.2} {bh:.2}">"#,
+        num(xr[0]),
+        num(xr[1]),
+        num(yr[0]),
+        num(yr[1])
+    );
+    let _ = writeln!(
+        out,
+        r#"<text x="{:.1}" y="{:.1}" font-size="13" text-anchor="middle">{}</text>"#,
+        bx + bw / 2.0,
+        by - 8.0,
+        esc(&panel.title)
+    );
+    let _ = writeln!(
+        out,
+        r##"<rect x="{bx:.2}" y="{by:.2}" width="{bw:.2}" height="{bh:.2}" fill="none" stroke="#444"/>"##
+    );
+    for t in xt.iter().filter(|t| **t >= xr[0] && **t <= xr[1]) {
+        let x = map(&[*t, yr[0]])[0];
+        let _ = writeln!(
+            out,
+            r##"<line x1="{x:.2}" y1="{by:.2}" x2="{x:.2}" y2="{:.2}" stroke="#eee"/><text x="{x:.2}" y="{:.2}" font-size="10" text-anchor="middle">{}</text>"##,
+            by + bh,
+            by + bh + 13.0,
+            num(*t)
+        );
+    }
+    for t in yt.iter().filter(|t| **t >= yr[0] && **t <= yr[1]) {
+        let y = map(&[xr[0], *t])[1];
+        let _ = writeln!(
+            out,
+            r##"<line x1="{bx:.2}" y1="{y:.2}" x2="{:.2}" y2="{y:.2}" stroke="#eee"/><text x="{:.2}" y="{:.2}" font-size="10" text-anchor="end">{}</text>"##,
+            bx + bw,
+            bx - 4.0,
+            y + 3.0,
+            num(*t)
+        );
+    }
+    let _ = writeln!(
+        out,
+        r#"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="middle">{}</text>"#,
+        bx + bw / 2.0,
+        by + bh + 32.0,
+        esc(&panel.x_label)
+    );
+    let (lx, ly) = (left + 14.0, by + bh / 2.0);
+    let _ = writeln!(
+        out,
+        r#"<text x="{lx:.1}" y="{ly:.1}" font-size="12" text-anchor="middle" transform="rotate(-90 {lx:.1} {ly:.1})">{}</text>"#,
+        esc(&panel.y_label)
+    );
+    if let Some(r) = panel.circle {
+        let c = map(&[0.0, 0.0]);
+        let pr = r / (xr[1] - xr[0]) * bw;
+        let _ =
+            writeln!(out, r##"<circle cx="{:.2}" cy="{:.2}" r="{pr:.2}" fill="#f4f4f4" stroke="#888"/>"##, c[0], c[1]);
+    }
+    for s in &panel.series {
+        // Split lines at non-finite points; keep every finite point.
+        let mut runs: Vec<Vec<[f64; 2]>> = vec![Vec::new()];
+        for p in &s.points {
+            if p[0].is_finite() && p[1].is_finite() {
+                runs.last_mut().unwrap().push(map(p));
+            } else if !runs.last().unwrap().is_empty() {
+                runs.push(Vec::new());
+            }
+        }
+        draw_series(out, s, &runs);
+    }
+    out.push_str("</g>\n");
+}
+
+fn draw_series(out: &mut String, s: &Series, runs: &[Vec<[f64; 2]>]) {
+    let _ = writeln!(out, r#"<g class="series" data-name="{}" data-style="{:?}">"#, esc(&s.name), s.style);
+    for run in runs.iter().filter(|r| !r.is_empty()) {
+        match s.style {
+            Style::Line => {
+                let pts: Vec<String> = run.iter().map(|p| format!("{:.2},{:.2}", p[0], p[1])).collect();
+                let _ = writeln!(
+                    out,
+                    r#"<polyline fill="none" stroke="{}" stroke-width="1.6" points="{}"/>"#,
+                    s.color,
+                    pts.join(" ")
+                );
+            }
+            Style::Markers => {
+                for p in run {
+                    let _ = writeln!(out, r#"<circle cx="{:.2}" cy="{:.2}" r="3.2" fill="{}"/>"#, p[0], p[1], s.color);
+                }
+            }
+            Style::Segments => {
+                for pair in run.chunks_exact(2) {
+                    let _ = writeln!(
+                        out,
+                        r#"<line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="{}" stroke-width="2.4"/>"#,
+                        pair[0][0], pair[0][1], pair[1][0], pair[1][1], s.color
+                    );
+                }
+            }
+        }
+    }
+    out.push_str("</g>\n");
+}
+
+/// Tick values 1, 2 or 5 × 10^k apart covering [lo, hi] (about five of them).
+pub fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let span = (hi - lo).abs().max(1e-300);
+    let raw = span / 5.0;
+    let e = raw.log10().floor() as i32;
+    let mag = 10f64.powi(e);
+    let mult = [1.0, 2.0, 5.0, 10.0].into_iter().find(|m| m * mag >= raw).unwrap_or(10.0);
+    let step = mult * mag;
+    let first = (lo / step).floor() as i64;
+    let last = (hi / step).ceil() as i64;
+    // k·mult·10^e, dividing by 10^−e for e < 0 so that e.g. 0.6 is the nearest double.
+    let value = |k: i64| if e >= 0 { k as f64 * mult * mag } else { k as f64 * mult / 10f64.powi(-e) };
+    (first..=last).take(50).map(value).map(|v| v + 0.0).collect()
+}
+
+/// A number for a label: up to 4 significant digits, no trailing zeros, no −0.
+fn num(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return "0".into();
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
+    let s = format!("{v:.digits$}");
+    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s };
+    if s == "-0" { "0".into() } else { s }
+}
+
+/// Escapes text for XML.
+pub fn esc(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_round_and_cover_the_range() {
+        assert_eq!(nice_ticks(0.0, 360.0), vec![0.0, 100.0, 200.0, 300.0, 400.0]);
+        assert_eq!(nice_ticks(-0.42, 0.42), vec![-0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6]);
+        let t = nice_ticks(0.0293, 0.1686);
+        assert!(t[0] <= 0.0293 && *t.last().unwrap() >= 0.1686 && t.len() <= 12, "{t:?}");
+    }
+
+    #[test]
+    fn labels_have_no_trailing_zeros_or_negative_zero() {
+        assert_eq!(num(0.2), "0.2");
+        assert_eq!(num(-0.0), "0");
+        assert_eq!(num(100.0), "100");
+        assert_eq!(num(0.000125), "0.000125");
+    }
+}

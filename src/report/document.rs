@@ -1,0 +1,143 @@
+//! A report as a document: headings, text, tables and figures, written as `report.md` (figures
+//! linked as `.svg` files beside it) and as a self-contained `report.html` (figures inline, no
+//! external resource). Deterministic: no timestamps.
+
+use std::fmt::Write as _;
+
+use crate::plot::esc;
+
+/// One block of a report.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Block {
+    /// A section heading.
+    Heading(String),
+    /// A paragraph (plain text).
+    Text(String),
+    /// A table: header cells and rows.
+    Table {
+        /// Column headers.
+        head: Vec<String>,
+        /// Rows of cells.
+        rows: Vec<Vec<String>>,
+    },
+    /// A figure: file stem (`<stem>.svg`), caption and the SVG document.
+    Figure {
+        /// File stem.
+        stem: String,
+        /// Caption.
+        caption: String,
+        /// The SVG text.
+        svg: String,
+    },
+}
+
+/// A titled list of blocks.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Document {
+    /// Report title.
+    pub title: String,
+    /// Content in order.
+    pub blocks: Vec<Block>,
+}
+
+impl Document {
+    /// A document with a title and no content.
+    pub fn new(title: &str) -> Self {
+        Document { title: title.into(), blocks: Vec::new() }
+    }
+
+    /// Appends a block.
+    pub fn push(&mut self, block: Block) {
+        self.blocks.push(block);
+    }
+
+    /// Appends a figure from its stem, caption and SVG text.
+    pub fn figure(&mut self, stem: &str, caption: &str, svg: String) {
+        self.blocks.push(Block::Figure { stem: stem.into(), caption: caption.into(), svg });
+    }
+
+    /// The Markdown text; figures are image links to `<stem>.svg`.
+    pub fn markdown(&self) -> String {
+        let mut out = format!("# {}\n\n", self.title);
+        for b in &self.blocks {
+            match b {
+                Block::Heading(h) => _ = write!(out, "## {h}\n\n"),
+                Block::Text(t) => _ = write!(out, "{t}\n\n"),
+                Block::Table { head, rows } => {
+                    let cells = |r: &[String]| {
+                        format!("| {} |\n", r.iter().map(|c| c.replace('|', "\\|")).collect::<Vec<_>>().join(" | "))
+                    };
+                    out.push_str(&cells(head));
+                    out.push_str(&format!("|{}\n", "---|".repeat(head.len())));
+                    rows.iter().for_each(|r| out.push_str(&cells(r)));
+                    out.push('\n');
+                }
+                Block::Figure { stem, caption, .. } => _ = write!(out, "![{caption}]({stem}.svg)\n\n*{caption}*\n\n"),
+            }
+        }
+        out
+    }
+
+    /// A self-contained HTML page: inline SVG, inline CSS, no scripts, no external URLs.
+    pub fn html(&self) -> String {
+        let mut out = String::from("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
+        let _ = writeln!(out, "<title>{}</title>", esc(&self.title));
+        out.push_str(STYLE);
+        let _ = write!(out, "</head>\n<body>\n<h1>{}</h1>\n", esc(&self.title));
+        for b in &self.blocks {
+            match b {
+                Block::Heading(h) => _ = writeln!(out, "<h2>{}</h2>", esc(h)),
+                Block::Text(t) => _ = writeln!(out, "<p>{}</p>", esc(t)),
+                Block::Table { head, rows } => {
+                    out.push_str("<table>\n<tr>");
+                    head.iter().for_each(|h| _ = write!(out, "<th>{}</th>", esc(h)));
+                    out.push_str("</tr>\n");
+                    for r in rows {
+                        out.push_str("<tr>");
+                        r.iter().for_each(|c| _ = write!(out, "<td>{}</td>", esc(c)));
+                        out.push_str("</tr>\n");
+                    }
+                    out.push_str("</table>\n");
+                }
+                Block::Figure { caption, svg, .. } => {
+                    // Inline SVG needs no namespace declaration in HTML.
+                    let svg = svg.replacen(" xmlns=\"http://www.w3.org/2000/svg\"", "", 1);
+                    let _ = writeln!(out, "<figure>\n{svg}<figcaption>{}</figcaption>\n</figure>", esc(caption));
+                }
+            }
+        }
+        out.push_str("</body>\n</html>\n");
+        out
+    }
+
+    /// Every file of the report: `report.md`, `report.html` and one `<stem>.svg` per figure.
+    pub fn files(&self) -> Vec<(String, String)> {
+        let mut files = vec![("report.md".to_string(), self.markdown()), ("report.html".to_string(), self.html())];
+        for b in &self.blocks {
+            if let Block::Figure { stem, svg, .. } = b {
+                files.push((format!("{stem}.svg"), svg.clone()));
+            }
+        }
+        files
+    }
+}
+
+const STYLE: &str = "<style>\nbody { font-family: sans-serif; max-width: 1100px; margin: 2em auto; color: #222; }\n\
+table { border-collapse: collapse; margin: 1em 0; font-size: 13px; }\n\
+th, td { border: 1px solid #ccc; padding: 3px 8px; text-align: right; }\n\
+th { background: #f2f2f2; }\nfigure { margin: 1.5em 0; overflow-x: auto; }\n\
+figcaption { font-style: italic; color: #555; }\n</style>\n";
+
+/// A table as fixed-width text (terminal output), columns padded to their widest cell.
+pub fn text_table(head: &[String], rows: &[Vec<String>]) -> String {
+    let width =
+        |i: usize| rows.iter().map(|r| r[i].chars().count()).chain([head[i].chars().count()]).max().unwrap_or(0);
+    let widths: Vec<usize> = (0..head.len()).map(width).collect();
+    let line = |cells: &[String]| {
+        let padded: Vec<String> = cells.iter().zip(&widths).map(|(c, w)| format!("{c:>w$}")).collect();
+        format!("{}\n", padded.join("  ").trim_end())
+    };
+    let mut out = line(head);
+    rows.iter().for_each(|r| out.push_str(&line(r)));
+    out
+}
