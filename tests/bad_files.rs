@@ -69,6 +69,24 @@ fn cases() -> Vec<(&'static str, String, usize, usize, &'static str)> {
         ),
         ("empty layout", format!("{s}layout: {{rollers: []}}\n"), 2, 19, "layout.rollers is empty"),
         (
+            "duplicate roller",
+            format!(
+                "{s}layout:\n  rollers:\n    - {{azimuth: 0, elevation: 10}}\n    - {{azimuth: 90, elevation: 10}}\n    - {{azimuth: 0, elevation: 10}}\n"
+            ),
+            6,
+            7,
+            "layout.rollers[2] touches the sphere where layout.rollers[0] does",
+        ),
+        (
+            "coincident contacts (same point, other axis)",
+            format!(
+                "{s}candidates:\n  - rollers: [{{azimuth: 360, elevation: 10}}, {{azimuth: 0, elevation: 10, tilt: 30}}]\n"
+            ),
+            3,
+            46,
+            "candidates[0].rollers[1] touches the sphere where candidates[0].rollers[0] does",
+        ),
+        (
             "both layout and candidates",
             format!("{s}{OK_LAYOUT}candidates: [{{symmetric: {{count: 3, elevation: 1}}}}]\n"),
             3,

@@ -52,12 +52,17 @@ fn simulate(text: &str) -> (Value, String) {
 
 #[test]
 fn coincident_contacts() {
-    let (v, err) = simulate(
-        "sphere: {radius: 0.1}\nlayout:\n  rollers:\n    - {azimuth: 0, elevation: 10}\n    - {azimuth: 0, elevation: 10}\n    - {azimuth: 0, elevation: 10, tilt: 30}\n",
-    );
+    // A problem file refuses them (bad input); the library answers them as physics.
+    use spheredrive::drive::CommandSet;
+    use spheredrive::{Kinematics, Layout, Model, Roller, Simulation};
+    let r = |tilt: f64| Roller::new(0.0, 10f64.to_radians(), tilt.to_radians());
+    let kin = Kinematics::new(&Layout::new(0.1, vec![r(0.0), r(0.0), r(30.0)]));
+    let sim = Simulation::run(&kin, &CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 36), Model::default()).unwrap();
     // All contacts at one point: the spin about its normal is free.
-    assert!(err.contains("no torque along [0.9848, 0.0000, 0.1736]"), "{err}");
-    assert_eq!(v["warnings"].as_array().unwrap().len(), 1);
+    let warnings = spheredrive::report::warnings(&kin);
+    assert_eq!(warnings.len(), 1);
+    assert!(warnings[0].contains("no torque along [0.9848, 0.0000, 0.1736]"), "{warnings:?}");
+    assert!(sim.summary.peak_slip.is_finite() && (0..sim.len()).all(|k| sim.omega(k).iter().all(|x| x.is_finite())));
 }
 
 #[test]

@@ -12,7 +12,7 @@ use serde_saphyr::Spanned;
 use crate::contact::{ContactKind, SlipModel};
 use crate::design::Design;
 use crate::drive::{CommandSet, DrivePolicy, Motions, WantedMotion};
-use crate::geometry::{Layout, Roller};
+use crate::geometry::{Layout, Roller, reported_degrees};
 use schema::{CommandsSpec, FileSpec, HeadingsSpec, RollerSpec, SpinSpec, SymmetricSpec};
 
 /// Most contacts a layout may have, and most commands a set may have.
@@ -260,11 +260,30 @@ fn validate_layout<T>(parts: &LayoutParts, at: &Spanned<T>, field: &str, radius:
                 return Err(located(rollers, format!("{field}.rollers has more than {MAX_CONTACTS} contacts")));
             }
             let list = rollers.value.iter().enumerate().map(|(i, r)| roller(r, &format!("{field}.rollers[{i}]")));
-            Layout::new(radius, list.collect::<Result<_, _>>()?)
+            let layout = Layout::new(radius, list.collect::<Result<_, _>>()?);
+            if let Some((i, j)) = coincident(&layout) {
+                let r = &layout.rollers[i];
+                let (az, el) = (reported_degrees(r.azimuth), reported_degrees(r.elevation));
+                let message = format!(
+                    "{field}.rollers[{j}] touches the sphere where {field}.rollers[{i}] does (azimuth {az}°, elevation {el}°): two contacts cannot share a point; remove the duplicate or move one"
+                );
+                return Err(located(&rollers.value[j], message));
+            }
+            layout
         }
         (None, Some(s)) => symmetric(s, &format!("{field}.symmetric"), radius)?,
     };
     Ok(layout)
+}
+
+/// The first pair (i < j) of contacts less than 1e-6 rad apart on the sphere.
+fn coincident(layout: &Layout) -> Option<(usize, usize)> {
+    let normals: Vec<_> = layout.rollers.iter().map(|r| r.frame().normal).collect();
+    (0..normals.len()).find_map(|j| {
+        (0..j)
+            .find(|&i| normals[i].cross(&normals[j]).norm() < 1e-6 && normals[i].dot(&normals[j]) > 0.0)
+            .map(|i| (i, j))
+    })
 }
 
 pub(super) fn kind(s: &Option<Spanned<String>>, field: &str) -> Result<ContactKind, ProblemError> {
