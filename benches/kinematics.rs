@@ -4,6 +4,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use spheredrive::creep::creep;
 use spheredrive::drive::{CommandSet, WantedMotion};
 use spheredrive::dry_drive::{dry_exact, dry_free_spin};
 use spheredrive::friction::coulomb;
@@ -45,6 +46,12 @@ fn dry_friction(c: &mut Criterion) {
     let kin = Kinematics::new(&layout);
     let v = [-0.5, -0.5, 1.0];
     c.bench_function("coulomb: one solve, 3 rollers (clarabel)", |b| b.iter(|| coulomb(&kin, black_box(&v)).unwrap()));
+    c.bench_function("creep: one solve, 3 rollers, s = 0.05 m/s (Newton)", |b| {
+        b.iter(|| creep(&kin, black_box(&v), 0.05).unwrap())
+    });
+    c.bench_function("creep: one solve, 3 rollers, s = 1e-6 m/s (Newton)", |b| {
+        b.iter(|| creep(&kin, black_box(&v), 1e-6).unwrap())
+    });
     let commands = CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360);
     let model = Model { slip: SlipModel::Coulomb, ..Model::default() };
     let mut group = c.benchmark_group("coulomb sweep");

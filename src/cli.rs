@@ -15,7 +15,7 @@ use spheredrive::figures::Run;
 use spheredrive::problem::{self, Problem};
 use spheredrive::report::document::Document;
 use spheredrive::report::pages;
-use spheredrive::{CommandSet, DrivePolicy, Kinematics, Simulation, paper, report};
+use spheredrive::{CommandSet, DrivePolicy, Kinematics, Simulation, SlipModel, paper, report};
 
 /// A failure, with the exit code it maps to.
 #[derive(Debug)]
@@ -235,11 +235,17 @@ fn simulate_command(file: &Path, output: &Output, rows: usize, drive: Option<Dri
     Ok(())
 }
 
-/// `inverse` needs wanted motions, and (for now) the least-squares model.
+/// `inverse` needs wanted motions, and a model it can invert (not creep).
 fn inverse_applies(file: &Path, problem: &Problem) -> Result<(), Failure> {
     if !matches!(problem.commands, CommandSet::Motions(_)) {
         return Err(Failure::Input(format!(
             "{}: `inverse` needs wanted motions (commands.speed / headings / spin), not commands.roller_speeds",
+            file.display()
+        )));
+    }
+    if matches!(problem.model.slip, SlipModel::Creep { .. }) {
+        return Err(Failure::Input(format!(
+            "{}: `inverse` is available under model.slip least-squares and coulomb, not creep (not implemented)",
             file.display()
         )));
     }

@@ -59,6 +59,12 @@ pub enum SlipModel {
     LeastSquares,
     /// Dry friction: ω = argmin Σ c_i ‖Π_i ζ_i‖, a second-order cone program.
     Coulomb,
+    /// Creep (regularised Coulomb) with creep speed s in m/s:
+    /// ω = argmin Σ c_i (√(‖Π_i ζ_i‖² + s²) − s).
+    Creep {
+        /// Creep speed s (m/s, > 0).
+        speed: f64,
+    },
 }
 
 impl SlipModel {
@@ -67,6 +73,7 @@ impl SlipModel {
         match self {
             SlipModel::LeastSquares => "least-squares",
             SlipModel::Coulomb => "coulomb",
+            SlipModel::Creep { .. } => "creep",
         }
     }
 }

@@ -17,9 +17,9 @@ use crate::kinematics::Kinematics;
 /// A contact slower than this fraction of the speed scale (roller speeds, r‖ω‖) sticks.
 pub const STICK_TOL: f64 = 1e-6;
 
-/// The dry-friction equilibrium for one set of roller speeds.
+/// The friction equilibrium (dry or creep) for one set of roller speeds.
 #[derive(Debug, Clone, PartialEq)]
-pub struct CoulombSolution {
+pub struct FrictionSolution {
     /// Sphere angular velocity (rad/s).
     pub omega: Vector3<f64>,
     /// Friction force on the sphere at each contact (N for weights μN in N); 0 for supports.
@@ -52,7 +52,7 @@ struct Cone {
 }
 
 /// Solves the Coulomb equilibrium for roller speeds `v` (one per contact).
-pub fn coulomb(kin: &Kinematics, v: &[f64]) -> Result<CoulombSolution, SolveFailure> {
+pub fn coulomb(kin: &Kinematics, v: &[f64]) -> Result<FrictionSolution, SolveFailure> {
     let r = kin.radius();
     let contacts = kin.contacts();
     let cones: Vec<Cone> = contacts
@@ -64,7 +64,7 @@ pub fn coulomb(kin: &Kinematics, v: &[f64]) -> Result<CoulombSolution, SolveFail
     let n = 3 + cones.len();
     if cones.is_empty() {
         let zero = vec![Vector3::zeros(); contacts.len()];
-        return Ok(CoulombSolution {
+        return Ok(FrictionSolution {
             omega: Vector3::zeros(),
             forces: zero,
             sticking: vec![false; contacts.len()],
@@ -133,7 +133,7 @@ pub fn coulomb(kin: &Kinematics, v: &[f64]) -> Result<CoulombSolution, SolveFail
         .zip(v)
         .map(|(c, vi)| c.kind != ContactKind::Support && c.slip(&omega, *vi).norm() <= STICK_TOL * scale)
         .collect();
-    Ok(CoulombSolution { omega, forces, sticking, iterations: sol.iterations })
+    Ok(FrictionSolution { omega, forces, sticking, iterations: sol.iterations })
 }
 
 /// A CSC matrix from sparse columns of (row, value), rows ascending within a column.

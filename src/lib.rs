@@ -21,6 +21,7 @@
 
 pub mod compare;
 pub mod contact;
+pub mod creep;
 pub mod design;
 pub mod drive;
 pub mod dry_drive;

@@ -4,6 +4,7 @@
 use nalgebra::{Vector2, Vector3};
 
 use crate::contact::SlipModel;
+use crate::creep::creep;
 use crate::drive::{CommandSet, DrivePolicy, WantedMotion};
 use crate::dry_drive::{Infeasibility, dry_exact, dry_free_spin};
 use crate::friction::{SolveFailure, coulomb};
@@ -202,7 +203,10 @@ impl<'a> CommandEvaluator<'a> {
 
     /// Solves the Coulomb equilibrium for speeds `v` into the slip, force and sticking buffers.
     fn dry(&mut self, v: &[f64]) -> Result<Vector3<f64>, SolveFailure> {
-        let sol = coulomb(self.kin, v)?;
+        let sol = match self.slip {
+            SlipModel::Creep { speed } => creep(self.kin, v, speed)?,
+            _ => coulomb(self.kin, v)?,
+        };
         for ((s, c), &vi) in self.slips.iter_mut().zip(self.kin.contacts()).zip(v) {
             *s = c.slip(&sol.omega, vi);
         }

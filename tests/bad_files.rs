@@ -67,6 +67,13 @@ fn cases() -> Vec<(&'static str, String, usize, usize, &'static str)> {
             28,
             "commands.roller_speeds[0] has 2 speeds",
         ),
+        (
+            "creep without its speed",
+            format!("{s}model: {{slip: creep}}\n{OK_LAYOUT}"),
+            2,
+            15,
+            "needs model.creep_speed",
+        ),
         ("empty layout", format!("{s}layout: {{rollers: []}}\n"), 2, 19, "layout.rollers is empty"),
         (
             "duplicate roller",

@@ -180,11 +180,18 @@ fn validate_model(spec: Option<&schema::ModelSpec>) -> Result<Model, ProblemErro
             "least-squares" => SlipModel::LeastSquares,
             "coulomb" => SlipModel::Coulomb,
             "creep" => {
-                let message = "model.slip `creep` is not available yet; allowed: least-squares, coulomb";
-                return Err(located(s, message.into()));
+                let Some(c) = &spec.creep_speed else {
+                    let message = "model.slip `creep` needs model.creep_speed (m/s, > 0), e.g. creep_speed: 0.01";
+                    return Err(located(s, message.into()));
+                };
+                let speed = finite(c, "model.creep_speed")?;
+                if speed <= 0.0 {
+                    return Err(located(c, format!("model.creep_speed must be > 0 (m/s), found {speed}")));
+                }
+                SlipModel::Creep { speed }
             }
             other => {
-                let message = format!("model.slip `{other}` is unknown; allowed: least-squares, coulomb");
+                let message = format!("model.slip `{other}` is unknown; allowed: least-squares, coulomb, creep");
                 return Err(located(s, message));
             }
         };
@@ -198,8 +205,13 @@ fn validate_model(spec: Option<&schema::ModelSpec>) -> Result<Model, ProblemErro
                 return Err(located(d, message));
             }
         };
+        if model.drive == DrivePolicy::Exact && matches!(model.slip, SlipModel::Creep { .. }) {
+            let message =
+                "model.drive `exact` is available under least-squares and coulomb, not creep (not implemented)";
+            return Err(located(d, message.into()));
+        }
     }
-    if let Some(s) = &spec.creep_speed {
+    if let (Some(s), false) = (&spec.creep_speed, matches!(model.slip, SlipModel::Creep { .. })) {
         return Err(located(s, "model.creep_speed only applies to model.slip: creep".into()));
     }
     Ok(model)

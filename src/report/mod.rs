@@ -8,6 +8,7 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use crate::contact::SlipModel;
 use crate::design::search::DesignResult;
 use crate::design::{Design, Evaluation, SolverSettings};
 use crate::drive::DrivePolicy;
@@ -59,11 +60,15 @@ impl From<&Layout> for LayoutJson {
 pub struct ModelJson {
     pub slip: &'static str,
     pub drive: &'static str,
+    /// Creep speed s (m/s), under `creep` only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub creep_speed: Option<f64>,
 }
 
 impl From<&Model> for ModelJson {
     fn from(m: &Model) -> Self {
-        ModelJson { slip: m.slip.name(), drive: m.drive.name() }
+        let creep_speed = if let SlipModel::Creep { speed } = m.slip { Some(speed) } else { None };
+        ModelJson { slip: m.slip.name(), drive: m.drive.name(), creep_speed }
     }
 }
 

@@ -1,0 +1,85 @@
+//! Creep friction against its two limits and the continuum between them: s → 0 gives the
+//! Coulomb solution (clarabel), large s gives weighted least squares (ω = K v), and on the
+//! paper's Pattern IV the travel speed moves monotonically from dry 1.000 to viscous 0.800.
+
+use nalgebra::Vector3;
+use proptest::prelude::*;
+use spheredrive::creep::creep;
+use spheredrive::friction::coulomb;
+use spheredrive::{ContactKind, Kinematics, Layout, Roller};
+
+fn roller() -> impl Strategy<Value = Roller> {
+    let kind = prop_oneof![4 => Just(ContactKind::Roller), 1 => Just(ContactKind::Omni)];
+    (-180.0f64..180.0, -80.0f64..80.0, -180.0f64..180.0, kind, 0.2f64..3.0).prop_map(|(a, e, t, k, w)| {
+        Roller::new(a.to_radians(), e.to_radians(), t.to_radians()).with_kind(k).with_weight(w)
+    })
+}
+
+fn case() -> impl Strategy<Value = (Kinematics, Vec<f64>)> {
+    prop::collection::vec(roller(), 3..7).prop_flat_map(|rollers| {
+        let n = rollers.len();
+        (Just(Kinematics::new(&Layout::new(0.1, rollers))), prop::collection::vec(-2.0f64..2.0, n))
+    })
+}
+
+/// Σ c (√(‖Π ζ‖² + s²) − s), written here from the contacts' slips.
+fn creep_power(kin: &Kinematics, v: &[f64], w: &Vector3<f64>, s: f64) -> f64 {
+    kin.contacts().iter().zip(v).map(|(c, vi)| c.weight * ((c.slip(w, *vi).norm_squared() + s * s).sqrt() - s)).sum()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// s → 0: the same ω as clarabel's Coulomb solve to 1e-6, except where the Coulomb
+    /// minimum is so flat that clarabel's tolerance leaves ω loose; there the creep limit
+    /// must dissipate no more than clarabel's answer (it is the better minimiser).
+    #[test]
+    fn tiny_creep_speed_gives_coulomb(case in case()) {
+        let (kin, v) = case;
+        let dry = coulomb(&kin, &v).unwrap();
+        let c = creep(&kin, &v, 1e-12).unwrap();
+        let scale = 1.0 + dry.omega.norm();
+        let phi = |w: &Vector3<f64>| creep_power(&kin, &v, w, 0.0);
+        let (pc, pd) = (phi(&c.omega), phi(&dry.omega));
+        prop_assert!(
+            (c.omega - dry.omega).norm() <= 1e-6 * scale || pc <= pd + 1e-12 * (1.0 + pd),
+            "{:?} vs {:?}, Φ {pc} vs {pd}", c.omega, dry.omega
+        );
+    }
+
+    #[test]
+    fn large_creep_speed_gives_least_squares(case in case()) {
+        let (kin, v) = case;
+        let c = creep(&kin, &v, 1e5).unwrap();
+        let lsq = kin.omega(&v);
+        prop_assert!((c.omega - lsq).norm() <= 1e-6 * (1.0 + lsq.norm()), "{:?} vs {:?}", c.omega, lsq);
+    }
+
+    /// The solution is a minimum: no small step in any direction lowers the creep power.
+    #[test]
+    fn creep_solution_is_a_minimum(case in case(), s in 1e-4f64..1.0, d in prop::array::uniform3(-1.0f64..1.0)) {
+        let (kin, v) = case;
+        let c = creep(&kin, &v, s).unwrap();
+        let f0 = creep_power(&kin, &v, &c.omega, s);
+        let step = Vector3::from(d) * 1e-3;
+        prop_assert!(creep_power(&kin, &v, &(c.omega + step), s) >= f0 - 1e-12 * (1.0 + f0));
+    }
+}
+
+#[test]
+fn pattern_four_moves_from_dry_to_viscous_as_the_creep_speed_grows() {
+    let layout = Layout::symmetric(0.1, 3, Roller::new(30f64.to_radians(), 30f64.to_radians(), 0.0));
+    let kin = Kinematics::new(&layout);
+    let phi = 17f64.to_radians();
+    let v = [(phi + 240f64.to_radians()).sin(), (phi + 120f64.to_radians()).sin(), phi.sin()];
+    let speeds: Vec<f64> = (-7..=4)
+        .map(|k| {
+            let w = creep(&kin, &v, 10f64.powi(k)).unwrap().omega;
+            0.1 * w.xy().norm()
+        })
+        .collect();
+    assert!((speeds[0] - 1.0).abs() < 1e-4, "s = 1e-7: {}", speeds[0]);
+    assert!((speeds[speeds.len() - 1] - 0.8).abs() < 1e-4, "s = 1e4: {}", speeds[speeds.len() - 1]);
+    assert!(speeds.windows(2).all(|w| w[1] <= w[0] + 1e-9), "monotone: {speeds:?}");
+    assert!(speeds.iter().any(|s| *s < 0.99 && *s > 0.81), "a real transition: {speeds:?}");
+}
