@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand};
 
 mod compare;
+mod export;
 mod optimize;
 use serde::Serialize;
 
@@ -117,6 +118,11 @@ enum Command {
         #[command(flatten)]
         output: Output,
     },
+    /// Export a layout for another tool (`export mjcf FILE`: a MuJoCo model).
+    Export {
+        #[command(subcommand)]
+        what: export::Export,
+    },
     /// Validate problem files without running them.
     Check {
         /// Problem files (YAML).
@@ -142,6 +148,7 @@ pub fn run() -> Result<(), Failure> {
         Command::Inverse { file, output, rows } => simulate_command(&file, &output, rows, Some(DrivePolicy::Exact)),
         Command::Check { files } => check_command(&files),
         Command::Compare { files, output } => compare::run(&files, &output),
+        Command::Export { what } => export::run(&what),
         Command::Optimize { file, output, seed, quiet, sweep } => {
             optimize::run(file.as_deref(), &output, seed, quiet, sweep.as_deref())
         }

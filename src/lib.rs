@@ -30,6 +30,7 @@ pub mod friction;
 pub mod geometry;
 pub mod kinematics;
 pub mod metrics;
+pub mod mjcf;
 pub mod noslip;
 pub mod paper;
 pub mod plot;

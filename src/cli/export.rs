@@ -1,0 +1,79 @@
+//! `spheredrive export mjcf`: a MuJoCo model of one layout driven at one command.
+
+use std::path::{Path, PathBuf};
+
+use clap::{Subcommand, ValueEnum};
+use spheredrive::mjcf::{MjcfSettings, Regime, export};
+use spheredrive::{Kinematics, Simulation};
+
+use super::{Failure, load, write_atomic};
+
+#[derive(Subcommand)]
+pub enum Export {
+    /// MuJoCo MJCF: sphere on a ball joint, rollers as pressed, velocity-driven capsules.
+    Mjcf {
+        /// Problem file (YAML).
+        file: PathBuf,
+        /// Which command drives the rollers (0-based, as in the JSON `commands` list).
+        #[arg(long, default_value_t = 0)]
+        command: usize,
+        /// Contact settings: `dry` (hard contacts, Coulomb) or `viscous` (MuJoCo defaults).
+        #[arg(long, value_enum, default_value_t = RegimeArg::Dry)]
+        regime: RegimeArg,
+        /// Which candidate of a `candidates:` file (its name); the first by default.
+        #[arg(long)]
+        candidate: Option<String>,
+        /// Output file (written atomically); stdout without it.
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum RegimeArg {
+    Dry,
+    Viscous,
+}
+
+/// Runs `export`.
+pub fn run(what: &Export) -> Result<(), Failure> {
+    let Export::Mjcf { file, command, regime, candidate, output } = what;
+    let xml = mjcf(file, *command, *regime, candidate.as_deref())?;
+    match output {
+        Some(path) => write_atomic(path, &xml),
+        None => {
+            print!("{xml}");
+            Ok(())
+        }
+    }
+}
+
+fn mjcf(file: &Path, command: usize, regime: RegimeArg, candidate: Option<&str>) -> Result<String, Failure> {
+    let shown = file.display();
+    let problem = load(file)?;
+    let named = match candidate {
+        None => &problem.layouts[0],
+        Some(c) => problem.layouts.iter().find(|l| l.name == c).ok_or_else(|| {
+            let names: Vec<&str> = problem.layouts.iter().map(|l| l.name.as_str()).collect();
+            Failure::Input(format!("{shown}: --candidate `{c}` is not in the file; it has {}", names.join(", ")))
+        })?,
+    };
+    let count = problem.commands.len();
+    if command >= count {
+        return Err(Failure::Input(format!(
+            "{shown}: --command {command}: the file has {count} commands (0 to {})",
+            count.max(1) - 1
+        )));
+    }
+    let kin = Kinematics::new(&named.layout);
+    let sim =
+        Simulation::run(&kin, &problem.commands, problem.model).map_err(|e| Failure::Other(format!("{shown}: {e}")))?;
+    let regime = match regime {
+        RegimeArg::Dry => Regime::Dry,
+        RegimeArg::Viscous => Regime::Viscous,
+    };
+    let settings = MjcfSettings { regime, ..MjcfSettings::default() };
+    let title = format!("{} / {} / command {command}", problem.name, named.name);
+    export(&title, &named.layout, sim.roller_speeds(command), &settings)
+        .map_err(|e| Failure::Input(format!("{shown}: {e}")))
+}
