@@ -10,6 +10,7 @@ use clap::{Args, Parser, Subcommand};
 mod compare;
 mod export;
 mod optimize;
+mod stream;
 use serde::Serialize;
 
 use spheredrive::figures::Run;
@@ -203,21 +204,59 @@ fn simulate_command(file: &Path, output: &Output, rows: usize, drive: Option<Dri
         inverse_applies(file, &problem)?;
         problem.model.drive = drive;
     }
-    let mut objects = Vec::new();
-    let mut sims = Vec::new();
-    for named in &problem.layouts {
+    let stem = if drive.is_some() { "inverse" } else { "simulate" };
+    let streamed = problem.commands.len() > stream::STREAM_ABOVE;
+    let sims = if streamed {
+        stream::simulate(&problem, output.json, output.out.as_deref(), stem)
+            .map_err(|e| Failure::Other(format!("{}: {}", file.display(), e.message())))?
+    } else {
+        let run = |named: &problem::NamedLayout| {
+            Simulation::run(&Kinematics::new(&named.layout), &problem.commands, problem.model)
+                .map_err(|e| Failure::Other(format!("{}: {}: {e}", file.display(), named.name)))
+        };
+        problem.layouts.iter().map(run).collect::<Result<Vec<_>, _>>()?
+    };
+    for (named, sim) in problem.layouts.iter().zip(&sims) {
         let kin = Kinematics::new(&named.layout);
-        let sim = Simulation::run(&kin, &problem.commands, problem.model)
-            .map_err(|e| Failure::Other(format!("{}: {}: {e}", file.display(), named.name)))?;
         if !output.json {
-            print!("{}", report::simulation_text(&named.name, &named.layout, &kin, &sim, rows));
+            print!("{}", report::simulation_text(&named.name, &named.layout, &kin, sim, rows));
+            if streamed {
+                println!(
+                    "   (table and plots sample 1 in {} of {} commands)",
+                    problem.commands.len().div_ceil(sim.len().max(1)),
+                    problem.commands.len()
+                );
+            }
         }
         for w in report::warnings(&kin) {
             eprintln!("warning: {}: {}", named.name, w);
         }
-        objects.push(report::simulation_json(&named.name, &problem.model, &named.layout, &kin, &sim));
-        sims.push((named.name.as_str(), sim));
     }
+    if !streamed {
+        write_stored(&problem, &sims, output, stem)?;
+    }
+    if let Some(dir) = &output.out {
+        let runs: Vec<Run> = problem
+            .layouts
+            .iter()
+            .zip(&sims)
+            .map(|(named, sim)| Run { name: &named.name, layout: &named.layout, sim })
+            .collect();
+        write_report(dir, &pages::simulation_document(&problem.name, &problem.model, &runs))?;
+    }
+    Ok(())
+}
+
+/// The JSON (stdout, `--out`) and CSV of simulations held in memory.
+fn write_stored(problem: &Problem, sims: &[Simulation], output: &Output, stem: &str) -> Result<(), Failure> {
+    let objects: Vec<_> = problem
+        .layouts
+        .iter()
+        .zip(sims)
+        .map(|(named, sim)| {
+            report::simulation_json(&named.name, &problem.model, &named.layout, &Kinematics::new(&named.layout), sim)
+        })
+        .collect();
     let json = if problem.from_candidates {
         to_json(&serde_json::json!({ "candidates": objects }))?
     } else {
@@ -227,17 +266,10 @@ fn simulate_command(file: &Path, output: &Output, rows: usize, drive: Option<Dri
         println!("{json}");
     }
     if let Some(dir) = &output.out {
-        let entries: Vec<(&str, &Simulation)> = sims.iter().map(|(n, s)| (*n, s)).collect();
-        let stem = if drive.is_some() { "inverse" } else { "simulate" };
+        let entries: Vec<(&str, &Simulation)> =
+            problem.layouts.iter().zip(sims).map(|(n, s)| (n.name.as_str(), s)).collect();
         write_atomic(&dir.join(format!("{stem}.json")), &json)?;
         write_atomic(&dir.join("commands.csv"), &report::commands_csv(&entries))?;
-        let runs: Vec<Run> = problem
-            .layouts
-            .iter()
-            .zip(&sims)
-            .map(|(named, (name, sim))| Run { name, layout: &named.layout, sim })
-            .collect();
-        write_report(dir, &pages::simulation_document(&problem.name, &problem.model, &runs))?;
     }
     Ok(())
 }

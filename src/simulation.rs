@@ -58,6 +58,21 @@ pub struct Miss {
     pub why: Infeasibility,
 }
 
+impl Outcome<'_> {
+    /// Travel velocity V = r (ω_y, −ω_x) (paper eq. 16).
+    pub fn velocity(&self, radius: f64) -> Vector2<f64> {
+        Vector2::new(self.omega.y, -self.omega.x) * radius
+    }
+
+    /// Achieved heading φ = atan2(V_y, V_x) in [0°, 360°) (paper eq. 17); `None` when the
+    /// sphere does not travel (‖V‖ at round-off level of the roller speeds).
+    pub fn direction(&self, radius: f64) -> Option<f64> {
+        let v = self.velocity(radius);
+        let scale = self.speeds.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        (v.norm() > 1e-12 * scale).then(|| degrees_in_circle(v.y.atan2(v.x).to_degrees()))
+    }
+}
+
 /// Evaluates commands on one layout with buffers allocated once.
 #[derive(Debug, Clone)]
 pub struct CommandEvaluator<'a> {
@@ -300,7 +315,21 @@ pub struct Simulation {
 impl Simulation {
     /// Runs the command set on the layout behind `kin` under `model`.
     pub fn run(kin: &Kinematics, commands: &CommandSet, model: Model) -> Result<Self, CommandFailure> {
-        let (k, n) = (commands.len(), kin.len());
+        Self::run_with(kin, commands, model, 1, |_| {})
+    }
+
+    /// Runs every command, shows each outcome to `visit` (for streaming output), and stores
+    /// only every `keep`-th command (0, keep, 2·keep, …): memory O(commands / keep), while the
+    /// summary covers every command.
+    pub fn run_with(
+        kin: &Kinematics,
+        commands: &CommandSet,
+        model: Model,
+        keep: usize,
+        mut visit: impl FnMut(&Outcome),
+    ) -> Result<Self, CommandFailure> {
+        let keep = keep.max(1);
+        let (k, n) = (commands.len().div_ceil(keep), kin.len());
         let mut stats = SlipStats::default();
         let mut sim = Simulation {
             radius: kin.radius(),
@@ -315,8 +344,14 @@ impl Simulation {
             misses: Vec::with_capacity(k),
             summary: Summary::new(kin, &stats),
         };
+        let mut index = 0;
         for_each_command(kin, commands, model, |o| {
             add(&mut stats, kin, o);
+            visit(o);
+            index += 1;
+            if (index - 1) % keep != 0 {
+                return;
+            }
             sim.wanted.extend(o.wanted.copied());
             sim.targets.extend(o.target);
             sim.speeds.extend_from_slice(o.speeds);
@@ -365,6 +400,25 @@ impl Simulation {
         self.omegas[k]
     }
 
+    /// Command k as an [`Outcome`] (the same view `run_with` shows while running).
+    pub fn outcome(&self, k: usize) -> Outcome<'_> {
+        Outcome {
+            wanted: self.wanted.get(k),
+            target: self.target(k),
+            speeds: self.roller_speeds(k),
+            omega: self.omegas[k],
+            slips: self.slips(k),
+            forces: self.forces(k),
+            sticking: self.sticking(k),
+            miss: self.misses[k],
+        }
+    }
+
+    /// The sphere's radius r (m).
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
     /// Travel velocity V = r (ω_y, −ω_x) (paper eq. 16).
     pub fn velocity(&self, k: usize) -> Vector2<f64> {
         let w = self.omegas[k];
@@ -374,9 +428,7 @@ impl Simulation {
     /// Achieved heading φ = atan2(V_y, V_x) in [0°, 360°) (paper eq. 17); `None` when the
     /// sphere does not travel (‖V‖ at round-off level of the roller speeds).
     pub fn direction(&self, k: usize) -> Option<f64> {
-        let v = self.velocity(k);
-        let scale = self.roller_speeds(k).iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        (v.norm() > 1e-12 * scale).then(|| degrees_in_circle(v.y.atan2(v.x).to_degrees()))
+        self.outcome(k).direction(self.radius)
     }
 
     /// Slips Π_i ζ_i of command k (m/s), one per contact.

@@ -19,7 +19,7 @@ use crate::metrics::Summary;
 use crate::noslip::{SlipFree, no_slip_basis, slip_free};
 use crate::paper::PatternResult;
 use crate::simulation::Simulation;
-use crate::simulation::{Miss, Model};
+use crate::simulation::{Miss, Model, Outcome};
 
 /// One contact as written in JSON (angles in degrees).
 #[derive(Debug, Clone, Serialize)]
@@ -107,23 +107,26 @@ fn triple(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
 
 /// Command k of a simulation as JSON; `exact` tells whether feasibility is reported.
 pub fn command_json(sim: &Simulation, k: usize, exact: bool) -> CommandJson {
-    let w = sim.omega(k);
-    let v = sim.velocity(k);
-    let miss = sim.miss(k);
+    outcome_json(&sim.outcome(k), sim.radius(), exact)
+}
+
+/// One command's outcome as JSON (also while streaming); `exact` as in [`command_json`].
+pub fn outcome_json(o: &Outcome, radius: f64, exact: bool) -> CommandJson {
+    let v = o.velocity(radius);
     CommandJson {
-        heading: sim.wanted(k).map(|m| m.heading),
-        wanted_omega: sim.target(k).map(|t| triple(&t)),
-        roller_speeds: sim.roller_speeds(k).to_vec(),
-        omega: triple(&w),
+        heading: o.wanted.map(|m| m.heading),
+        wanted_omega: o.target.map(|t| triple(&t)),
+        roller_speeds: o.speeds.to_vec(),
+        omega: triple(&o.omega),
         velocity: [v.x, v.y],
         speed: v.norm(),
-        direction: sim.direction(k),
-        slip: sim.slips(k).iter().map(triple).collect(),
-        slip_speed: sim.slips(k).iter().map(|s| s.norm()).collect(),
-        friction_force: sim.forces(k).map(|f| f.iter().map(triple).collect()),
-        sticking: sim.sticking(k).map(<[bool]>::to_vec),
-        feasible: (exact && sim.wanted(k).is_some()).then_some(miss.is_none()),
-        reason: miss.map(|m| miss_reason(&m)),
+        direction: o.direction(radius),
+        slip: o.slips.iter().map(triple).collect(),
+        slip_speed: o.slips.iter().map(|s| s.norm()).collect(),
+        friction_force: o.forces.map(|f| f.iter().map(triple).collect()),
+        sticking: o.sticking.map(<[bool]>::to_vec),
+        feasible: (exact && o.wanted.is_some()).then_some(o.miss.is_none()),
+        reason: o.miss.map(|m| miss_reason(&m)),
     }
 }
 
@@ -193,6 +196,17 @@ pub fn warnings(kin: &Kinematics) -> Vec<String> {
 /// Per-command data of several simulations as CSV, one row per (candidate, command).
 pub fn commands_csv(entries: &[(&str, &Simulation)]) -> String {
     let n = entries.first().map_or(0, |(_, s)| if s.is_empty() { 0 } else { s.roller_speeds(0).len() });
+    let mut out = csv_header(n);
+    for (name, sim) in entries {
+        for k in 0..sim.len() {
+            out.push_str(&csv_row(name, k, &command_json(sim, k, false)));
+        }
+    }
+    out
+}
+
+/// The CSV header line for `n` contacts.
+pub fn csv_header(n: usize) -> String {
     let mut out = String::from("candidate,command,heading");
     for i in 1..=n {
         write!(out, ",v{i}").unwrap();
@@ -202,20 +216,21 @@ pub fn commands_csv(entries: &[(&str, &Simulation)]) -> String {
         write!(out, ",slip{i}_x,slip{i}_y,slip{i}_z,slip_speed{i}").unwrap();
     }
     out.push('\n');
-    for (name, sim) in entries {
-        for k in 0..sim.len() {
-            let c = command_json(sim, k, false);
-            write!(out, "{},{k},{}", csv_field(name), opt(c.heading)).unwrap();
-            c.roller_speeds.iter().for_each(|v| write!(out, ",{v}").unwrap());
-            let [wx, wy, wz] = c.omega;
-            let [vx, vy] = c.velocity;
-            write!(out, ",{wx},{wy},{wz},{vx},{vy},{},{}", c.speed, opt(c.direction)).unwrap();
-            for (s, sp) in c.slip.iter().zip(&c.slip_speed) {
-                write!(out, ",{},{},{},{sp}", s[0], s[1], s[2]).unwrap();
-            }
-            out.push('\n');
-        }
+    out
+}
+
+/// One CSV line: candidate `name`, command index `k`, its JSON values.
+pub fn csv_row(name: &str, k: usize, c: &CommandJson) -> String {
+    let mut out = String::new();
+    write!(out, "{},{k},{}", csv_field(name), opt(c.heading)).unwrap();
+    c.roller_speeds.iter().for_each(|v| write!(out, ",{v}").unwrap());
+    let [wx, wy, wz] = c.omega;
+    let [vx, vy] = c.velocity;
+    write!(out, ",{wx},{wy},{wz},{vx},{vy},{},{}", c.speed, opt(c.direction)).unwrap();
+    for (s, sp) in c.slip.iter().zip(&c.slip_speed) {
+        write!(out, ",{},{},{},{sp}", s[0], s[1], s[2]).unwrap();
     }
+    out.push('\n');
     out
 }
 

@@ -1,0 +1,145 @@
+//! `simulate` over very large command sets (issue 6): every command's JSON and CSV row is
+//! written as it is computed, and only a sample of the commands is kept in memory (for the
+//! text table and the plots), so memory stays bounded however many commands there are.
+
+use std::fs::{self, File};
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+use spheredrive::problem::Problem;
+use spheredrive::report::{self, csv_header, csv_row, outcome_json};
+use spheredrive::{DrivePolicy, Kinematics, Simulation};
+
+use super::{Failure, to_json};
+
+/// Above this many commands `simulate` streams.
+pub const STREAM_ABOVE: usize = 100_000;
+
+/// Commands kept in memory per layout while streaming (table rows and plot points).
+pub const KEPT: usize = 3_600;
+
+/// A file written through a temporary name in the same folder and renamed when complete.
+struct AtomicFile {
+    path: PathBuf,
+    tmp: PathBuf,
+    out: BufWriter<File>,
+}
+
+impl AtomicFile {
+    fn create(path: &Path) -> Result<Self, Failure> {
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+        let file = File::create(&tmp).map_err(|e| Failure::Other(format!("{}: cannot write: {e}", tmp.display())))?;
+        Ok(AtomicFile { path: path.to_path_buf(), tmp, out: BufWriter::new(file) })
+    }
+
+    fn finish(mut self) -> Result<(), Failure> {
+        let fail = |e: std::io::Error| Failure::Other(format!("{}: cannot write: {e}", self.path.display()));
+        self.out.flush().map_err(fail)?;
+        self.out.get_ref().sync_all().map_err(fail)?;
+        fs::rename(&self.tmp, &self.path).map_err(fail)
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        let _ = fs::remove_file(&self.tmp); // a no-op once renamed
+    }
+}
+
+/// Where the streamed text goes: stdout JSON, the JSON file, the CSV file.
+struct Sinks {
+    stdout: Option<BufWriter<std::io::Stdout>>,
+    json: Option<AtomicFile>,
+    csv: Option<AtomicFile>,
+}
+
+impl Sinks {
+    fn json(&mut self, text: &str) -> std::io::Result<()> {
+        if let Some(w) = &mut self.stdout {
+            w.write_all(text.as_bytes())?;
+        }
+        if let Some(f) = &mut self.json {
+            f.out.write_all(text.as_bytes())?;
+        }
+        Ok(())
+    }
+}
+
+#[derive(Serialize)]
+struct Head<'a> {
+    name: &'a str,
+    model: report::ModelJson,
+    layout: report::LayoutJson,
+    no_slip_basis: Vec<Vec<f64>>,
+    slip_free: spheredrive::noslip::SlipFree,
+    warnings: Vec<String>,
+}
+
+/// Streams every layout's simulation; returns the sampled simulations for the table and plots.
+pub fn simulate(problem: &Problem, json: bool, out: Option<&Path>, stem: &str) -> Result<Vec<Simulation>, Failure> {
+    let io = |e: std::io::Error| Failure::Other(format!("cannot write the output: {e}"));
+    let mut sinks = Sinks {
+        stdout: json.then(|| BufWriter::new(std::io::stdout())),
+        json: out.map(|d| AtomicFile::create(&d.join(format!("{stem}.json")))).transpose()?,
+        csv: out.map(|d| AtomicFile::create(&d.join("commands.csv"))).transpose()?,
+    };
+    let keep = problem.commands.len().div_ceil(KEPT).max(1);
+    let exact = problem.model.drive == DrivePolicy::Exact;
+    if let Some(f) = &mut sinks.csv {
+        f.out.write_all(csv_header(problem.layouts.first().map_or(0, |l| l.layout.len())).as_bytes()).map_err(io)?;
+    }
+    if problem.from_candidates {
+        sinks.json("{\"candidates\":[").map_err(io)?;
+    }
+    let mut sims = Vec::new();
+    for (li, named) in problem.layouts.iter().enumerate() {
+        let kin = Kinematics::new(&named.layout);
+        let head = Head {
+            name: &named.name,
+            model: (&problem.model).into(),
+            layout: (&named.layout).into(),
+            no_slip_basis: spheredrive::noslip::no_slip_basis(&kin),
+            slip_free: spheredrive::noslip::slip_free(&kin),
+            warnings: report::warnings(&kin),
+        };
+        let head = serde_json::to_string(&head).map_err(|e| Failure::Other(format!("cannot encode JSON: {e}")))?;
+        let sep = if li > 0 { "," } else { "" };
+        sinks.json(&format!("{sep}{},\"commands\":[", &head[..head.len() - 1])).map_err(io)?;
+        let mut k = 0usize;
+        let mut failure = None;
+        let sim = Simulation::run_with(&kin, &problem.commands, problem.model, keep, |o| {
+            let c = outcome_json(o, kin.radius(), exact);
+            let mut text = if k > 0 { String::from(",") } else { String::new() };
+            text.push_str(&serde_json::to_string(&c).unwrap_or_default());
+            let mut write = || -> std::io::Result<()> {
+                sinks.json(&text)?;
+                if let Some(f) = &mut sinks.csv {
+                    f.out.write_all(csv_row(&named.name, k, &c).as_bytes())?;
+                }
+                Ok(())
+            };
+            if let Err(e) = write() {
+                failure.get_or_insert(e);
+            }
+            k += 1;
+        })
+        .map_err(|e| Failure::Other(format!("{}: {e}", named.name)))?;
+        if let Some(e) = failure {
+            return Err(io(e));
+        }
+        sinks.json(&format!("],\"summary\":{}}}", to_json(&sim.summary)?)).map_err(io)?;
+        sims.push(sim);
+    }
+    if problem.from_candidates {
+        sinks.json("]}").map_err(io)?;
+    }
+    sinks.json("\n").map_err(io)?;
+    if let Some(w) = &mut sinks.stdout {
+        w.flush().map_err(io)?;
+    }
+    sinks.json.take().map(AtomicFile::finish).transpose()?;
+    sinks.csv.take().map(AtomicFile::finish).transpose()?;
+    Ok(sims)
+}
