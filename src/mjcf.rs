@@ -4,9 +4,11 @@
 //! force N_i, spinning on a hinge about η_i driven by a velocity actuator at v_i / ρ (the
 //! roller surface then moves at v_i e_i, since η × (−ρ q̂) = ρ e).
 //!
-//! Regimes: `dry` (elliptic cones, impratio 1000, 50 noslip iterations, stiff contacts: MuJoCo
-//! then follows Coulomb friction) and `viscous` (MuJoCo's default soft contacts, which act as
-//! equal viscous dampers below the friction limit: least squares).
+//! Regimes: `dry` (elliptic cones, impratio 1000, 50 noslip iterations: MuJoCo then comes close
+//! to Coulomb friction) and `viscous` (MuJoCo's default contacts, which act as equal viscous
+//! dampers below the friction limit: least squares). Stiffer contacts (solref below 0.002)
+//! made the pressed rollers chatter off the sphere in our runs, so both keep MuJoCo's default
+//! contact softness (docs/physics.md).
 
 use std::fmt::Write as _;
 
@@ -115,10 +117,7 @@ pub fn export(name: &str, layout: &Layout, speeds: &[f64], settings: &MjcfSettin
                 out,
                 "  <option gravity=\"0 0 0\" timestep=\"0.0002\" integrator=\"implicitfast\" cone=\"elliptic\" impratio=\"1000\" noslip_iterations=\"50\"/>"
             );
-            let _ = writeln!(
-                out,
-                "  <default><geom condim=\"3\" friction=\"{mu} 0 0\" solref=\"0.0005 1\" solimp=\"0.99 0.999 0.0001\"/></default>"
-            );
+            let _ = writeln!(out, "  <default><geom condim=\"3\" friction=\"{mu} 0 0\"/></default>");
         }
         Regime::Viscous => {
             let _ = writeln!(out, "  <option gravity=\"0 0 0\" timestep=\"0.0002\" integrator=\"implicitfast\"/>");

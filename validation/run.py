@@ -8,9 +8,11 @@ roller speeds under `coulomb` and `least-squares`. It prints a table (also writt
 validation/results.md) and fails if the dry regime is more than 2 % from `coulomb` on the
 paper's patterns.
 
-Run with `validation/run.sh` (it makes a virtual environment with MuJoCo from PyPI).
+Run with `validation/run.sh` (it makes a virtual environment with MuJoCo from PyPI); `.ci/run`
+runs it with the test build's binary.
 """
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -20,9 +22,11 @@ import mujoco
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
-BIN = ROOT / "target" / "release" / "spheredrive"
-SETTLE = 0.6   # simulated seconds before measuring
-MEASURE = 0.2  # simulated seconds averaged
+# SPHEREDRIVE_BIN picks a binary already built (CI uses the test build); else a release build.
+BIN = Path(os.environ.get("SPHEREDRIVE_BIN", ROOT / "target" / "release" / "spheredrive"))
+SETTLE = 1.0   # simulated seconds before measuring
+MEASURE = 0.3  # simulated seconds averaged
+SCALE = 0.1    # roller speeds x0.1: slips of a few cm/s, where MuJoCo's contacts behave
 
 
 def spheredrive(*args):
@@ -97,10 +101,11 @@ CASES = [  # (problem file, candidate, command index, counts for the 2 % gate)
 
 
 def main():
-    subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
+    if "SPHEREDRIVE_BIN" not in os.environ:
+        subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
     rows, failures = [], []
     for path, cand, k, gated in CASES:
-        args = ["export", "mjcf", str(ROOT / path), "--command", str(k)]
+        args = ["export", "mjcf", str(ROOT / path), "--command", str(k), "--speed-scale", str(SCALE)]
         if cand:
             args += ["--candidate", cand]
         sim = json.loads(spheredrive("simulate", str(ROOT / path), "--json"))
@@ -108,6 +113,8 @@ def main():
         layout, speeds = obj["layout"], obj["commands"][k]["roller_speeds"]
         for regime in ["dry", "viscous"]:
             w_m, jitter, achieved = simulate_mujoco(spheredrive(*args, "--regime", regime))
+            # Friction laws are homogeneous in speed: compare at the file's scale.
+            w_m, jitter, achieved = w_m / SCALE, jitter / SCALE, [a / SCALE for a in achieved]
             # Predict from the roller speeds MuJoCo's velocity servos actually reached.
             lag = max(abs(a - v) for a, v in zip(achieved, speeds))
             speeds_run = achieved
@@ -116,20 +123,21 @@ def main():
             err_c = np.linalg.norm(w_m - w_c) / np.linalg.norm(w_c)
             err_l = np.linalg.norm(w_m - w_l) / np.linalg.norm(w_l)
             zeta = slips(layout, speeds_run, w_m)
-            stuck = ["y" if z < 0.005 else "n" for z in zeta]
+            stuck = ["y" if z < 0.02 else "n" for z in zeta]
             name = f"{Path(path).stem} {cand or ''} #{k}".replace("  ", " ")
             rows.append((name, regime, np.linalg.norm(w_m) * layout["radius"], err_c, err_l, "".join(stuck),
                          "".join("y" if s else "n" for s in stick_c), jitter, lag))
             if gated and regime == "dry" and err_c > 0.02:
                 failures.append(f"{name}: dry MuJoCo is {100 * err_c:.2f} % from coulomb")
-    head = "| case | MuJoCo regime | r‖ω‖ (m/s) | vs coulomb | vs least squares | sticks (MuJoCo, <5 mm/s) | sticks (coulomb) | ω jitter (rad/s) | servo lag (m/s) |"
+    head = "| case | MuJoCo regime | r‖ω‖ (m/s) | vs coulomb | vs least squares | sticks (MuJoCo, < 2 cm/s at the file's speed) | sticks (coulomb) | ω jitter (rad/s) | servo lag (m/s) |"
     lines = [head, "|---|---|---|---|---|---|---|---|---|"]
     for n, reg, speed, ec, el, st, sc, j, lag in rows:
         lines.append(f"| {n} | {reg} | {speed:.4f} | {100 * ec:.2f} % | {100 * el:.2f} % | {st} | {sc} | {j:.1e} | {lag:.1e} |")
     table = "\n".join(lines)
     print(table)
     (ROOT / "validation" / "results.md").write_text(
-        f"MuJoCo {mujoco.__version__}, settle {SETTLE} s, average over {MEASURE} s.\n\n{table}\n")
+        f"MuJoCo {mujoco.__version__}, roller speeds x{SCALE}, settle {SETTLE} s, average over {MEASURE} s; "
+        f"values at the file's speed (divided by {SCALE}).\n\n{table}\n")
     if failures:
         print("\n".join(failures), file=sys.stderr)
         sys.exit(1)

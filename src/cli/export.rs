@@ -23,6 +23,10 @@ pub enum Export {
         /// Which candidate of a `candidates:` file (its name); the first by default.
         #[arg(long)]
         candidate: Option<String>,
+        /// Multiply the roller speeds (and so every slip) by this factor: dry friction scales
+        /// with speed, while MuJoCo's contacts behave best at slips of centimetres per second.
+        #[arg(long, default_value_t = 1.0)]
+        speed_scale: f64,
         /// Output file (written atomically); stdout without it.
         #[arg(short, long, value_name = "FILE")]
         output: Option<PathBuf>,
@@ -37,8 +41,11 @@ pub enum RegimeArg {
 
 /// Runs `export`.
 pub fn run(what: &Export) -> Result<(), Failure> {
-    let Export::Mjcf { file, command, regime, candidate, output } = what;
-    let xml = mjcf(file, *command, *regime, candidate.as_deref())?;
+    let Export::Mjcf { file, command, regime, candidate, speed_scale, output } = what;
+    if !(speed_scale.is_finite() && *speed_scale > 0.0) {
+        return Err(Failure::Input(format!("--speed-scale {speed_scale}: must be a positive number")));
+    }
+    let xml = mjcf(file, *command, *regime, candidate.as_deref(), *speed_scale)?;
     match output {
         Some(path) => write_atomic(path, &xml),
         None => {
@@ -48,7 +55,13 @@ pub fn run(what: &Export) -> Result<(), Failure> {
     }
 }
 
-fn mjcf(file: &Path, command: usize, regime: RegimeArg, candidate: Option<&str>) -> Result<String, Failure> {
+fn mjcf(
+    file: &Path,
+    command: usize,
+    regime: RegimeArg,
+    candidate: Option<&str>,
+    scale: f64,
+) -> Result<String, Failure> {
     let shown = file.display();
     let problem = load(file)?;
     let named = match candidate {
@@ -74,6 +87,6 @@ fn mjcf(file: &Path, command: usize, regime: RegimeArg, candidate: Option<&str>)
     };
     let settings = MjcfSettings { regime, ..MjcfSettings::default() };
     let title = format!("{} / {} / command {command}", problem.name, named.name);
-    export(&title, &named.layout, sim.roller_speeds(command), &settings)
-        .map_err(|e| Failure::Input(format!("{shown}: {e}")))
+    let speeds: Vec<f64> = sim.roller_speeds(command).iter().map(|v| v * scale).collect();
+    export(&title, &named.layout, &speeds, &settings).map_err(|e| Failure::Input(format!("{shown}: {e}")))
 }
