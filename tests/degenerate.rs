@@ -105,3 +105,23 @@ fn one_roller_and_ten_thousand_rollers() {
     assert_eq!(v["layout"]["rollers"].as_array().unwrap().len(), 10000);
     assert_eq!(v["commands"][0]["slip_speed"].as_array().unwrap().len(), 10000);
 }
+
+#[test]
+fn all_contacts_on_a_great_circle() {
+    // Four rollers on the equator. Axes along the equator (ψ = 0) drive the surface vertically:
+    // ω stays horizontal, K has rank 2, and nothing is undetermined (no warning). Axes across it
+    // (ψ = 90°) drive it along the equator: only a spin about z, rank 1.
+    for (tilt, rank) in [(0, 2), (90, 1)] {
+        let (v, err) = simulate(&format!(
+            "sphere: {{radius: 0.1}}\ncommands: {{headings: {{count: 12}}}}\nlayout: {{symmetric: {{count: 4, elevation: 0, tilt: {tilt}}}}}\n"
+        ));
+        assert_eq!(v["summary"]["rank"], rank, "tilt {tilt}");
+        assert!(v["warnings"].as_array().unwrap().is_empty() && err.is_empty(), "{err}");
+        for c in v["commands"].as_array().unwrap() {
+            assert!(c["omega"].as_array().unwrap().iter().all(|x| x.as_f64().unwrap().is_finite()));
+            if rank == 2 {
+                assert!(c["omega"][2].as_f64().unwrap().abs() < 1e-12, "no spin: {c}");
+            }
+        }
+    }
+}
