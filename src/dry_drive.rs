@@ -16,11 +16,11 @@
 //! projection onto the circles finds an exact one, or the command is reported as not found.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{Matrix3, Matrix3xX, Vector3};
 
 use crate::contact::ContactKind;
-use crate::friction::csc;
+use crate::friction::{csc, precise_settings};
 use crate::kinematics::Kinematics;
 
 /// Why no roller speeds make the sphere turn at ω_d under dry friction.
@@ -201,15 +201,7 @@ fn relaxation(kin: &Kinematics, slots: &[Slot], n: usize) -> Result<Vec<f64>, In
     }
     let a = csc(b.len(), &columns);
     let p = CscMatrix::zeros((n, n));
-    let settings = DefaultSettings {
-        verbose: false,
-        tol_gap_abs: 1e-12,
-        tol_gap_rel: 1e-12,
-        tol_feas: 1e-12,
-        tol_ktratio: 1e-10,
-        max_iter: 200,
-        ..DefaultSettings::default()
-    };
+    let settings = precise_settings(200);
     let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).map_err(|_| Infeasibility::NotFound)?;
     solver.solve();
     let sol = &solver.solution;

@@ -98,15 +98,7 @@ pub fn coulomb(kin: &Kinematics, v: &[f64]) -> Result<FrictionSolution, SolveFai
     for (k, cone) in cones.iter().enumerate() {
         q[3 + k] = contacts[cone.contact].weight;
     }
-    let settings = DefaultSettings {
-        verbose: false,
-        tol_gap_abs: 1e-12,
-        tol_gap_rel: 1e-12,
-        tol_feas: 1e-12,
-        tol_ktratio: 1e-10,
-        max_iter: 100,
-        ..DefaultSettings::default()
-    };
+    let settings = precise_settings(100);
     let mut solver =
         DefaultSolver::new(&p, &q, &a, &b, &specs, settings).map_err(|e| SolveFailure { status: format!("{e:?}") })?;
     solver.solve();
@@ -134,6 +126,20 @@ pub fn coulomb(kin: &Kinematics, v: &[f64]) -> Result<FrictionSolution, SolveFai
         .map(|(c, vi)| c.kind != ContactKind::Support && c.slip(&omega, *vi).norm() <= STICK_TOL * scale)
         .collect();
     Ok(FrictionSolution { omega, forces, sticking, iterations: sol.iterations })
+}
+
+/// Clarabel settings at 1e-12 tolerances (the speed error on the paper's dry case fell from
+/// 2e-5 to 7.5e-8 against the defaults), quiet, at most `max_iter` iterations.
+pub(crate) fn precise_settings(max_iter: u32) -> DefaultSettings<f64> {
+    DefaultSettings {
+        verbose: false,
+        tol_gap_abs: 1e-12,
+        tol_gap_rel: 1e-12,
+        tol_feas: 1e-12,
+        tol_ktratio: 1e-10,
+        max_iter,
+        ..DefaultSettings::default()
+    }
 }
 
 /// A CSC matrix from sparse columns of (row, value), rows ascending within a column.

@@ -135,6 +135,16 @@ impl<'a> CommandEvaluator<'a> {
                 miss,
             });
         }
+        self.dry_outcome(wanted, target, |_| miss)
+    }
+
+    /// Solves dry friction for the speeds in the buffer and reports the outcome; `miss` gets ω.
+    fn dry_outcome<'s>(
+        &'s mut self,
+        wanted: &'s WantedMotion,
+        target: Option<Vector3<f64>>,
+        miss: impl FnOnce(Vector3<f64>) -> Option<Miss>,
+    ) -> Result<Outcome<'s>, SolveFailure> {
         let v = std::mem::take(&mut self.speeds);
         let result = self.dry(&v);
         self.speeds = v;
@@ -147,7 +157,7 @@ impl<'a> CommandEvaluator<'a> {
             slips: &self.slips,
             forces: Some(&self.forces),
             sticking: Some(&self.sticking),
-            miss,
+            miss: miss(omega),
         })
     }
 
@@ -168,20 +178,8 @@ impl<'a> CommandEvaluator<'a> {
             Ok((_, d)) => self.speeds.copy_from_slice(&d.speeds),
             Err(_) => _ = self.response.apply(&omega_d, &mut self.speeds, &mut self.slips),
         }
-        let v = std::mem::take(&mut self.speeds);
-        let result = self.dry(&v);
-        self.speeds = v;
-        let omega = result?;
-        Ok(Outcome {
-            wanted: Some(wanted),
-            target: Some(target),
-            speeds: &self.speeds,
-            omega,
-            slips: &self.slips,
-            forces: Some(&self.forces),
-            sticking: Some(&self.sticking),
-            miss: found.err().map(|why| Miss { by: omega - target, why }),
-        })
+        let why = found.err();
+        self.dry_outcome(wanted, Some(target), move |omega| why.map(|why| Miss { by: omega - target, why }))
     }
 
     /// Explicit roller speeds.
