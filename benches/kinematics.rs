@@ -5,6 +5,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use spheredrive::creep::creep;
+use spheredrive::creep_drive::creep_exact;
 use spheredrive::drive::{CommandSet, WantedMotion};
 use spheredrive::dry_drive::{dry_exact, dry_free_spin};
 use spheredrive::friction::coulomb;
@@ -80,6 +81,9 @@ fn dry_inverse(c: &mut Criterion) {
     });
     c.bench_function("dry exact: one heading, free spin (Pattern IV, 37°)", |b| {
         b.iter(|| dry_free_spin(&kin, black_box(&free)).unwrap())
+    });
+    c.bench_function("creep exact: one heading, s = 0.05 m/s (tilt 20°, 37°)", |b| {
+        b.iter(|| creep_exact(&tilted, black_box(&projected), 0.05).unwrap())
     });
 }
 

@@ -274,7 +274,7 @@ fn write_stored(problem: &Problem, sims: &[Simulation], output: &Output, stem: &
     Ok(())
 }
 
-/// `inverse` needs wanted motions, and a model it can invert (not creep).
+/// `inverse` needs wanted motions, and (under creep) a fixed spin.
 fn inverse_applies(file: &Path, problem: &Problem) -> Result<(), Failure> {
     if !matches!(problem.commands, CommandSet::Motions(_)) {
         return Err(Failure::Input(format!(
@@ -282,9 +282,11 @@ fn inverse_applies(file: &Path, problem: &Problem) -> Result<(), Failure> {
             file.display()
         )));
     }
-    if matches!(problem.model.slip, SlipModel::Creep { .. }) {
+    if let (SlipModel::Creep { .. }, CommandSet::Motions(m)) = (problem.model.slip, &problem.commands)
+        && m.free_spin
+    {
         return Err(Failure::Input(format!(
-            "{}: `inverse` is available under model.slip least-squares and coulomb, not creep (not implemented)",
+            "{}: `inverse` with commands.spin: free is available under least-squares and coulomb, not creep (not implemented)",
             file.display()
         )));
     }

@@ -35,7 +35,7 @@ fn objective(terms: &[Term], w: &Vector3<f64>, s: f64) -> (f64, Vector3<f64>, Ma
     for t in terms {
         let z = t.slip(w);
         let rho = (z.norm_squared() + s * s).sqrt();
-        f += t.weight * (rho - s);
+        f += t.weight * z.norm_squared() / (rho + s); // ρ − s without cancellation
         let lat = t.lateral.unwrap_or_else(Vector3::zeros);
         // J = [drive; lateral]; ∇ = c Jᵀ z / ρ; ∇² = c Jᵀ (I/ρ − z zᵀ/ρ³) J.
         g += (t.drive * z.x + lat * z.y) * (t.weight / rho);
@@ -54,10 +54,7 @@ fn objective(terms: &[Term], w: &Vector3<f64>, s: f64) -> (f64, Vector3<f64>, Ma
 pub fn creep(kin: &Kinematics, v: &[f64], creep_speed: f64) -> Result<FrictionSolution, SolveFailure> {
     let r = kin.radius();
     let terms: Vec<Term> = kin
-        .contacts()
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.kind != ContactKind::Support && c.weight > 0.0)
+        .frictional()
         .map(|(i, c)| Term {
             contact: i,
             weight: c.weight,

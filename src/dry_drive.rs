@@ -100,10 +100,8 @@ const CIRCLE_TOL: f64 = 1e-7;
 
 /// The least-power roller speeds that hold ω_d under dry friction (see the module text).
 pub fn dry_exact(kin: &Kinematics, omega_d: &Vector3<f64>) -> Result<DryDrive, Infeasibility> {
-    let r = kin.radius();
-    let scale = r * omega_d.norm();
-    let outside: f64 = kin.undetermined_directions().iter().map(|u| u.dot(omega_d).abs()).sum();
-    if r * outside > 1e-9 * scale.max(f64::MIN_POSITIVE) {
+    let scale = kin.radius() * omega_d.norm();
+    if out_of_range(kin, omega_d) {
         return Err(Infeasibility::OutOfRange);
     }
     let slots = slots(kin, omega_d, scale);
@@ -117,6 +115,12 @@ pub fn dry_exact(kin: &Kinematics, omega_d: &Vector3<f64>) -> Result<DryDrive, I
     }
     let x = project(kin, &slots, &x).ok_or(Infeasibility::NotFound)?;
     Ok(finish(kin, omega_d, &slots, &x, false))
+}
+
+/// True when ω_d has a part along a direction no contact's friction acts on.
+pub(crate) fn out_of_range(kin: &Kinematics, omega_d: &Vector3<f64>) -> bool {
+    let outside: f64 = kin.undetermined_directions().iter().map(|u| u.dot(omega_d).abs()).sum();
+    outside > 1e-9 * omega_d.norm().max(f64::MIN_POSITIVE)
 }
 
 /// Number of variables of a role: omni a; disc a, b; arc a, b, t.

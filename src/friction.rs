@@ -55,12 +55,8 @@ struct Cone {
 pub fn coulomb(kin: &Kinematics, v: &[f64]) -> Result<FrictionSolution, SolveFailure> {
     let r = kin.radius();
     let contacts = kin.contacts();
-    let cones: Vec<Cone> = contacts
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.kind != ContactKind::Support && c.weight > 0.0)
-        .map(|(i, c)| Cone { contact: i, lateral: c.kind == ContactKind::Roller })
-        .collect();
+    let cones: Vec<Cone> =
+        kin.frictional().map(|(i, c)| Cone { contact: i, lateral: c.kind == ContactKind::Roller }).collect();
     let n = 3 + cones.len();
     if cones.is_empty() {
         let zero = vec![Vector3::zeros(); contacts.len()];

@@ -93,6 +93,11 @@ impl Kinematics {
         &self.contacts
     }
 
+    /// The contacts that carry friction (not supports, weight > 0), with their indices.
+    pub fn frictional(&self) -> impl Iterator<Item = (usize, &Contact)> {
+        self.contacts.iter().enumerate().filter(|(_, c)| c.kind != ContactKind::Support && c.weight > 0.0)
+    }
+
     /// Number of contacts N.
     pub fn len(&self) -> usize {
         self.contacts.len()

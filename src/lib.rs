@@ -22,6 +22,7 @@
 pub mod compare;
 pub mod contact;
 pub mod creep;
+pub mod creep_drive;
 pub mod design;
 pub mod drive;
 pub mod dry_drive;

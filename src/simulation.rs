@@ -5,6 +5,7 @@ use nalgebra::{Vector2, Vector3};
 
 use crate::contact::SlipModel;
 use crate::creep::creep;
+use crate::creep_drive::creep_exact;
 use crate::drive::{CommandSet, DrivePolicy, WantedMotion};
 use crate::dry_drive::{Infeasibility, dry_exact, dry_free_spin};
 use crate::friction::{SolveFailure, coulomb};
@@ -78,7 +79,7 @@ impl Outcome<'_> {
 pub struct CommandEvaluator<'a> {
     kin: &'a Kinematics,
     slip: SlipModel,
-    /// `exact` under dry friction (solved per command, not by the linear response).
+    /// `exact` under dry or creep friction (solved per command, not by the linear response).
     dry_exact: bool,
     free_spin: bool,
     response: LinearResponse,
@@ -92,7 +93,7 @@ impl<'a> CommandEvaluator<'a> {
     /// An evaluator for the layout behind `kin`; `free_spin` as in `commands.spin: free`.
     pub fn new(kin: &'a Kinematics, model: Model, free_spin: bool) -> Self {
         let n = kin.len();
-        let dry_exact = model.drive == DrivePolicy::Exact && model.slip == SlipModel::Coulomb;
+        let dry_exact = model.drive == DrivePolicy::Exact && model.slip != SlipModel::LeastSquares;
         let response = if dry_exact {
             LinearResponse::new(kin, DrivePolicy::Tangent, false)
         } else {
@@ -168,10 +169,12 @@ impl<'a> CommandEvaluator<'a> {
         wanted: &'s WantedMotion,
         omega_d: Vector3<f64>,
     ) -> Result<Outcome<'s>, SolveFailure> {
-        let found = if self.free_spin {
-            dry_free_spin(self.kin, &omega_d).map(|(spin, d)| (Vector3::new(omega_d.x, omega_d.y, spin), d))
-        } else {
-            dry_exact(self.kin, &omega_d).map(|d| (omega_d, d))
+        let found = match self.slip {
+            SlipModel::Creep { speed } => creep_exact(self.kin, &omega_d, speed).map(|d| (omega_d, d)),
+            _ if self.free_spin => {
+                dry_free_spin(self.kin, &omega_d).map(|(spin, d)| (Vector3::new(omega_d.x, omega_d.y, spin), d))
+            }
+            _ => dry_exact(self.kin, &omega_d).map(|d| (omega_d, d)),
         };
         let target = found.as_ref().map_or(omega_d, |(t, _)| *t);
         match &found {

@@ -68,6 +68,15 @@ fn cases() -> Vec<(&'static str, String, usize, usize, &'static str)> {
             "commands.roller_speeds[0] has 2 speeds",
         ),
         (
+            "free spin under creep",
+            format!(
+                "{s}model: {{slip: creep, creep_speed: 0.01, drive: exact}}\ncommands: {{spin: free}}\n{OK_LAYOUT}"
+            ),
+            3,
+            18,
+            "commands.spin `free` is available under least-squares and coulomb, not creep",
+        ),
+        (
             "creep without its speed",
             format!("{s}model: {{slip: creep}}\n{OK_LAYOUT}"),
             2,

@@ -4,7 +4,10 @@
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
+use spheredrive::DrivePolicy;
 use spheredrive::creep::creep;
+use spheredrive::creep_drive::creep_exact;
+use spheredrive::drive::WantedMotion;
 use spheredrive::friction::coulomb;
 use spheredrive::{ContactKind, Kinematics, Layout, Roller};
 
@@ -63,6 +66,41 @@ proptest! {
         let f0 = creep_power(&kin, &v, &c.omega, s);
         let step = Vector3::from(d) * 1e-3;
         prop_assert!(creep_power(&kin, &v, &(c.omega + step), s) >= f0 - 1e-12 * (1.0 + f0));
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// `exact` under creep: the creep equilibrium of the speeds found is the wanted ω_d.
+    #[test]
+    fn creep_exact_speeds_hold_the_wanted_rotation(
+        rollers in prop::collection::vec(roller(), 3..6), heading in 0.0f64..360.0, spin in -5.0f64..5.0, s in 1e-3f64..1.0,
+    ) {
+        let kin = Kinematics::new(&Layout::new(0.1, rollers));
+        let omega_d = WantedMotion::new(1.0, heading, spin).omega(0.1);
+        if let Ok(d) = creep_exact(&kin, &omega_d, s) {
+            let w = creep(&kin, &d.speeds, s).unwrap().omega;
+            prop_assert!((w - omega_d).norm() <= 1e-8 * omega_d.norm(), "{:?} vs {:?}", w, omega_d);
+            prop_assert!((creep_power(&kin, &d.speeds, &omega_d, s) - d.power).abs() <= 1e-9 * (1.0 + d.power));
+        }
+    }
+
+    /// For creep speeds far above the slips, `exact` under creep is `exact` under least squares
+    /// (the closed form v_i = −r⟨η_i, (I + D⁺E) ω_d⟩ of DESIGN §3).
+    #[test]
+    fn creep_exact_at_large_creep_speed_is_the_least_squares_exact_drive(
+        rollers in prop::collection::vec(roller(), 3..6), heading in 0.0f64..360.0,
+    ) {
+        let kin = Kinematics::new(&Layout::new(0.1, rollers));
+        prop_assume!(kin.rank() == 3);
+        let omega_d = WantedMotion::new(1.0, heading, 0.5).omega(0.1);
+        let d = creep_exact(&kin, &omega_d, 1e6).unwrap();
+        let rows = DrivePolicy::Exact.speed_rows(&kin);
+        let scale = rows.iter().map(|h| h.dot(&omega_d).abs()).fold(1.0, f64::max);
+        for (v, h) in d.speeds.iter().zip(&rows) {
+            prop_assert!((v - h.dot(&omega_d)).abs() <= 1e-6 * scale, "{:?} vs {:?}", d.speeds, rows.iter().map(|h| h.dot(&omega_d)).collect::<Vec<_>>());
+        }
     }
 }
 

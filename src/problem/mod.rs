@@ -153,6 +153,13 @@ fn validate(spec: FileSpec) -> Result<Problem, ProblemError> {
         Some(c) => validate_commands(c, n)?,
         None => CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360),
     };
+    if let (CommandSet::Motions(m), SlipModel::Creep { .. }, Some(c)) = (&commands, model.slip, &spec.commands)
+        && m.free_spin
+        && let Some(spin) = &c.value.spin
+    {
+        let message = "commands.spin `free` is available under least-squares and coulomb, not creep (not implemented); give a spin in rad/s";
+        return Err(located(spin, message.into()));
+    }
     let design = design.map(|d| Design {
         radius,
         template: d.template,
@@ -205,11 +212,6 @@ fn validate_model(spec: Option<&schema::ModelSpec>) -> Result<Model, ProblemErro
                 return Err(located(d, message));
             }
         };
-        if model.drive == DrivePolicy::Exact && matches!(model.slip, SlipModel::Creep { .. }) {
-            let message =
-                "model.drive `exact` is available under least-squares and coulomb, not creep (not implemented)";
-            return Err(located(d, message.into()));
-        }
     }
     if let (Some(s), false) = (&spec.creep_speed, matches!(model.slip, SlipModel::Creep { .. })) {
         return Err(located(s, "model.creep_speed only applies to model.slip: creep".into()));
