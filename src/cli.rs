@@ -206,20 +206,20 @@ fn simulate_command(file: &Path, output: &Output, rows: usize, drive: Option<Dri
     }
     let stem = if drive.is_some() { "inverse" } else { "simulate" };
     let streamed = problem.commands.len() > stream::STREAM_ABOVE;
+    let kins: Vec<Kinematics> = problem.layouts.iter().map(|n| Kinematics::new(&n.layout)).collect();
     let sims = if streamed {
-        stream::simulate(&problem, output.json, output.out.as_deref(), stem)
+        stream::simulate(&problem, &kins, output.json, output.out.as_deref(), stem)
             .map_err(|e| Failure::Other(format!("{}: {}", file.display(), e.message())))?
     } else {
-        let run = |named: &problem::NamedLayout| {
-            Simulation::run(&Kinematics::new(&named.layout), &problem.commands, problem.model)
+        let run = |(named, kin): (&problem::NamedLayout, &Kinematics)| {
+            Simulation::run(kin, &problem.commands, problem.model)
                 .map_err(|e| Failure::Other(format!("{}: {}: {e}", file.display(), named.name)))
         };
-        problem.layouts.iter().map(run).collect::<Result<Vec<_>, _>>()?
+        problem.layouts.iter().zip(&kins).map(run).collect::<Result<Vec<_>, _>>()?
     };
-    for (named, sim) in problem.layouts.iter().zip(&sims) {
-        let kin = Kinematics::new(&named.layout);
+    for ((named, kin), sim) in problem.layouts.iter().zip(&kins).zip(&sims) {
         if !output.json {
-            print!("{}", report::simulation_text(&named.name, &named.layout, &kin, sim, rows));
+            print!("{}", report::simulation_text(&named.name, &named.layout, kin, sim, rows));
             if streamed {
                 println!(
                     "   (table and plots sample 1 in {} of {} commands)",
@@ -228,12 +228,12 @@ fn simulate_command(file: &Path, output: &Output, rows: usize, drive: Option<Dri
                 );
             }
         }
-        for w in report::warnings(&kin) {
+        for w in report::warnings(kin) {
             eprintln!("warning: {}: {}", named.name, w);
         }
     }
     if !streamed {
-        write_stored(&problem, &sims, output, stem)?;
+        write_stored(&problem, &kins, &sims, output, stem)?;
     }
     if let Some(dir) = &output.out {
         let runs: Vec<Run> = problem
@@ -248,14 +248,19 @@ fn simulate_command(file: &Path, output: &Output, rows: usize, drive: Option<Dri
 }
 
 /// The JSON (stdout, `--out`) and CSV of simulations held in memory.
-fn write_stored(problem: &Problem, sims: &[Simulation], output: &Output, stem: &str) -> Result<(), Failure> {
+fn write_stored(
+    problem: &Problem,
+    kins: &[Kinematics],
+    sims: &[Simulation],
+    output: &Output,
+    stem: &str,
+) -> Result<(), Failure> {
     let objects: Vec<_> = problem
         .layouts
         .iter()
+        .zip(kins)
         .zip(sims)
-        .map(|(named, sim)| {
-            report::simulation_json(&named.name, &problem.model, &named.layout, &Kinematics::new(&named.layout), sim)
-        })
+        .map(|((named, kin), sim)| report::simulation_json(&named.name, &problem.model, &named.layout, kin, sim))
         .collect();
     let json = if problem.from_candidates {
         to_json(&serde_json::json!({ "candidates": objects }))?

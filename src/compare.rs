@@ -58,7 +58,7 @@ pub fn compare(
         let sim = Simulation::run(&kin, commands, model).map_err(|e| (name.clone(), e))?;
         let (score, violation) = match design {
             Some(d) => {
-                let e = d.judge(layout.clone());
+                let e = d.score(layout.clone(), Some(sim.summary.clone()));
                 (e.objective, Some(e.violation))
             }
             None => (Objective::PeakSlip.of(&sim.summary), None),

@@ -14,6 +14,7 @@ use nalgebra::{DMatrix, DVector, Vector3};
 
 use crate::contact::ContactKind;
 use crate::creep::creep;
+use crate::drive::tangent_speeds;
 use crate::dry_drive::{DryDrive, Infeasibility, out_of_range};
 use crate::kinematics::Kinematics;
 
@@ -136,12 +137,7 @@ pub fn creep_exact(kin: &Kinematics, omega_d: &Vector3<f64>, s: f64) -> Result<D
     if d.iter().any(|x| x.abs() > bound) {
         return Err(Infeasibility::NotFound);
     }
-    let mut speeds = vec![0.0; kin.len()];
-    for (c, v) in kin.contacts().iter().zip(speeds.iter_mut()) {
-        if c.kind != ContactKind::Support {
-            *v = -r * c.frame.axis.dot(omega_d);
-        }
-    }
+    let mut speeds = tangent_speeds(kin, omega_d);
     for (k, t) in terms.iter().enumerate() {
         speeds[t.contact] -= d[k];
     }

@@ -178,6 +178,11 @@ impl DrivePolicy {
     }
 }
 
+/// The `tangent` speeds v_i = −r⟨η_i, ω_d⟩ for one rotation (0 for supports).
+pub fn tangent_speeds(kin: &Kinematics, omega_d: &Vector3<f64>) -> Vec<f64> {
+    DrivePolicy::Tangent.speed_rows(kin).iter().map(|h| h.dot(omega_d)).collect()
+}
+
 /// E D⁺ (symmetric factors, so (D⁺E)ᵀ): the change of the tangent speeds that makes the
 /// drive torques balance the lateral friction of the rollers at ω = ω_d.
 fn exact_correction(kin: &Kinematics) -> Matrix3<f64> {

@@ -20,6 +20,7 @@ use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{Matrix3, Matrix3xX, Vector3};
 
 use crate::contact::ContactKind;
+use crate::drive::tangent_speeds;
 use crate::friction::{csc, precise_settings};
 use crate::kinematics::Kinematics;
 
@@ -459,26 +460,15 @@ fn balance(kin: &Kinematics, slots: &[Slot], beta: &[f64], free: &[f64]) -> (Vec
 
 /// Speeds v_i = −r⟨η_i, ω_d⟩ − d_i with d_i = l_i a_i / b_i for sliding rollers, 0 otherwise.
 fn finish(kin: &Kinematics, omega_d: &Vector3<f64>, slots: &[Slot], x: &[f64], least_power: bool) -> DryDrive {
-    let r = kin.radius();
     let mut power = 0.0;
-    let speeds = slots
-        .iter()
-        .map(|s| {
-            let c = &kin.contacts()[s.contact];
-            if c.kind == ContactKind::Support {
-                return 0.0;
-            }
-            let tangent = -r * c.frame.axis.dot(omega_d);
-            match s.role {
-                Role::Arc(l) => {
-                    let d = l * x[s.a] / x[s.a + 1];
-                    power += c.weight * d.hypot(l);
-                    tangent - d
-                }
-                _ => tangent,
-            }
-        })
-        .collect();
+    let mut speeds = tangent_speeds(kin, omega_d);
+    for s in slots {
+        if let Role::Arc(l) = s.role {
+            let d = l * x[s.a] / x[s.a + 1];
+            power += kin.contacts()[s.contact].weight * d.hypot(l);
+            speeds[s.contact] -= d;
+        }
+    }
     DryDrive { speeds, power, least_power }
 }
 

@@ -78,7 +78,13 @@ struct Head<'a> {
 }
 
 /// Streams every layout's simulation; returns the sampled simulations for the table and plots.
-pub fn simulate(problem: &Problem, json: bool, out: Option<&Path>, stem: &str) -> Result<Vec<Simulation>, Failure> {
+pub fn simulate(
+    problem: &Problem,
+    kins: &[Kinematics],
+    json: bool,
+    out: Option<&Path>,
+    stem: &str,
+) -> Result<Vec<Simulation>, Failure> {
     let io = |e: std::io::Error| Failure::Other(format!("cannot write the output: {e}"));
     let mut sinks = Sinks {
         stdout: json.then(|| BufWriter::new(std::io::stdout())),
@@ -94,22 +100,21 @@ pub fn simulate(problem: &Problem, json: bool, out: Option<&Path>, stem: &str) -
         sinks.json("{\"candidates\":[").map_err(io)?;
     }
     let mut sims = Vec::new();
-    for (li, named) in problem.layouts.iter().enumerate() {
-        let kin = Kinematics::new(&named.layout);
+    for (li, (named, kin)) in problem.layouts.iter().zip(kins).enumerate() {
         let head = Head {
             name: &named.name,
             model: (&problem.model).into(),
             layout: (&named.layout).into(),
-            no_slip_basis: spheredrive::noslip::no_slip_basis(&kin),
-            slip_free: spheredrive::noslip::slip_free(&kin),
-            warnings: report::warnings(&kin),
+            no_slip_basis: spheredrive::noslip::no_slip_basis(kin),
+            slip_free: spheredrive::noslip::slip_free(kin),
+            warnings: report::warnings(kin),
         };
         let head = serde_json::to_string(&head).map_err(|e| Failure::Other(format!("cannot encode JSON: {e}")))?;
         let sep = if li > 0 { "," } else { "" };
         sinks.json(&format!("{sep}{},\"commands\":[", &head[..head.len() - 1])).map_err(io)?;
         let mut k = 0usize;
         let mut failure = None;
-        let sim = Simulation::run_with(&kin, &problem.commands, problem.model, keep, |o| {
+        let sim = Simulation::run_with(kin, &problem.commands, problem.model, keep, |o| {
             let c = outcome_json(o, kin.radius(), exact);
             let mut text = if k > 0 { String::from(",") } else { String::new() };
             text.push_str(&serde_json::to_string(&c).unwrap_or_default());

@@ -248,8 +248,14 @@ impl Design {
 
     /// Scores a given layout against this design's objective and constraints (no parameters).
     pub fn judge(&self, layout: Layout) -> Evaluation {
-        let mut violation = self.geometric_violation(&layout);
         let summary = summarize(&Kinematics::new(&layout), &self.commands, self.model).ok();
+        self.score(layout, summary)
+    }
+
+    /// Scores a layout whose summary over this design's commands is already known (`None`
+    /// when its evaluation failed).
+    pub fn score(&self, layout: Layout, summary: Option<Summary>) -> Evaluation {
+        let mut violation = self.geometric_violation(&layout);
         let objective = match &summary {
             Some(s) => {
                 violation += s.infeasible_commands as f64;
