@@ -4,11 +4,11 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use spheredrive::creep::creep;
-use spheredrive::creep_drive::creep_exact;
-use spheredrive::drive::{CommandSet, WantedMotion};
-use spheredrive::dry_drive::{dry_exact, dry_free_spin};
-use spheredrive::friction::coulomb;
+use spheredrive::model::creep;
+
+use spheredrive::commands::{CommandSet, WantedMotion};
+use spheredrive::model::coulomb;
+use spheredrive::model::coulomb::hold::{hold as dry_exact, hold_free_spin as dry_free_spin};
 use spheredrive::simulation::{CommandEvaluator, summarize};
 use spheredrive::{Kinematics, Layout, Model, Roller, Simulation, SlipModel};
 
@@ -46,12 +46,14 @@ fn dry_friction(c: &mut Criterion) {
     let layout = pattern_iv();
     let kin = Kinematics::new(&layout);
     let v = [-0.5, -0.5, 1.0];
-    c.bench_function("coulomb: one solve, 3 rollers (clarabel)", |b| b.iter(|| coulomb(&kin, black_box(&v)).unwrap()));
+    c.bench_function("coulomb: one solve, 3 rollers (clarabel)", |b| {
+        b.iter(|| coulomb::solve(&kin, black_box(&v)).unwrap())
+    });
     c.bench_function("creep: one solve, 3 rollers, s = 0.05 m/s (Newton)", |b| {
-        b.iter(|| creep(&kin, black_box(&v), 0.05).unwrap())
+        b.iter(|| creep::solve(&kin, black_box(&v), 0.05).unwrap())
     });
     c.bench_function("creep: one solve, 3 rollers, s = 1e-6 m/s (Newton)", |b| {
-        b.iter(|| creep(&kin, black_box(&v), 1e-6).unwrap())
+        b.iter(|| creep::solve(&kin, black_box(&v), 1e-6).unwrap())
     });
     let commands = CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360);
     let model = Model { slip: SlipModel::Coulomb, ..Model::default() };
@@ -83,7 +85,7 @@ fn dry_inverse(c: &mut Criterion) {
         b.iter(|| dry_free_spin(&kin, black_box(&free)).unwrap())
     });
     c.bench_function("creep exact: one heading, s = 0.05 m/s (tilt 20°, 37°)", |b| {
-        b.iter(|| creep_exact(&tilted, black_box(&projected), 0.05).unwrap())
+        b.iter(|| creep::hold(&tilted, black_box(&projected), 0.05).unwrap())
     });
 }
 

@@ -1,4 +1,4 @@
-//! The design search (issue 4): the nine-parameter free three-roller holder (every azimuth,
+//! The design search: the nine-parameter free three-roller holder (every azimuth,
 //! elevation and tilt free, min_separation 30°, 180 headings, exact drive), and every
 //! shipped design problem.
 
@@ -21,8 +21,8 @@ design:
 fn searches(c: &mut Criterion) {
     let mut group = c.benchmark_group("optimize");
     group.sample_size(10);
-    let design = problem::parse(FREE9).unwrap().design.unwrap();
-    let r = optimize(&design, &|_| {});
+    let design = problem::parse(FREE9).unwrap().design().cloned().unwrap();
+    let r = optimize(&design, &|_| {}).unwrap();
     let gap = r.best.objective / 20f64.to_radians().sin() - 1.0;
     eprintln!(
         "nine free angles: objective {:.6} ({:+.4}% from sin 20°), {} evaluations",
@@ -30,11 +30,11 @@ fn searches(c: &mut Criterion) {
         100.0 * gap,
         r.evaluations
     );
-    group.bench_function("nine free angles, 180 headings", |b| b.iter(|| optimize(&design, &|_| {})));
+    group.bench_function("nine free angles, 180 headings", |b| b.iter(|| optimize(&design, &|_| {}).unwrap()));
     for name in ["design-paper-holder", "design-dribbler", "design-ballbot", "design-four-roller"] {
         let text = std::fs::read_to_string(format!("{}/problems/{name}.yaml", env!("CARGO_MANIFEST_DIR"))).unwrap();
-        let design = problem::parse(&text).unwrap().design.unwrap();
-        group.bench_function(name, |b| b.iter(|| optimize(&design, &|_| {})));
+        let design = problem::parse(&text).unwrap().design().cloned().unwrap();
+        group.bench_function(name, |b| b.iter(|| optimize(&design, &|_| {}).unwrap()));
     }
     group.finish();
 }

@@ -1,7 +1,7 @@
 # Design: the paper's three-roller ball holder (regular triangle of constraint rollers),
 # with the holding angle and the roller-axis tilt free. The holder must grip the ball at
 # least 20° above the equator; the ball must follow every heading at 1 m/s exactly
-# (`exact` drive, slip-aware). Known answer (DESIGN §5): holding angle at its lower bound,
+# (`exact` drive, slip-aware). Known answer (docs/models.md, "Design optimisation"): holding angle at its lower bound,
 # tilt 0, peak slip ratio sin 20° = 0.3420. A higher holding angle holds better and slips
 # more: sweep it with `--sweep holding.min=10:60:5`.
 name: Paper holder, holding angle >= 20 degrees

@@ -1,11 +1,9 @@
-//! Command sets and drive policies (DESIGN §3): what the machine must do, and the roller
-//! speeds that are asked of it.
+//! Command sets (docs/models.md, "Drive policies"): what the machine must do, as wanted
+//! motions or as explicit roller speeds. Independent of any layout.
 
-use nalgebra::{Matrix3, Vector2, Vector3};
+use nalgebra::{Vector2, Vector3};
 
-use crate::contact::ContactKind;
-
-use crate::kinematics::{Contact, Kinematics, pseudo_inverse};
+use crate::geometry::degrees_in_circle;
 
 /// One wanted motion: travel at |V_d| towards heading φ on the floor, spin ω_z about the vertical.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,7 +22,7 @@ impl WantedMotion {
     /// Travel at `speed` m/s towards `heading` degrees with spin `spin` rad/s.
     pub fn new(speed: f64, heading: f64, spin: f64) -> Self {
         let (s, c) = heading.to_radians().sin_cos();
-        let heading = crate::simulation::degrees_in_circle(heading);
+        let heading = degrees_in_circle(heading);
         WantedMotion { heading, speed, direction: Vector2::new(c, s), spin }
     }
 
@@ -40,7 +38,7 @@ impl WantedMotion {
         if self.speed > 0.0 { 1.0 / self.speed } else { 0.0 }
     }
 
-    /// ω_d = (1/r)(−V_y, V_x, r ω_z) (DESIGN §3; the inverse of paper eq. 16).
+    /// ω_d = (1/r)(−V_y, V_x, r ω_z) (docs/conventions.md; the inverse of paper eq. 16).
     #[inline]
     pub fn omega(&self, radius: f64) -> Vector3<f64> {
         let s = self.speed / radius;
@@ -56,7 +54,7 @@ pub struct Motions {
     /// `spin: free`: each layout picks the spin that minimises its slip (exact drive).
     pub free_spin: bool,
     /// `headings: all`: the list samples the circle, and the peak slip is taken over every
-    /// heading exactly where the model allows (DESIGN §5).
+    /// heading exactly where the model allows (docs/models.md, "Every heading at once").
     pub all_headings: bool,
 }
 
@@ -109,7 +107,7 @@ impl std::ops::Deref for Motions {
 /// What the machine must do: wanted motions, or explicit roller speeds as in the paper.
 #[derive(Debug, Clone, PartialEq)]
 pub enum CommandSet {
-    /// Wanted motions, turned into roller speeds by a [`DrivePolicy`].
+    /// Wanted motions, turned into roller speeds by the model's drive policy.
     Motions(Motions),
     /// Explicit roller speeds (m/s), one row of N per command.
     RollerSpeeds { rollers: usize, speeds: Vec<f64> },
@@ -138,88 +136,5 @@ impl CommandSet {
     /// True when there is no command.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
-    }
-}
-
-/// How a wanted motion becomes roller speeds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DrivePolicy {
-    /// v_i = −r⟨η_i, ω_d⟩: cancels drive slip if the sphere did turn at ω_d (paper §3 inputs).
-    Tangent,
-    /// Slip-aware inverse kinematics under least squares: the v with K v = ω_d that minimises
-    /// Σ c_i ‖Π_i ζ_i‖². With D = Σ c_i η_i η_iᵀ (driven contacts) and E = Σ c_i e_i e_iᵀ
-    /// (rollers), v_i = −r⟨η_i, (I + D⁺E) ω_d⟩ (DESIGN §3; the paper's future work).
-    Exact,
-}
-
-impl DrivePolicy {
-    /// The name used in problem files and JSON.
-    pub fn name(self) -> &'static str {
-        match self {
-            DrivePolicy::Tangent => "tangent",
-            DrivePolicy::Exact => "exact",
-        }
-    }
-
-    /// The rows h_i of the linear policy v = H ω_d: `tangent` has h_i = −r η_i, `exact`
-    /// h_i = −r (I + E D⁺) η_i; 0 for supports, which have no drive.
-    pub fn speed_rows(self, kin: &Kinematics) -> Vec<Vector3<f64>> {
-        let r = kin.radius();
-        let correction = match self {
-            DrivePolicy::Tangent => Matrix3::zeros(),
-            DrivePolicy::Exact => exact_correction(kin),
-        };
-        let row = |c: &Contact| match c.kind {
-            ContactKind::Support => Vector3::zeros(),
-            _ if c.weight == 0.0 => -c.frame.axis * r,
-            _ => -(c.frame.axis + correction * c.frame.axis) * r,
-        };
-        kin.contacts().iter().map(row).collect()
-    }
-}
-
-/// The `tangent` speeds v_i = −r⟨η_i, ω_d⟩ for one rotation (0 for supports).
-pub fn tangent_speeds(kin: &Kinematics, omega_d: &Vector3<f64>) -> Vec<f64> {
-    DrivePolicy::Tangent.speed_rows(kin).iter().map(|h| h.dot(omega_d)).collect()
-}
-
-/// E D⁺ (symmetric factors, so (D⁺E)ᵀ): the change of the tangent speeds that makes the
-/// drive torques balance the lateral friction of the rollers at ω = ω_d.
-fn exact_correction(kin: &Kinematics) -> Matrix3<f64> {
-    let (mut d, mut e) = (Matrix3::zeros(), Matrix3::zeros());
-    for c in kin.contacts() {
-        let (eta, s) = (&c.frame.axis, &c.frame.surface);
-        match c.kind {
-            ContactKind::Roller => {
-                d += eta * eta.transpose() * c.weight;
-                e += s * s.transpose() * c.weight;
-            }
-            ContactKind::Omni => d += eta * eta.transpose() * c.weight,
-            ContactKind::Support => {}
-        }
-    }
-    e * pseudo_inverse(&d).0
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::geometry::{Layout, Roller};
-
-    #[test]
-    fn tangent_policy_gives_the_papers_inputs() {
-        // Paper §3: v1 = sin(φ+240°), v2 = sin(φ+120°), v3 = sin φ for ‖V‖ = 1 m/s, ψ = 0.
-        let layout = Layout::symmetric(0.1, 3, Roller::new(30f64.to_radians(), 0.3, 0.0));
-        let kin = Kinematics::new(&layout);
-        for phi in [0.0, 17.0, 123.0, 300.0] {
-            let m = WantedMotion::new(1.0, phi, 0.0);
-            let rows = DrivePolicy::Tangent.speed_rows(&kin);
-            let v: Vec<f64> = rows.iter().map(|h| h.dot(&m.omega(0.1))).collect();
-            let p = f64::to_radians(phi);
-            let want = [(p + 240f64.to_radians()).sin(), (p + 120f64.to_radians()).sin(), p.sin()];
-            for (a, b) in v.iter().zip(want) {
-                assert!((a - b).abs() < 1e-12, "{phi}: {v:?} vs {want:?}");
-            }
-        }
     }
 }

@@ -1,12 +1,13 @@
 //! Candidate layouts side by side (`spheredrive compare`): every candidate simulated over the
 //! same command set, scored and put in rank order. With a design problem the score is its
-//! objective and infeasible candidates rank last; otherwise the peak slip ratio (DESIGN §5).
+//! objective and infeasible candidates rank last; otherwise the peak slip ratio.
 
+use crate::commands::CommandSet;
 use crate::design::{Design, Objective};
-use crate::drive::CommandSet;
 use crate::geometry::Layout;
-use crate::kinematics::Kinematics;
-use crate::simulation::{CommandFailure, Model, Simulation};
+use crate::model::{Kinematics, Model};
+use crate::names::Keyword;
+use crate::simulation::{CommandFailure, Simulation};
 
 /// One candidate's result.
 #[derive(Debug, Clone)]
@@ -44,6 +45,16 @@ pub struct Comparison {
 /// A candidate to compare: name, source, layout.
 pub type Candidate = (String, String, Layout);
 
+/// A candidate whose simulation failed.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{candidate}: {failure}")]
+pub struct CompareError {
+    /// The candidate's name.
+    pub candidate: String,
+    /// Where its simulation failed.
+    pub failure: CommandFailure,
+}
+
 /// Simulates and ranks the candidates. The score is `design`'s objective (feasible first),
 /// else the peak slip ratio (the peak slip for explicit roller speeds); ties keep input order.
 pub fn compare(
@@ -51,11 +62,12 @@ pub fn compare(
     commands: &CommandSet,
     model: Model,
     design: Option<&Design>,
-) -> Result<Comparison, (String, CommandFailure)> {
+) -> Result<Comparison, CompareError> {
     let mut entries = Vec::with_capacity(candidates.len());
     for (name, source, layout) in candidates {
         let kin = Kinematics::new(&layout);
-        let sim = Simulation::run(&kin, commands, model).map_err(|e| (name.clone(), e))?;
+        let sim = Simulation::run(&kin, commands, model)
+            .map_err(|failure| CompareError { candidate: name.clone(), failure })?;
         let (score, violation) = match design {
             Some(d) => {
                 let e = d.score(layout.clone(), Some(sim.summary.clone()));

@@ -1,8 +1,22 @@
-//! Contact geometry: where each roller touches the sphere and how its axis lies (DESIGN §1).
+//! Contact geometry, the ground floor: where each contact touches the sphere, how its axis
+//! lies, what kind it is, and the angle helpers (docs/conventions.md).
 
 use nalgebra::Vector3;
 
-use crate::contact::ContactKind;
+use crate::names::keywords;
+
+keywords! {
+    /// Which tangent directions of a contact carry friction (docs/models.md, "Contact kinds";
+    /// what each kind transmits is written once, in `model::contacts`).
+    pub enum ContactKind {
+        /// Constraint roller (the paper's): friction along e_i (drive) and along η_i (lateral).
+        Roller => "roller",
+        /// Omniwheel: friction along e_i only; its passive rollers take up the lateral part.
+        Omni => "omni",
+        /// Passive support (ball transfer unit): carries load, no friction, never slips.
+        Support => "support",
+    }
+}
 
 /// One contact of the layout, angles in radians (files and CLI use degrees).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -13,7 +27,7 @@ pub struct Roller {
     pub elevation: f64,
     /// ψ: rotation of the roller axis in the tangent plane, from X_i towards Y_i.
     pub tilt: f64,
-    /// Which tangent directions carry friction (DESIGN §2).
+    /// Which tangent directions carry friction.
     pub kind: ContactKind,
     /// c_i = μ_i N_i, the friction weight of the contact (≥ 0).
     pub weight: f64,
@@ -78,6 +92,18 @@ pub fn reported_degrees(radians: f64) -> f64 {
     d + 0.0
 }
 
+/// An angle in degrees brought into [0, 360) (−0 and 360 − ε round to 0).
+pub fn degrees_in_circle(deg: f64) -> f64 {
+    let d = deg.rem_euclid(360.0);
+    if d >= 360.0 - 1e-9 { 0.0 } else { d + 0.0 }
+}
+
+/// The great-circle angle (radians, in [0, π]) between two unit vectors, accurate for small
+/// and for nearly opposite angles (atan2 of sine and cosine).
+pub fn great_circle_angle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    a.cross(b).norm().atan2(a.dot(b))
+}
+
 /// A sphere of radius r and the contacts that hold and drive it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Layout {
@@ -118,15 +144,16 @@ impl Layout {
 
     /// Smallest great-circle angle (radians) between two contact points, `None` for N < 2.
     pub fn min_separation(&self) -> Option<f64> {
+        self.separations().reduce(f64::min)
+    }
+
+    /// The great-circle angle (radians) of every pair of contact points, i < j.
+    pub fn separations(&self) -> impl Iterator<Item = f64> + '_ {
         let normals: Vec<_> = self.rollers.iter().map(|r| r.frame().normal).collect();
-        let mut best: Option<f64> = None;
-        for (i, a) in normals.iter().enumerate() {
-            for b in &normals[i + 1..] {
-                let angle = a.cross(b).norm().atan2(a.dot(b));
-                best = Some(best.map_or(angle, |m| m.min(angle)));
-            }
-        }
-        best
+        let n = normals.len();
+        (0..n)
+            .flat_map(move |i| (i + 1..n).map(move |j| (i, j)))
+            .map(move |(i, j)| great_circle_angle(&normals[i], &normals[j]))
     }
 }
 

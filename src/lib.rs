@@ -1,10 +1,26 @@
-//! spheredrive: friction rollers driving a sphere — forward kinematics with slip,
-//! slip-aware drive, and arrangement design (see `DESIGN.md`).
+//! spheredrive: friction rollers driving a sphere — forward kinematics with slip, slip-aware
+//! drive, and arrangement design (docs/models.md).
 //!
-//! Data flows one way: [`problem`] (text → validated problem) → [`geometry`] (layout,
-//! contact frames) → [`kinematics`] (layout matrix K, ω = K v, slip) → [`drive`] (command
-//! sets, drive policies) → [`simulation`] and [`metrics`] → [`report`] (JSON, CSV, text).
-//! The library never prints, reads files or looks at a terminal.
+//! The crate's map, from the ground floor up. A module imports only from the ones listed
+//! before it, never from one after it, and no two modules import each other:
+//!
+//! 1. [`names`], [`linalg`], [`geometry`]: choice names, the rank rule, and the layout
+//!    (contacts, their frames and kinds, angle helpers).
+//! 2. [`commands`]: what the machine must do (wanted motions or roller speeds).
+//! 3. [`model`]: the slip laws, one file each (forward and inverse), behind one trait; the
+//!    layout matrix K and the linear fast path of least squares.
+//! 4. [`noslip`]: the no-slip input space of a layout.
+//! 5. [`metrics`]: summaries, the column-wise lanes, metrics over every heading at once.
+//! 6. [`simulation`]: a command set run on a layout under a model, with its summary.
+//! 7. [`design`]: parameter space, constraints, objective and the argmin search.
+//! 8. [`problem`]: YAML text → a validated problem (layouts or a design), located errors.
+//! 9. [`paper`], [`compare`]: the paper's simulation and candidate rankings.
+//! 10. [`report`], [`export`]: JSON, CSV, text, report pages, SVG figures; MuJoCo MJCF.
+//!
+//! Data flows the other way: a problem file becomes layouts and commands, the model solves
+//! each command, the metrics sum the outcomes, and the reports write them. The library never
+//! prints, reads files or looks at a terminal; the command line (`src/main.rs`, `src/cli/`)
+//! does that on top.
 //!
 //! ```
 //! use spheredrive::{CommandSet, Kinematics, Layout, Model, Roller, Simulation};
@@ -19,30 +35,34 @@
 //! assert!((sim.summary.min_speed - 0.8).abs() < 1e-12);
 //! ```
 
-pub mod compare;
-pub mod contact;
-pub mod creep;
-pub mod creep_drive;
-pub mod design;
-pub mod drive;
-pub mod dry_drive;
-pub mod figures;
-pub mod friction;
+pub mod names;
+
 pub mod geometry;
-pub mod kinematics;
-pub mod metrics;
-pub mod mjcf;
+pub mod linalg;
+
+pub mod commands;
+
+pub mod model;
+
 pub mod noslip;
-pub mod paper;
-pub mod plot;
-pub mod problem;
-pub mod report;
-pub mod response;
+
+pub mod metrics;
+
 pub mod simulation;
 
-pub use contact::{ContactKind, SlipModel};
-pub use drive::{CommandSet, DrivePolicy, WantedMotion};
-pub use geometry::{ContactFrame, Layout, Roller};
-pub use kinematics::Kinematics;
+pub mod design;
+
+pub mod problem;
+
+pub mod compare;
+pub mod paper;
+
+pub mod export;
+pub mod report;
+
+pub use commands::{CommandSet, WantedMotion};
+pub use geometry::{ContactFrame, ContactKind, Layout, Roller};
+pub use model::{DrivePolicy, Kinematics, Model, SlipLaw, SlipModel};
+pub use names::Keyword;
 pub use problem::{Problem, ProblemError};
-pub use simulation::{Model, Simulation};
+pub use simulation::Simulation;

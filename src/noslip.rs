@@ -1,4 +1,4 @@
-//! The no-slip input space (DESIGN §3): the roller-speed vectors v for which every
+//! The no-slip input space (docs/models.md, "No-slip space"): the roller-speed vectors v for which every
 //! no-slip line l_i(v_i) = {−(v_i/r) η_i + t q̂_i} passes through one common ω.
 //!
 //! ω makes every driven contact slip-free iff ⟨e_i, ω⟩ = 0 for every constraint roller
@@ -9,8 +9,9 @@
 use faer::Mat;
 use nalgebra::{Matrix3, Vector3};
 
-use crate::contact::ContactKind;
-use crate::kinematics::{Kinematics, common_orthogonal};
+use crate::geometry::degrees_in_circle;
+use crate::linalg::common_orthogonal;
+use crate::model::Kinematics;
 
 /// Relative cut-off on eigenvalues of MᵀM (σ² of M) below which a direction counts as zero.
 const TOL: f64 = 1e-12;
@@ -18,11 +19,10 @@ const TOL: f64 = 1e-12;
 /// M = H W as rows m_j = (⟨η_j, w_a⟩)_a over the driven contacts j, and the driven indices.
 fn driven_rows(kin: &Kinematics) -> (Vec<usize>, Vec<Vector3<f64>>, usize) {
     let contacts = kin.contacts();
-    let lateral = contacts.iter().filter(|c| c.kind == ContactKind::Roller).map(|c| c.frame.surface);
-    let w = common_orthogonal(lateral);
+    let w = common_orthogonal(contacts.iter().filter_map(|c| c.lateral_direction()));
     let mut indices = Vec::new();
     let mut rows = Vec::new();
-    for (i, c) in contacts.iter().enumerate().filter(|(_, c)| c.kind.is_driven()) {
+    for (i, c) in contacts.iter().enumerate().filter(|(_, c)| c.is_driven()) {
         let mut m = Vector3::zeros();
         for (a, wa) in w.iter().enumerate() {
             m[a] = c.frame.axis.dot(wa);
@@ -44,7 +44,7 @@ pub fn no_slip_dimension(kin: &Kinematics) -> usize {
 }
 
 fn supports(kin: &Kinematics) -> usize {
-    kin.contacts().iter().filter(|c| c.kind == ContactKind::Support).count()
+    kin.contacts().iter().filter(|c| !c.is_driven()).count()
 }
 
 /// An orthonormal basis of the no-slip input space, one roller-speed vector (length N) each.
@@ -70,7 +70,7 @@ pub fn no_slip_basis(kin: &Kinematics) -> Vec<Vec<f64>> {
         }
     }
     for (i, c) in kin.contacts().iter().enumerate() {
-        if c.kind == ContactKind::Support {
+        if !c.is_driven() {
             let mut v = vec![0.0; n];
             v[i] = 1.0;
             basis.push(v);
@@ -93,8 +93,7 @@ pub struct SlipFree {
 
 /// The slip-free rotations and travel directions of a layout.
 pub fn slip_free(kin: &Kinematics) -> SlipFree {
-    let lateral = kin.contacts().iter().filter(|c| c.kind == ContactKind::Roller).map(|c| c.frame.surface);
-    let w = common_orthogonal(lateral);
+    let w = common_orthogonal(kin.contacts().iter().filter_map(|c| c.lateral_direction()));
     // Travel directions (ω_y, −ω_x) of the basis; their span decides the headings.
     let travel: Vec<[f64; 2]> = w.iter().map(|w| [w.y, -w.x]).collect();
     let gram = travel.iter().fold(nalgebra::Matrix2::zeros(), |m, t| {
@@ -107,8 +106,8 @@ pub fn slip_free(kin: &Kinematics) -> SlipFree {
     let headings = if !all_headings && hi > 1e-12 {
         let k = eig.eigenvalues.imax();
         let d = eig.eigenvectors.column(k);
-        let phi = crate::simulation::degrees_in_circle(d[1].atan2(d[0]).to_degrees());
-        let mut pair = vec![phi, crate::simulation::degrees_in_circle(phi + 180.0)];
+        let phi = degrees_in_circle(d[1].atan2(d[0]).to_degrees());
+        let mut pair = vec![phi, degrees_in_circle(phi + 180.0)];
         pair.sort_by(f64::total_cmp);
         pair
     } else {

@@ -4,8 +4,8 @@
 use serde::Serialize;
 
 use crate::geometry::{Layout, reported_degrees};
-use crate::kinematics::Kinematics;
 use crate::metrics::SlipExtrema;
+use crate::model::Kinematics;
 use crate::problem::{self, Problem};
 use crate::simulation::{CommandFailure, Simulation};
 
@@ -26,7 +26,7 @@ pub struct SpeedRange {
     pub max: f64,
 }
 
-/// One pattern's row of the slip table (JSON `patterns[]`, DESIGN §6).
+/// One pattern's row of the slip table (JSON `patterns[]`, docs/json.md).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PatternResult {
     /// Pattern name (I, II, III, IV).
@@ -47,13 +47,26 @@ pub fn pattern_result(name: &str, layout: &Layout, sim: &Simulation) -> Option<P
     Some(PatternResult { name: name.to_string(), elevation, speed, rollers })
 }
 
-/// Runs every pattern of a problem whose commands are a heading sweep.
-pub fn slip_table(problem: &Problem) -> Result<Vec<(PatternResult, Simulation)>, CommandFailure> {
+/// One pattern: its row of the slip table, its layout and its simulation.
+#[derive(Debug, Clone)]
+pub struct PatternRun {
+    /// The row of the slip table.
+    pub result: PatternResult,
+    /// The pattern's layout.
+    pub layout: Layout,
+    /// Its simulation over the heading sweep.
+    pub sim: Simulation,
+}
+
+/// Runs every pattern of a problem whose commands are a heading sweep (none for a
+/// design-only problem).
+pub fn slip_table(problem: &Problem) -> Result<Vec<PatternRun>, CommandFailure> {
     let mut table = Vec::new();
-    for named in &problem.layouts {
+    let Ok(layouts) = problem.layouts() else { return Ok(table) };
+    for named in layouts.iter() {
         let sim = Simulation::run(&Kinematics::new(&named.layout), &problem.commands, problem.model)?;
-        if let Some(p) = pattern_result(&named.name, &named.layout, &sim) {
-            table.push((p, sim));
+        if let Some(result) = pattern_result(&named.name, &named.layout, &sim) {
+            table.push(PatternRun { result, layout: named.layout.clone(), sim });
         }
     }
     Ok(table)

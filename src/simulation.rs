@@ -1,32 +1,15 @@
-//! Forward kinematics of one layout over a command set: roller speeds, ω, V and every slip
-//! per command (with friction forces under `coulomb`), and the summary metrics.
+//! A command set run on one layout under a [`Model`]: roller speeds, ω, V and every slip per
+//! command (with friction forces under `coulomb` and `creep`), and the summary metrics. The
+//! model answers every solve ([`SlipLaw`]); nothing here depends on which law it is.
 
 use nalgebra::{Vector2, Vector3};
 
-use crate::contact::SlipModel;
-use crate::creep::creep;
-use crate::creep_drive::creep_exact;
-use crate::drive::{CommandSet, DrivePolicy, WantedMotion};
-use crate::dry_drive::{Infeasibility, dry_exact, dry_free_spin};
-use crate::friction::{SolveFailure, coulomb};
-use crate::kinematics::Kinematics;
-use crate::metrics::{SlipExtrema, SlipStats, Summary};
-use crate::response::LinearResponse;
-
-/// How slip and roller speeds are modelled.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Model {
-    /// The friction law (DESIGN §2).
-    pub slip: SlipModel,
-    /// How wanted motions become roller speeds (DESIGN §3).
-    pub drive: DrivePolicy,
-}
-
-impl Default for Model {
-    fn default() -> Self {
-        Model { slip: SlipModel::LeastSquares, drive: DrivePolicy::Tangent }
-    }
-}
+use crate::commands::{CommandSet, WantedMotion};
+use crate::geometry::degrees_in_circle;
+use crate::metrics::{SlipExtrema, SlipStats, Summary, continuous};
+use crate::model::{
+    DrivePolicy, Forward, Infeasibility, Kinematics, LinearResponse, Model, SlipLaw, SlipModel, SolveFailure,
+};
 
 /// What one command did.
 #[derive(Debug, Clone, Copy)]
@@ -41,9 +24,9 @@ pub struct Outcome<'a> {
     pub omega: Vector3<f64>,
     /// Π_i ζ_i per contact (m/s).
     pub slips: &'a [Vector3<f64>],
-    /// Friction force on the sphere per contact (`coulomb` only).
+    /// Friction force on the sphere per contact (laws that compute forces: coulomb, creep).
     pub forces: Option<&'a [Vector3<f64>]>,
-    /// Which contacts stick (`coulomb` only).
+    /// Which contacts stick (laws that compute forces).
     pub sticking: Option<&'a [bool]>,
     /// Under `exact`: how far ω misses the aimed rotation, when the layout cannot produce it.
     pub miss: Option<Miss>,
@@ -78,10 +61,14 @@ impl Outcome<'_> {
 #[derive(Debug, Clone)]
 pub struct CommandEvaluator<'a> {
     kin: &'a Kinematics,
-    slip: SlipModel,
-    /// `exact` under dry or creep friction (solved per command, not by the linear response).
-    dry_exact: bool,
+    law: SlipModel,
     free_spin: bool,
+    /// `None` when the law is linear in ω_d (least squares): speeds, ω and slips then come
+    /// from `response`. Otherwise the law is solved per command, and this is the policy that
+    /// gives its speeds: the tangent speeds of `response`, or the law's inverse under `exact`.
+    solved: Option<DrivePolicy>,
+    /// The law's linear response, or for a solved law the tangent speeds (with the spin chosen
+    /// for them when it is free; under `exact` only the fallback where the inverse finds none).
     response: LinearResponse,
     speeds: Vec<f64>,
     slips: Vec<Vector3<f64>>,
@@ -93,18 +80,19 @@ impl<'a> CommandEvaluator<'a> {
     /// An evaluator for the layout behind `kin`; `free_spin` as in `commands.spin: free`.
     pub fn new(kin: &'a Kinematics, model: Model, free_spin: bool) -> Self {
         let n = kin.len();
-        let dry_exact = model.drive == DrivePolicy::Exact && model.slip != SlipModel::LeastSquares;
-        let response = if dry_exact {
-            LinearResponse::new(kin, DrivePolicy::Tangent, false)
-        } else {
-            LinearResponse::new(kin, model.drive, free_spin)
+        let (solved, response) = match model.slip.linear_response(kin, model.drive, free_spin) {
+            Some(response) => (None, response),
+            None => {
+                let tangent_free_spin = free_spin && model.drive == DrivePolicy::Tangent;
+                (Some(model.drive), LinearResponse::new(kin, DrivePolicy::Tangent, tangent_free_spin))
+            }
         };
         let zeros = vec![Vector3::zeros(); n];
         CommandEvaluator {
             kin,
-            slip: model.slip,
-            dry_exact,
+            law: model.slip,
             free_spin,
+            solved,
             response,
             speeds: vec![0.0; n],
             slips: zeros.clone(),
@@ -117,64 +105,32 @@ impl<'a> CommandEvaluator<'a> {
     #[inline]
     pub fn motion<'s>(&'s mut self, wanted: &'s WantedMotion) -> Result<Outcome<'s>, SolveFailure> {
         let omega_d = wanted.omega(self.kin.radius());
-        if self.dry_exact {
-            return self.dry_motion(wanted, omega_d);
+        if self.solved == Some(DrivePolicy::Exact) {
+            return self.held_motion(wanted, omega_d);
         }
         let miss = self.response.miss(&omega_d).map(|by| Miss { by, why: Infeasibility::OutOfRange });
         let target = Some(self.response.target(&omega_d));
         let omega = self.response.apply(&omega_d, &mut self.speeds, &mut self.slips);
-        if self.slip == SlipModel::LeastSquares {
-            let (speeds, slips) = (&self.speeds, &self.slips);
-            return Ok(Outcome {
-                wanted: Some(wanted),
-                target,
-                speeds,
-                omega,
-                slips,
-                forces: None,
-                sticking: None,
-                miss,
-            });
+        if self.solved.is_some() {
+            return self.solved_outcome(wanted, target, |_| miss);
         }
-        self.dry_outcome(wanted, target, |_| miss)
+        let (speeds, slips) = (&self.speeds, &self.slips);
+        Ok(Outcome { wanted: Some(wanted), target, speeds, omega, slips, forces: None, sticking: None, miss })
     }
 
-    /// Solves dry friction for the speeds in the buffer and reports the outcome; `miss` gets ω.
-    fn dry_outcome<'s>(
-        &'s mut self,
-        wanted: &'s WantedMotion,
-        target: Option<Vector3<f64>>,
-        miss: impl FnOnce(Vector3<f64>) -> Option<Miss>,
-    ) -> Result<Outcome<'s>, SolveFailure> {
-        let v = std::mem::take(&mut self.speeds);
-        let result = self.dry(&v);
-        self.speeds = v;
-        let omega = result?;
-        Ok(Outcome {
-            wanted: Some(wanted),
-            target,
-            speeds: &self.speeds,
-            omega,
-            slips: &self.slips,
-            forces: Some(&self.forces),
-            sticking: Some(&self.sticking),
-            miss: miss(omega),
-        })
-    }
-
-    /// `exact` under dry friction: the least-power speeds that hold ω_d (or the best spin under
-    /// `spin: free`); where none exist, the tangent speeds and the miss with its reason.
-    fn dry_motion<'s>(
+    /// `exact` under a solved law: the speeds from the law's inverse (with the spin it
+    /// chooses under `spin: free`); where it finds none, the tangent speeds and the miss with
+    /// its reason.
+    fn held_motion<'s>(
         &'s mut self,
         wanted: &'s WantedMotion,
         omega_d: Vector3<f64>,
     ) -> Result<Outcome<'s>, SolveFailure> {
-        let found = match self.slip {
-            SlipModel::Creep { speed } => creep_exact(self.kin, &omega_d, speed).map(|d| (omega_d, d)),
-            _ if self.free_spin => {
-                dry_free_spin(self.kin, &omega_d).map(|(spin, d)| (Vector3::new(omega_d.x, omega_d.y, spin), d))
-            }
-            _ => dry_exact(self.kin, &omega_d).map(|d| (omega_d, d)),
+        let found = if self.free_spin {
+            let free = self.law.hold_free_spin(self.kin, &omega_d);
+            free.unwrap_or(Err(Infeasibility::NotFound)).map(|(spin, d)| (Vector3::new(omega_d.x, omega_d.y, spin), d))
+        } else {
+            self.law.hold(self.kin, &omega_d).map(|d| (omega_d, d))
         };
         let target = found.as_ref().map_or(omega_d, |(t, _)| *t);
         match &found {
@@ -182,53 +138,63 @@ impl<'a> CommandEvaluator<'a> {
             Err(_) => _ = self.response.apply(&omega_d, &mut self.speeds, &mut self.slips),
         }
         let why = found.err();
-        self.dry_outcome(wanted, Some(target), move |omega| why.map(|why| Miss { by: omega - target, why }))
+        self.solved_outcome(wanted, Some(target), move |omega| why.map(|why| Miss { by: omega - target, why }))
+    }
+
+    /// Solves the law for the speeds in the buffer and reports the outcome; `miss` gets ω.
+    fn solved_outcome<'s>(
+        &'s mut self,
+        wanted: &'s WantedMotion,
+        target: Option<Vector3<f64>>,
+        miss: impl FnOnce(Vector3<f64>) -> Option<Miss>,
+    ) -> Result<Outcome<'s>, SolveFailure> {
+        let v = std::mem::take(&mut self.speeds);
+        let result = self.forward(&v);
+        self.speeds = v;
+        let (omega, friction) = result?;
+        Ok(Outcome {
+            wanted: Some(wanted),
+            target,
+            speeds: &self.speeds,
+            omega,
+            slips: &self.slips,
+            forces: friction.then_some(&self.forces[..]),
+            sticking: friction.then_some(&self.sticking[..]),
+            miss: miss(omega),
+        })
     }
 
     /// Explicit roller speeds.
     pub fn speeds<'s>(&'s mut self, v: &'s [f64]) -> Result<Outcome<'s>, SolveFailure> {
-        if self.slip == SlipModel::LeastSquares {
-            let omega = self.kin.omega(v);
-            for ((s, c), &vi) in self.slips.iter_mut().zip(self.kin.contacts()).zip(v) {
-                *s = c.slip(&omega, vi);
-            }
-            let slips = &self.slips;
-            return Ok(Outcome {
-                wanted: None,
-                target: None,
-                speeds: v,
-                omega,
-                slips,
-                forces: None,
-                sticking: None,
-                miss: None,
-            });
-        }
-        let omega = self.dry(v)?;
+        let (omega, friction) = self.forward(v)?;
         Ok(Outcome {
             wanted: None,
             target: None,
             speeds: v,
             omega,
             slips: &self.slips,
-            forces: Some(&self.forces),
-            sticking: Some(&self.sticking),
+            forces: friction.then_some(&self.forces[..]),
+            sticking: friction.then_some(&self.sticking[..]),
             miss: None,
         })
     }
 
-    /// Solves the Coulomb equilibrium for speeds `v` into the slip, force and sticking buffers.
-    fn dry(&mut self, v: &[f64]) -> Result<Vector3<f64>, SolveFailure> {
-        let sol = match self.slip {
-            SlipModel::Creep { speed } => creep(self.kin, v, speed)?,
-            _ => coulomb(self.kin, v)?,
-        };
+    /// The law's forward solve for speeds `v` into the slip (and force and sticking)
+    /// buffers; returns ω and whether forces were computed.
+    fn forward(&mut self, v: &[f64]) -> Result<(Vector3<f64>, bool), SolveFailure> {
+        let forward = self.law.forward(self.kin, v)?;
+        let omega = forward.omega();
         for ((s, c), &vi) in self.slips.iter_mut().zip(self.kin.contacts()).zip(v) {
-            *s = c.slip(&sol.omega, vi);
+            *s = c.slip(&omega, vi);
         }
-        self.forces.copy_from_slice(&sol.forces);
-        self.sticking.copy_from_slice(&sol.sticking);
-        Ok(sol.omega)
+        match forward {
+            Forward::Rotation(_) => Ok((omega, false)),
+            Forward::Friction(eq) => {
+                self.forces.copy_from_slice(&eq.forces);
+                self.sticking.copy_from_slice(&eq.sticking);
+                Ok((omega, true))
+            }
+        }
     }
 }
 
@@ -258,7 +224,8 @@ pub fn for_each_command(
 }
 
 /// A solver failure at one command.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("command {command}: {failure}")]
 pub struct CommandFailure {
     /// 0-based command index.
     pub command: usize,
@@ -266,34 +233,22 @@ pub struct CommandFailure {
     pub failure: SolveFailure,
 }
 
-impl std::fmt::Display for CommandFailure {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "command {}: {}", self.command, self.failure)
-    }
-}
-
-impl std::error::Error for CommandFailure {}
-
 fn add(stats: &mut SlipStats, kin: &Kinematics, o: &Outcome) {
     stats.add(kin, o.wanted, &o.omega, o.slips);
     stats.infeasible += usize::from(o.miss.is_some());
 }
 
-/// Summary metrics only, nothing stored (the optimiser's path). Least squares over wanted
-/// motions takes the column-wise linear path; everything else goes command by command.
+/// Summary metrics only, nothing stored (the optimiser's path). A linear law over wanted
+/// motions takes the column-wise path; everything else goes command by command.
 pub fn summarize(kin: &Kinematics, commands: &CommandSet, model: Model) -> Result<Summary, CommandFailure> {
-    if let (SlipModel::LeastSquares, CommandSet::Motions(motions)) = (model.slip, commands) {
-        return Ok(LinearResponse::new(kin, model.drive, motions.free_spin).summary(kin, motions));
+    if let CommandSet::Motions(motions) = commands
+        && let Some(response) = model.slip.linear_response(kin, model.drive, motions.free_spin)
+    {
+        return Ok(Summary::linear(kin, &response, motions));
     }
     let mut stats = SlipStats::default();
     for_each_command(kin, commands, model, |o| add(&mut stats, kin, o))?;
     Ok(Summary::new(kin, &stats))
-}
-
-/// An angle in degrees brought into [0, 360) (−0 and 360 − ε round to 0).
-pub fn degrees_in_circle(deg: f64) -> f64 {
-    let d = deg.rem_euclid(360.0);
-    if d >= 360.0 - 1e-9 { 0.0 } else { d + 0.0 }
 }
 
 /// Every command's result for one layout, stored flat (N values per command).
@@ -362,8 +317,9 @@ impl Simulation {
             sim.sticking.extend_from_slice(o.sticking.unwrap_or(&[]));
             sim.misses.push(o.miss);
         })?;
-        if let (SlipModel::LeastSquares, CommandSet::Motions(m)) = (model.slip, commands)
-            && let Some((peak_sq, ratio_peak_sq)) = LinearResponse::new(kin, model.drive, m.free_spin).exact_peak(m)
+        if let CommandSet::Motions(m) = commands
+            && let Some(response) = model.slip.linear_response(kin, model.drive, m.free_spin)
+            && let Some((peak_sq, ratio_peak_sq)) = continuous::exact_peak(&response, m)
         {
             (stats.slip.peak_sq, stats.ratio.peak_sq) = (peak_sq, ratio_peak_sq);
         }
@@ -437,12 +393,12 @@ impl Simulation {
         &self.slips[k * self.rollers..(k + 1) * self.rollers]
     }
 
-    /// Friction forces on the sphere at command k (N), under `coulomb`.
+    /// Friction forces on the sphere at command k (N), under `coulomb` and `creep`.
     pub fn forces(&self, k: usize) -> Option<&[Vector3<f64>]> {
         self.forces.get(k * self.rollers..(k + 1) * self.rollers)
     }
 
-    /// Which contacts stick at command k, under `coulomb`.
+    /// Which contacts stick at command k, under `coulomb` and `creep`.
     pub fn sticking(&self, k: usize) -> Option<&[bool]> {
         self.sticking.get(k * self.rollers..(k + 1) * self.rollers)
     }

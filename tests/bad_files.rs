@@ -1,4 +1,4 @@
-//! Table-driven bad problem files (issue 6): each gets exit code 2 and one line
+//! Table-driven bad problem files: each gets exit code 2 and one line
 //! `FILE:LINE:COL: message` naming the field, on stderr, with nothing on stdout.
 
 use std::fs;
@@ -172,7 +172,7 @@ fn every_bad_file_gets_a_located_one_line_error_and_exit_code_2() {
         });
         let ok = out.status.code() == Some(2)
             && out.stdout.is_empty()
-            && at.is_some_and(|lc| (line == 1 && column == 1) || lc == (line, column))
+            && at == Some((line, column))
             && first.contains(words)
             && err.lines().filter(|l| l.contains(&prefix)).count() == 1;
         if !ok {

@@ -2,16 +2,15 @@
 //! (torque balance, force law), a brute-force minimisation, the least-squares answer where
 //! nothing slips, and the effect of weights.
 
+mod common;
+
 use nalgebra::Vector3;
 use proptest::prelude::*;
-use spheredrive::friction::coulomb;
+use spheredrive::model::coulomb;
 use spheredrive::{ContactKind, Kinematics, Layout, Roller};
 
 fn roller() -> impl Strategy<Value = Roller> {
-    let kind = prop_oneof![3 => Just(ContactKind::Roller), 1 => Just(ContactKind::Omni)];
-    (-180.0f64..180.0, -80.0f64..80.0, -180.0f64..180.0, kind, 0.2f64..3.0).prop_map(|(a, e, t, k, w)| {
-        Roller::new(a.to_radians(), e.to_radians(), t.to_radians()).with_kind(k).with_weight(w)
-    })
+    common::roller(common::driven(3, 1), 80.0, 0.2..3.0)
 }
 
 fn case() -> impl Strategy<Value = (Layout, Vec<f64>)> {
@@ -66,7 +65,7 @@ proptest! {
     #[test]
     fn coulomb_is_no_worse_than_brute_force((layout, v) in case()) {
         let kin = Kinematics::new(&layout);
-        let sol = coulomb(&kin, &v).unwrap();
+        let sol = coulomb::solve(&kin, &v).unwrap();
         let f = |w: &Vector3<f64>| dissipation(&kin, &v, w);
         let scale = 1.0 / layout.radius;
         let starts = [kin.omega(&v), Vector3::zeros(), Vector3::new(scale, -scale, scale)];
@@ -77,7 +76,7 @@ proptest! {
     #[test]
     fn forces_balance_and_obey_the_friction_law((layout, v) in case()) {
         let kin = Kinematics::new(&layout);
-        let sol = coulomb(&kin, &v).unwrap();
+        let sol = coulomb::solve(&kin, &v).unwrap();
         let csum: f64 = layout.rollers.iter().map(|r| r.weight).sum();
         let torque = kin.contacts().iter().zip(&sol.forces).fold(Vector3::zeros(), |t, (c, f)| t + c.point.cross(f));
         prop_assert!(torque.norm() <= 1e-6 * csum * layout.radius, "net torque {:?}", torque);
@@ -108,7 +107,7 @@ proptest! {
         for least_squares in [true, false] {
             let slip = |l: &Layout| {
                 let kin = Kinematics::new(l);
-                let omega = if least_squares { kin.omega(&v) } else { coulomb(&kin, &v).unwrap().omega };
+                let omega = if least_squares { kin.omega(&v) } else { coulomb::solve(&kin, &v).unwrap().omega };
                 kin.contacts()[which].slip(&omega, v[which]).norm()
             };
             let (light, heavier) = (slip(&layout), slip(&heavy));
@@ -132,7 +131,7 @@ proptest! {
         let kin = Kinematics::new(&layout);
         prop_assume!(kin.undetermined_directions().is_empty());
         let v: Vec<f64> = layout.rollers.iter().map(|ro| -r * ro.frame().axis.dot(&w0)).collect();
-        let sol = coulomb(&kin, &v).unwrap();
+        let sol = coulomb::solve(&kin, &v).unwrap();
         let ls = kin.omega(&v);
         prop_assert!((sol.omega - ls).norm() <= 1e-6 * (1.0 + w0.norm()), "{:?} vs {:?}", sol.omega, ls);
         prop_assert!(sol.sticking.iter().all(|&s| s), "{:?}", sol.sticking);
@@ -141,7 +140,7 @@ proptest! {
 
 #[test]
 fn paper_patterns_under_dry_friction_keep_full_speed_at_every_heading() {
-    // DESIGN §2: dry friction keeps ‖V‖ = 1 on the paper's patterns (least squares: 0.971,
+    // Dry friction keeps ‖V‖ = 1 on the paper's patterns (least squares: 0.971,
     // 0.895, 0.800) by spinning the sphere and letting a roller stick.
     for elevation in [10.0f64, 20.0, 30.0] {
         let layout = Layout::symmetric(0.1, 3, Roller::new(30f64.to_radians(), elevation.to_radians(), 0.0));
@@ -149,7 +148,7 @@ fn paper_patterns_under_dry_friction_keep_full_speed_at_every_heading() {
         for phi in (0..360).step_by(15) {
             let p = (phi as f64).to_radians();
             let v = [(p + 240f64.to_radians()).sin(), (p + 120f64.to_radians()).sin(), p.sin()];
-            let sol = coulomb(&kin, &v).unwrap();
+            let sol = coulomb::solve(&kin, &v).unwrap();
             let speed = 0.1 * sol.omega.xy().norm();
             assert!((speed - 1.0).abs() < 1e-6, "θ2 {elevation}, φ {phi}: speed {speed}");
             assert!(sol.sticking.iter().any(|&s| s), "θ2 {elevation}, φ {phi}: no roller sticks");

@@ -2,20 +2,19 @@
 //! Coulomb solution (clarabel), large s gives weighted least squares (ω = K v), and on the
 //! paper's Pattern IV the travel speed moves monotonically from dry 1.000 to viscous 0.800.
 
+mod common;
+
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use spheredrive::DrivePolicy;
-use spheredrive::creep::creep;
-use spheredrive::creep_drive::creep_exact;
-use spheredrive::drive::WantedMotion;
-use spheredrive::friction::coulomb;
-use spheredrive::{ContactKind, Kinematics, Layout, Roller};
+use spheredrive::model::creep;
+
+use spheredrive::commands::WantedMotion;
+use spheredrive::model::coulomb;
+use spheredrive::{Kinematics, Layout, Roller};
 
 fn roller() -> impl Strategy<Value = Roller> {
-    let kind = prop_oneof![4 => Just(ContactKind::Roller), 1 => Just(ContactKind::Omni)];
-    (-180.0f64..180.0, -80.0f64..80.0, -180.0f64..180.0, kind, 0.2f64..3.0).prop_map(|(a, e, t, k, w)| {
-        Roller::new(a.to_radians(), e.to_radians(), t.to_radians()).with_kind(k).with_weight(w)
-    })
+    common::roller(common::driven(4, 1), 80.0, 0.2..3.0)
 }
 
 fn case() -> impl Strategy<Value = (Kinematics, Vec<f64>)> {
@@ -39,8 +38,8 @@ proptest! {
     #[test]
     fn tiny_creep_speed_gives_coulomb(case in case()) {
         let (kin, v) = case;
-        let dry = coulomb(&kin, &v).unwrap();
-        let c = creep(&kin, &v, 1e-12).unwrap();
+        let dry = coulomb::solve(&kin, &v).unwrap();
+        let c = creep::solve(&kin, &v, 1e-12).unwrap();
         let scale = 1.0 + dry.omega.norm();
         let phi = |w: &Vector3<f64>| creep_power(&kin, &v, w, 0.0);
         let (pc, pd) = (phi(&c.omega), phi(&dry.omega));
@@ -53,7 +52,7 @@ proptest! {
     #[test]
     fn large_creep_speed_gives_least_squares(case in case()) {
         let (kin, v) = case;
-        let c = creep(&kin, &v, 1e5).unwrap();
+        let c = creep::solve(&kin, &v, 1e5).unwrap();
         let lsq = kin.omega(&v);
         prop_assert!((c.omega - lsq).norm() <= 1e-6 * (1.0 + lsq.norm()), "{:?} vs {:?}", c.omega, lsq);
     }
@@ -62,7 +61,7 @@ proptest! {
     #[test]
     fn creep_solution_is_a_minimum(case in case(), s in 1e-4f64..1.0, d in prop::array::uniform3(-1.0f64..1.0)) {
         let (kin, v) = case;
-        let c = creep(&kin, &v, s).unwrap();
+        let c = creep::solve(&kin, &v, s).unwrap();
         let f0 = creep_power(&kin, &v, &c.omega, s);
         let step = Vector3::from(d) * 1e-3;
         prop_assert!(creep_power(&kin, &v, &(c.omega + step), s) >= f0 - 1e-12 * (1.0 + f0));
@@ -79,15 +78,15 @@ proptest! {
     ) {
         let kin = Kinematics::new(&Layout::new(0.1, rollers));
         let omega_d = WantedMotion::new(1.0, heading, spin).omega(0.1);
-        if let Ok(d) = creep_exact(&kin, &omega_d, s) {
-            let w = creep(&kin, &d.speeds, s).unwrap().omega;
+        if let Ok(d) = creep::hold(&kin, &omega_d, s) {
+            let w = creep::solve(&kin, &d.speeds, s).unwrap().omega;
             prop_assert!((w - omega_d).norm() <= 1e-8 * omega_d.norm(), "{:?} vs {:?}", w, omega_d);
             prop_assert!((creep_power(&kin, &d.speeds, &omega_d, s) - d.power).abs() <= 1e-9 * (1.0 + d.power));
         }
     }
 
     /// For creep speeds far above the slips, `exact` under creep is `exact` under least squares
-    /// (the closed form v_i = −r⟨η_i, (I + D⁺E) ω_d⟩ of DESIGN §3).
+    /// (the closed form v_i = −r⟨η_i, (I + D⁺E) ω_d⟩, docs/models.md, "Drive policies").
     #[test]
     fn creep_exact_at_large_creep_speed_is_the_least_squares_exact_drive(
         rollers in prop::collection::vec(roller(), 3..6), heading in 0.0f64..360.0,
@@ -95,8 +94,8 @@ proptest! {
         let kin = Kinematics::new(&Layout::new(0.1, rollers));
         prop_assume!(kin.rank() == 3);
         let omega_d = WantedMotion::new(1.0, heading, 0.5).omega(0.1);
-        let d = creep_exact(&kin, &omega_d, 1e6).unwrap();
-        let rows = DrivePolicy::Exact.speed_rows(&kin);
+        let d = creep::hold(&kin, &omega_d, 1e6).unwrap();
+        let rows = kin.speed_rows(DrivePolicy::Exact);
         let scale = rows.iter().map(|h| h.dot(&omega_d).abs()).fold(1.0, f64::max);
         for (v, h) in d.speeds.iter().zip(&rows) {
             prop_assert!((v - h.dot(&omega_d)).abs() <= 1e-6 * scale, "{:?} vs {:?}", d.speeds, rows.iter().map(|h| h.dot(&omega_d)).collect::<Vec<_>>());
@@ -112,7 +111,7 @@ fn pattern_four_moves_from_dry_to_viscous_as_the_creep_speed_grows() {
     let v = [(phi + 240f64.to_radians()).sin(), (phi + 120f64.to_radians()).sin(), phi.sin()];
     let speeds: Vec<f64> = (-7..=4)
         .map(|k| {
-            let w = creep(&kin, &v, 10f64.powi(k)).unwrap().omega;
+            let w = creep::solve(&kin, &v, 10f64.powi(k)).unwrap().omega;
             0.1 * w.xy().norm()
         })
         .collect();

@@ -1,4 +1,4 @@
-//! Degenerate physics is an answer, not a crash (issue 6): coincident contacts, omniwheels
+//! Degenerate physics is an answer, not a crash: coincident contacts, omniwheels
 //! whose axes do not span, zero weights, supports only, one roller, many rollers. Every run
 //! succeeds, warns where ω is undetermined, and its JSON has no NaN: a null appears only in
 //! the fields documented as optional.
@@ -53,7 +53,7 @@ fn simulate(text: &str) -> (Value, String) {
 #[test]
 fn coincident_contacts() {
     // A problem file refuses them (bad input); the library answers them as physics.
-    use spheredrive::drive::CommandSet;
+    use spheredrive::commands::CommandSet;
     use spheredrive::{Kinematics, Layout, Model, Roller, Simulation};
     let r = |tilt: f64| Roller::new(0.0, 10f64.to_radians(), tilt.to_radians());
     let kin = Kinematics::new(&Layout::new(0.1, vec![r(0.0), r(0.0), r(30.0)]));

@@ -1,19 +1,19 @@
-//! `exact` drive under dry friction (DESIGN §3 under §2) against independent facts: the
+//! `exact` drive under dry friction (docs/models.md, "Drive policies") against independent facts: the
 //! forward Coulomb solve of its speeds, the optimality of ω_d for Σ c_i ‖Π_i ζ_i‖ checked by
 //! evaluating it, a brute force over the spin, and the tangent speeds as a feasible rival.
 
+mod common;
+
 use nalgebra::Vector3;
 use proptest::prelude::*;
-use spheredrive::drive::WantedMotion;
-use spheredrive::dry_drive::{Infeasibility, dry_exact, dry_free_spin};
-use spheredrive::friction::coulomb;
+use spheredrive::commands::WantedMotion;
+use spheredrive::model::Infeasibility;
+use spheredrive::model::coulomb;
+use spheredrive::model::coulomb::hold::{hold as dry_exact, hold_free_spin as dry_free_spin};
 use spheredrive::{ContactKind, Kinematics, Layout, Roller};
 
 fn roller() -> impl Strategy<Value = Roller> {
-    let kind = prop_oneof![4 => Just(ContactKind::Roller), 1 => Just(ContactKind::Omni)];
-    (-180.0f64..180.0, -70.0f64..70.0, -180.0f64..180.0, kind, 0.3f64..3.0).prop_map(|(a, e, t, k, w)| {
-        Roller::new(a.to_radians(), e.to_radians(), t.to_radians()).with_kind(k).with_weight(w)
-    })
+    common::roller(common::driven(4, 1), 70.0, 0.3..3.0)
 }
 
 /// Φ(ω) = Σ c_i ‖Π_i ζ_i(ω)‖, the dissipated power (written here from the contacts' slips).
@@ -23,7 +23,7 @@ fn dissipation(kin: &Kinematics, v: &[f64], omega: &Vector3<f64>) -> f64 {
 
 /// The speeds hold ω_d: the forward Coulomb solve returns it, and no ω dissipates less.
 fn assert_holds(kin: &Kinematics, v: &[f64], omega_d: &Vector3<f64>) {
-    let sol = coulomb(kin, v).unwrap();
+    let sol = coulomb::solve(kin, v).unwrap();
     let scale = omega_d.norm();
     assert!((sol.omega - omega_d).norm() <= 1e-4 * scale, "ω {:?} vs ω_d {:?}", sol.omega, omega_d);
     let (at_d, at_c) = (dissipation(kin, v, omega_d), dissipation(kin, v, &sol.omega));
@@ -72,7 +72,7 @@ proptest! {
 
 /// The paper's patterns under dry friction: every heading can be held at exactly 1 m/s with a
 /// free spin, one roller sticking, with no more power than the paper's tangent speeds (whose
-/// forward solve also travels at 1 m/s, DESIGN §2, and so is a feasible rival).
+/// forward solve also travels at 1 m/s, and so is a feasible rival).
 #[test]
 fn paper_patterns_are_held_with_free_spin_and_a_sticking_roller() {
     for elevation in [10.0f64, 20.0, 30.0] {
@@ -83,10 +83,10 @@ fn paper_patterns_are_held_with_free_spin_and_a_sticking_roller() {
             let (spin, d) = dry_free_spin(&kin, &omega_d).unwrap();
             let target = Vector3::new(omega_d.x, omega_d.y, spin);
             assert_holds(&kin, &d.speeds, &target);
-            let sol = coulomb(&kin, &d.speeds).unwrap();
+            let sol = coulomb::solve(&kin, &d.speeds).unwrap();
             assert!(sol.sticking.iter().any(|&s| s), "{elevation} {heading}: {:?}", sol.sticking);
             let tangent: Vec<f64> = kin.contacts().iter().map(|c| -0.1 * c.frame.axis.dot(&omega_d)).collect();
-            let rival = coulomb(&kin, &tangent).unwrap();
+            let rival = coulomb::solve(&kin, &tangent).unwrap();
             assert!((rival.omega.xy() - omega_d.xy()).norm() < 1e-5, "tangent speeds travel elsewhere");
             let rival_power = dissipation(&kin, &tangent, &rival.omega);
             assert!(d.power <= rival_power * (1.0 + 1e-7), "{elevation} {heading}: {} > {rival_power}", d.power);

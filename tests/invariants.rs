@@ -1,9 +1,11 @@
 //! Invariants of the least-squares model on random layouts (proptest): each compares the
 //! solution with an independent geometric fact, not with an earlier output.
 
+mod common;
+
 use nalgebra::{Rotation3, Vector3};
 use proptest::prelude::*;
-use spheredrive::drive::CommandSet;
+use spheredrive::commands::CommandSet;
 use spheredrive::{ContactKind, Kinematics, Layout, Model, Roller, Simulation};
 
 fn kind() -> impl Strategy<Value = ContactKind> {
@@ -11,9 +13,7 @@ fn kind() -> impl Strategy<Value = ContactKind> {
 }
 
 fn roller() -> impl Strategy<Value = Roller> {
-    (-180.0f64..180.0, -89.0f64..89.0, -180.0f64..180.0, kind(), 0.0f64..3.0).prop_map(|(a, e, t, k, w)| {
-        Roller::new(a.to_radians(), e.to_radians(), t.to_radians()).with_kind(k).with_weight(w)
-    })
+    common::roller(kind(), 89.0, 0.0..3.0)
 }
 
 fn layout(max: usize) -> impl Strategy<Value = Layout> {
@@ -160,7 +160,7 @@ proptest! {
         layout in layout(8),
         motions in prop::collection::vec((0.0f64..3.0, 0.0f64..360.0, -2.0f64..2.0), 1..23),
     ) {
-        use spheredrive::drive::WantedMotion;
+        use spheredrive::commands::WantedMotion;
         use spheredrive::simulation::summarize;
         let list: Vec<WantedMotion> = motions.iter().map(|&(s, h, w)| WantedMotion::new(if s < 0.3 { 0.0 } else { s }, h, w)).collect();
         let commands = CommandSet::motions(list);
@@ -180,5 +180,29 @@ proptest! {
         // acos is ill-conditioned near 0°: compare the heading error through its cosine.
         let cos = |x: Option<f64>| x.map(|d| d.to_radians().cos());
         prop_assert!(both(cos(fast.max_heading_error), cos(slow.max_heading_error)), "{:?} vs {:?}", fast.max_heading_error, slow.max_heading_error);
+        // The same commands as explicit roller speeds, written here from the tangent rule
+        // v_i = −r⟨η_i, ω_d⟩ (supports: 0), run through ω = K v and ζ_i = ω × q_i − v_i e_i
+        // one command at a time: no linear map of the fast paths is involved.
+        let r = layout.radius;
+        let mut speeds = Vec::new();
+        for m in &list_of(&commands) {
+            let omega_d = m.omega(r);
+            for roller in &layout.rollers {
+                let driven = roller.kind != ContactKind::Support;
+                speeds.push(if driven { -r * roller.frame().axis.dot(&omega_d) } else { 0.0 });
+            }
+        }
+        let explicit = CommandSet::RollerSpeeds { rollers: layout.len(), speeds };
+        let by_speeds = Simulation::run(&kin, &explicit, Model::default()).unwrap().summary;
+        prop_assert!(close(fast.peak_slip, by_speeds.peak_slip) && close(fast.mean_slip, by_speeds.mean_slip) && close(fast.rms_slip, by_speeds.rms_slip), "{:?}\n{:?}", fast, by_speeds);
+        prop_assert!(close(fast.min_speed, by_speeds.min_speed) && close(fast.max_speed, by_speeds.max_speed), "{:?}\n{:?}", fast, by_speeds);
+    }
+}
+
+/// The wanted motions of a command set (empty for explicit roller speeds).
+fn list_of(commands: &CommandSet) -> Vec<spheredrive::commands::WantedMotion> {
+    match commands {
+        CommandSet::Motions(m) => m.to_vec(),
+        CommandSet::RollerSpeeds { .. } => Vec::new(),
     }
 }

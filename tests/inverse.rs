@@ -1,20 +1,19 @@
-//! Slip-aware inverse kinematics (`exact` drive, DESIGN §3) against independent facts:
+//! Slip-aware inverse kinematics (`exact` drive, docs/models.md, "Drive policies") against independent facts:
 //! forward kinematics of its speeds, the closed form sin θ2 of the symmetric layout,
 //! optimality against perturbations that keep ω, and infeasible motions.
 
+mod common;
+
 use faer::Mat;
 use proptest::prelude::*;
-use spheredrive::drive::{CommandSet, Motions, WantedMotion};
+use spheredrive::commands::{CommandSet, Motions, WantedMotion};
 use spheredrive::simulation::summarize;
-use spheredrive::{ContactKind, DrivePolicy, Kinematics, Layout, Model, Roller, Simulation, SlipModel};
+use spheredrive::{DrivePolicy, Kinematics, Layout, Model, Roller, Simulation, SlipModel};
 
 const EXACT: Model = Model { slip: SlipModel::LeastSquares, drive: DrivePolicy::Exact };
 
 fn roller() -> impl Strategy<Value = Roller> {
-    let kind = prop_oneof![4 => Just(ContactKind::Roller), 1 => Just(ContactKind::Omni)];
-    (-180.0f64..180.0, -80.0f64..80.0, -180.0f64..180.0, kind, 0.2f64..3.0).prop_map(|(a, e, t, k, w)| {
-        Roller::new(a.to_radians(), e.to_radians(), t.to_radians()).with_kind(k).with_weight(w)
-    })
+    common::roller(common::driven(4, 1), 80.0, 0.2..3.0)
 }
 
 fn sweep(spin: f64, free: bool) -> CommandSet {
@@ -138,7 +137,7 @@ fn free_spin_never_slips_more_than_zero_spin() {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(60))]
 
-    /// `headings: all`: the exact peak over the circle (2×2 eigenvalues, DESIGN §5) is at
+    /// `headings: all`: the exact peak over the circle (2×2 eigenvalues, docs/models.md, "Every heading at once") is at
     /// least the peak of a dense 36 000-heading sweep and no more than 1e-6 above it.
     #[test]
     fn exact_peak_over_all_headings_matches_a_dense_sweep(

@@ -6,7 +6,7 @@ use spheredrive::design::{Design, Evaluation};
 use spheredrive::problem;
 
 fn design(text: &str) -> Design {
-    problem::parse(text).unwrap().design.unwrap()
+    problem::parse(text).unwrap().design().cloned().unwrap()
 }
 
 const HEAD: &str = "sphere: {radius: 0.1}\nmodel: {slip: least-squares, drive: exact}\ncommands: {speed: 1.0, headings: {count: 180}}\n";
@@ -27,11 +27,11 @@ fn satisfies(e: &Evaluation, holding: (f64, f64), min_separation: f64) -> bool {
 
 #[test]
 fn symmetric_holder_optimum_is_the_closed_form() {
-    // DESIGN §5: exact drive, least squares: elevation at its lower bound, tilt 0, sin 20°.
+    // docs/models.md, "Design optimisation": exact drive, least squares: elevation at its lower bound, tilt 0, sin 20°.
     let d = design(&format!(
         "{HEAD}design:\n  symmetric: {{count: 3, azimuth: 30, elevation: [20, 60], tilt: [-90, 90]}}\n  constraints: {{holding: [20, 60]}}\n"
     ));
-    let r = optimize(&d, &|_| {});
+    let r = optimize(&d, &|_| {}).unwrap();
     assert!(r.best.feasible());
     assert!((r.best.objective / sin20() - 1.0).abs() < 1e-3, "{} vs {}", r.best.objective, sin20());
     let (elevation, tilt) = (r.best.params[0].to_degrees(), r.best.params[1].to_degrees());
@@ -46,7 +46,7 @@ fn nine_free_angles_with_separation_reach_the_closed_form() {
     let d = design(&format!(
         "{HEAD}design:\n  rollers:\n{roller}{roller}{roller}  constraints: {{holding: [20, 60], min_separation: 30}}\n  solver: {{iterations: 150, population: 40, restarts: 8, seed: 1}}\n"
     ));
-    let r = optimize(&d, &|_| {});
+    let r = optimize(&d, &|_| {}).unwrap();
     assert!(r.best.feasible() && satisfies(&r.best, (20.0, 60.0), 30.0));
     assert!((r.best.objective / sin20() - 1.0).abs() < 1e-3, "{} vs {}", r.best.objective, sin20());
     for c in r.candidates.iter().filter(|c| c.feasible()) {
@@ -59,7 +59,7 @@ fn two_parameters_agree_with_an_exhaustive_grid() {
     // Tangent drive, rms slip: no closed form; a 0.5° grid then a 0.01° grid around its best.
     let text = "sphere: {radius: 0.1}\ncommands: {speed: 1.0, headings: {count: 72}}\ndesign:\n  symmetric: {count: 3, azimuth: 30, elevation: [10, 60], tilt: [-60, 60]}\n  objective: rms-slip\n  solver: {iterations: 80, population: 24, restarts: 4, seed: 3}\n";
     let d = design(text);
-    let r = optimize(&d, &|_| {});
+    let r = optimize(&d, &|_| {}).unwrap();
     let score = |e: f64, t: f64| d.evaluate(&[e.to_radians(), t.to_radians()]).cost();
     let mut best = (f64::INFINITY, 0.0, 0.0);
     for i in 0..=100 {
@@ -97,7 +97,7 @@ fn an_impossible_problem_is_reported_infeasible() {
     let d = design(&format!(
         "{HEAD}design:\n  rollers:\n    - {{azimuth: [0, 360], elevation: [50, 60]}}\n    - {{azimuth: [0, 360], elevation: [50, 60]}}\n    - {{azimuth: [0, 360], elevation: [50, 60]}}\n  constraints: {{holding: [50, 60], min_separation: 170}}\n"
     ));
-    let r = optimize(&d, &|_| {});
+    let r = optimize(&d, &|_| {}).unwrap();
     assert!(!r.best.feasible() && r.best.violation > 0.0);
     assert!(r.candidates.iter().all(|c| !c.feasible()));
 }
@@ -107,7 +107,7 @@ fn ballbot_isotropy_angle_is_the_magic_angle() {
     // Omniwheels with tangential drive: G = diag(3/2 s², 3/2 s², 3 c²); K is isotropic for
     // tan² θ = 2, θ = −54.7356°.
     let text = "sphere: {radius: 0.11}\nmodel: {drive: exact}\ncommands: {speed: 0.5, spin: 1, headings: {count: 12}}\ndesign:\n  symmetric: {count: 3, elevation: [-80, -10], tilt: 90, kind: omni}\n  objective: condition\n  solver: {method: nelder-mead, restarts: 3}\n";
-    let r = optimize(&design(text), &|_| {});
+    let r = optimize(&design(text), &|_| {}).unwrap();
     let want = -(2f64.sqrt().atan().to_degrees());
     assert!((r.best.params[0].to_degrees() - want).abs() < 1e-3, "{} vs {want}", r.best.params[0].to_degrees());
     assert!((r.best.objective - 1.0).abs() < 1e-6);
@@ -119,8 +119,8 @@ fn the_same_seed_gives_the_same_result() {
     let text = format!(
         "{HEAD}design:\n  rollers:\n{roller}{roller}{roller}  constraints: {{min_separation: 30}}\n  solver: {{iterations: 40, population: 16, restarts: 3, seed: 7}}\n"
     );
-    let (a, b) = (optimize(&design(&text), &|_| {}), optimize(&design(&text), &|_| {}));
+    let (a, b) = (optimize(&design(&text), &|_| {}).unwrap(), optimize(&design(&text), &|_| {}).unwrap());
     assert_eq!(a, b);
-    let other = optimize(&design(&text.replace("seed: 7", "seed: 8")), &|_| {});
+    let other = optimize(&design(&text.replace("seed: 7", "seed: 8")), &|_| {}).unwrap();
     assert_ne!(a.best.params, other.best.params, "the seed matters");
 }

@@ -17,7 +17,7 @@ const MAX_AT: [[f64; 2]; 3] = [[120.0, 300.0], [60.0, 240.0], [0.0, 180.0]];
 fn shipped_file() -> Vec<PatternResult> {
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/problems/paper.yaml")).unwrap();
     let problem = problem::parse(&text).unwrap();
-    paper::slip_table(&problem).unwrap().into_iter().map(|(p, _)| p).collect()
+    paper::slip_table(&problem).unwrap().into_iter().map(|p| p.result).collect()
 }
 
 fn check(patterns: &[PatternResult]) {
@@ -54,13 +54,13 @@ fn shipped_file_reproduces_the_paper() {
 
 #[test]
 fn paper_command_data_reproduces_the_paper() {
-    let patterns: Vec<_> = paper::slip_table(&paper::problem()).unwrap().into_iter().map(|(p, _)| p).collect();
+    let patterns: Vec<_> = paper::slip_table(&paper::problem()).unwrap().into_iter().map(|p| p.result).collect();
     check(&patterns);
 }
 
 #[test]
 fn paper_transmissions_match_the_quoted_speeds() {
-    // 0.971 / 0.895 / 0.800 (DESIGN §2, issue 7).
+    // 0.971 / 0.895 / 0.800 (docs/physics.md).
     let p = shipped_file();
     for (pattern, quoted) in p[1..].iter().zip([0.971, 0.895, 0.800]) {
         assert!((pattern.speed.min - quoted).abs() < 5e-4, "{} vs {quoted}", pattern.speed.min);

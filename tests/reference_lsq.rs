@@ -1,6 +1,8 @@
 //! The layout matrix against an independent least-squares solve: faer's SVD of the stacked,
 //! weighted slip equations  √c_i (r⟨η_i, ω⟩ + v_i) = 0,  √c_i r⟨e_i, ω⟩ = 0  (roller only),
-//! whose minimum-norm solution is the least-squares ω of DESIGN §2 for any N, kind and weight.
+//! whose minimum-norm solution is the least-squares ω (docs/models.md, "Least squares") for any N, kind and weight.
+
+mod common;
 
 use faer::Mat;
 use proptest::prelude::*;
@@ -29,10 +31,11 @@ fn reference_omega(layout: &Layout, v: &[f64]) -> [f64; 3] {
 }
 
 fn roller() -> impl Strategy<Value = Roller> {
-    let kind = prop_oneof![Just(ContactKind::Roller), Just(ContactKind::Omni), Just(ContactKind::Support)];
-    (-180.0f64..180.0, -89.0f64..89.0, -180.0f64..180.0, kind, 0.1f64..3.0).prop_map(|(a, e, t, k, w)| {
-        Roller::new(a.to_radians(), e.to_radians(), t.to_radians()).with_kind(k).with_weight(w)
-    })
+    common::roller(
+        prop_oneof![Just(ContactKind::Roller), Just(ContactKind::Omni), Just(ContactKind::Support)],
+        89.0,
+        0.1..3.0,
+    )
 }
 
 proptest! {

@@ -1,4 +1,4 @@
-//! Very large command sets stream (issue 6): `simulate` above 100,000 commands writes every
+//! Very large command sets stream: `simulate` above 100,000 commands writes every
 //! command as it goes and keeps only a sample in memory. Checked against the closed form of
 //! Pattern IV (peak slip s/(1+s²) = 0.4, speed 1/(1+s²) = 0.8) and against the in-memory path.
 
@@ -6,7 +6,7 @@ use std::fs;
 
 use assert_cmd::Command;
 use serde_json::Value;
-use spheredrive::drive::CommandSet;
+use spheredrive::commands::CommandSet;
 use spheredrive::{Kinematics, Layout, Model, Roller, Simulation};
 
 const PATTERN_IV: &str = "layout: {symmetric: {count: 3, azimuth: 30, elevation: 30}}\n";

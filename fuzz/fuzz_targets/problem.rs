@@ -20,7 +20,8 @@ fuzz_target!(|data: &[u8]| {
     if !small(p.commands.len()) {
         return;
     }
-    for named in p.layouts.iter().filter(|l| small(l.layout.len())) {
+    let layouts = p.layouts().into_iter().flat_map(|l| l.iter());
+    for named in layouts.filter(|l| small(l.layout.len())) {
         let kin = Kinematics::new(&named.layout);
         if let Ok(s) = summarize(&kin, &p.commands, p.model) {
             for x in [s.peak_slip, s.mean_slip, s.rms_slip, s.min_speed, s.max_speed] {
@@ -28,7 +29,7 @@ fuzz_target!(|data: &[u8]| {
             }
         }
     }
-    if let Some(d) = &p.design {
+    if let Some(d) = p.design() {
         if matches!(d.commands, CommandSet::Motions(_)) && small(d.bounds().len()) {
             let mid: Vec<f64> = d.bounds().iter().map(|(lo, hi)| 0.5 * (lo + hi)).collect();
             let e = d.evaluate(&mid);

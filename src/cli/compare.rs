@@ -9,9 +9,10 @@ use serde_json::Value;
 use spheredrive::compare::{Candidate, compare};
 use spheredrive::report::document::text_table;
 use spheredrive::report::{self, pages};
-use spheredrive::{ContactKind, Layout, Problem, Roller};
+use spheredrive::{ContactKind, Keyword, Layout, Problem, Roller};
 
-use super::{Failure, Output, check_out_dir, load, to_json, write_atomic, write_report};
+use super::io::{check_out_dir, load, to_json, write_atomic, write_report};
+use super::{Failure, Output};
 
 /// Runs `compare`; the command set and model come from the first problem file.
 pub fn run(files: &[PathBuf], output: &Output) -> Result<(), Failure> {
@@ -25,7 +26,10 @@ pub fn run(files: &[PathBuf], output: &Output) -> Result<(), Failure> {
             result_layouts(f)?
         } else {
             let p = load(f)?;
-            let layouts = p.layouts.iter().map(|n| (n.name.clone(), n.layout.clone())).collect();
+            let layouts = match p.layouts() {
+                Ok(list) => list.iter().map(|n| (n.name.clone(), n.layout.clone())).collect(),
+                Err(_) => Vec::new(),
+            };
             base.get_or_insert(p);
             layouts
         };
@@ -41,8 +45,8 @@ pub fn run(files: &[PathBuf], output: &Output) -> Result<(), Failure> {
                 .into(),
         )
     })?;
-    let cmp = compare(candidates, &base.commands, base.model, base.design.as_ref())
-        .map_err(|(name, e)| Failure::Other(format!("{name}: {e}")))?;
+    let cmp =
+        compare(candidates, &base.commands, base.model, base.design()).map_err(|e| Failure::Other(e.to_string()))?;
     let json = to_json(&report::comparison_json(&cmp, &base.model))?;
     if output.json {
         println!("{json}");
@@ -121,7 +125,7 @@ fn layout_at(path: &Path, holder: &Value, field: &str) -> Result<Layout, Failure
     let mut rollers = Vec::new();
     for (k, r) in spec.rollers.iter().enumerate() {
         let kind = ContactKind::from_name(&r.kind).ok_or_else(|| {
-            bad(format!(".rollers[{k}].kind: `{}` is unknown; allowed: roller, omni, support", r.kind))
+            bad(format!(".rollers[{k}].kind: `{}` is unknown; allowed: {}", r.kind, ContactKind::names().join(", ")))
         })?;
         let angles = [r.azimuth, r.elevation, r.tilt];
         if !angles.iter().all(|a| a.is_finite()) || r.elevation.abs() > 90.0 {

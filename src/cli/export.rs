@@ -3,10 +3,11 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Subcommand, ValueEnum};
-use spheredrive::mjcf::{MjcfSettings, Regime, export};
+use spheredrive::export::mjcf::{MjcfSettings, Regime, export};
 use spheredrive::{Kinematics, Simulation};
 
-use super::{Failure, load, write_atomic};
+use super::Failure;
+use super::io::{load, write_atomic};
 
 #[derive(Subcommand)]
 pub enum Export {
@@ -64,10 +65,11 @@ fn mjcf(
 ) -> Result<String, Failure> {
     let shown = file.display();
     let problem = load(file)?;
+    let layouts = problem.layouts().map_err(|e| Failure::Input(format!("{shown}: {e}")))?;
     let named = match candidate {
-        None => &problem.layouts[0],
-        Some(c) => problem.layouts.iter().find(|l| l.name == c).ok_or_else(|| {
-            let names: Vec<&str> = problem.layouts.iter().map(|l| l.name.as_str()).collect();
+        None => layouts.first(),
+        Some(c) => layouts.find(c).ok_or_else(|| {
+            let names: Vec<&str> = layouts.iter().map(|l| l.name.as_str()).collect();
             Failure::Input(format!("{shown}: --candidate `{c}` is not in the file; it has {}", names.join(", ")))
         })?,
     };

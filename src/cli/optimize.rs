@@ -5,14 +5,15 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::Serialize;
-use spheredrive::design::Design;
 use spheredrive::design::search::{DesignResult, optimize};
-use spheredrive::figures::Run;
+use spheredrive::design::{Design, Sweepable};
+use spheredrive::report::figures::Run;
 use spheredrive::report::pages::{self, SearchFigures};
 use spheredrive::report::{self, DesignJson};
-use spheredrive::{Kinematics, Layout, Simulation};
+use spheredrive::{Keyword, Kinematics, Layout, Simulation};
 
-use super::{Failure, Output, check_out_dir, load, to_json, write_atomic, write_report};
+use super::io::{check_out_dir, load, to_json, write_atomic, write_report};
+use super::{Failure, Output};
 
 const NO_FILE: &str = "optimize needs a problem file with a `design:` section, e.g. \
 `spheredrive optimize problems/design-paper-holder.yaml`; the shipped design problems are problems/design-*.yaml";
@@ -29,8 +30,8 @@ pub fn run(
     check_out_dir(output.out.as_deref())?;
     let problem = load(file)?;
     let mut design = problem
-        .design
-        .clone()
+        .design()
+        .cloned()
         .ok_or_else(|| Failure::Input(format!("{}: no `design:` section; {NO_FILE}", file.display())))?;
     if let Some(seed) = seed {
         design.solver.seed = seed;
@@ -39,8 +40,8 @@ pub fn run(
     match sweep {
         None => single(&problem.name, &design, output, show_progress),
         Some(spec) => {
-            let (name, values) = parse_sweep(spec)?;
-            swept(&problem.name, &design, &name, &values, output, show_progress)
+            let (parameter, values) = parse_sweep(spec)?;
+            swept(&problem.name, &design, parameter, &values, output, show_progress)
         }
     }
 }
@@ -57,7 +58,7 @@ fn progress_bar(show: bool) -> ProgressBar {
     bar
 }
 
-fn search(design: &Design, show: bool) -> (DesignResult, f64) {
+fn search(design: &Design, show: bool) -> Result<(DesignResult, f64), Failure> {
     let bar = progress_bar(show);
     let start = Instant::now();
     let tick = |n: usize| {
@@ -69,13 +70,13 @@ fn search(design: &Design, show: bool) -> (DesignResult, f64) {
             bar.tick();
         }
     };
-    let result = optimize(design, &tick);
+    let result = optimize(design, &tick).map_err(|e| Failure::Input(e.to_string()));
     bar.finish_and_clear();
-    (result, start.elapsed().as_secs_f64())
+    Ok((result?, start.elapsed().as_secs_f64()))
 }
 
 fn single(name: &str, design: &Design, output: &Output, show: bool) -> Result<(), Failure> {
-    let (result, elapsed) = search(design, show);
+    let (result, elapsed) = search(design, show)?;
     let json = to_json(&report::optimize_json(name, design, &result, elapsed))?;
     if output.json {
         println!("{json}");
@@ -98,10 +99,13 @@ fn single(name: &str, design: &Design, output: &Output, show: bool) -> Result<()
     }
 }
 
-/// `NAME=FROM:TO:STEP` → the name and the values FROM, FROM+STEP, … ≤ TO.
-fn parse_sweep(spec: &str) -> Result<(String, Vec<f64>), Failure> {
+/// `NAME=FROM:TO:STEP` → the setting and the values FROM, FROM+STEP, … ≤ TO.
+fn parse_sweep(spec: &str) -> Result<(Sweepable, Vec<f64>), Failure> {
     let bad = || Failure::Input(format!("--sweep `{spec}`: expected NAME=FROM:TO:STEP, e.g. holding.min=10:60:5"));
     let (name, range) = spec.split_once('=').ok_or_else(bad)?;
+    let parameter = Sweepable::from_name(name).ok_or_else(|| {
+        Failure::Input(format!("--sweep: `{name}` cannot be swept; allowed: {}", Sweepable::names().join(", ")))
+    })?;
     let parts: Vec<f64> =
         range.split(':').map(|p| p.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
     let [from, to, step] = parts[..] else { return Err(bad()) };
@@ -113,7 +117,7 @@ fn parse_sweep(spec: &str) -> Result<(String, Vec<f64>), Failure> {
         return Err(bad());
     }
     let count = ((to - from) / step + 1e-9).floor() as usize + 1;
-    Ok((name.to_string(), (0..count).map(|k| from + step * k as f64).collect()))
+    Ok((parameter, (0..count).map(|k| from + step * k as f64).collect()))
 }
 
 #[derive(Serialize)]
@@ -137,7 +141,7 @@ struct SweepJson<'a> {
 fn swept(
     name: &str,
     design: &Design,
-    parameter: &str,
+    parameter: Sweepable,
     values: &[f64],
     output: &Output,
     show: bool,
@@ -147,8 +151,8 @@ fn swept(
     let mut bests = Vec::new();
     for &value in values {
         let mut d = design.clone();
-        d.set(parameter, value).map_err(|e| Failure::Input(format!("--sweep: {e}")))?;
-        let (result, _) = search(&d, show);
+        d.set(parameter, value);
+        let (result, _) = search(&d, show)?;
         bests.push(result.best.layout.clone());
         let best = DesignJson::from(&result.best);
         points.push(SweepPoint {
@@ -162,7 +166,7 @@ fn swept(
     let doc = SweepJson {
         name,
         objective: design.objective.name(),
-        parameter,
+        parameter: parameter.name(),
         points,
         elapsed_s: start.elapsed().as_secs_f64(),
     };
@@ -170,8 +174,8 @@ fn swept(
     if output.json {
         println!("{json}");
     } else {
-        println!("== {name}: best {} against {parameter}", doc.objective);
-        println!("   {parameter:>16}  {:>10}  feasible", doc.objective);
+        println!("== {name}: best {} against {}", doc.objective, doc.parameter);
+        println!("   {:>16}  {:>10}  feasible", doc.parameter, doc.objective);
         for p in &doc.points {
             println!("   {:>16}  {:>10.6}  {}", p.value, p.objective, if p.feasible { "yes" } else { "no" });
         }
@@ -179,11 +183,11 @@ fn swept(
     if let Some(dir) = &output.out {
         write_atomic(&dir.join("sweep.json"), &json)?;
         let named: Vec<(String, Layout)> =
-            bests.into_iter().zip(values).map(|(l, v)| (format!("{parameter}={v}"), l)).collect();
+            bests.into_iter().zip(values).map(|(l, v)| (format!("{}={v}", parameter.name()), l)).collect();
         let sims = simulate_all(design, &named)?;
         let runs: Vec<Run> = named.iter().zip(&sims).map(|((n, l), s)| Run { name: n, layout: l, sim: s }).collect();
         let points: Vec<[f64; 2]> = doc.points.iter().filter(|p| p.feasible).map(|p| [p.value, p.objective]).collect();
-        let search = SearchFigures { history: &[], sweep: Some((parameter, points)) };
+        let search = SearchFigures { history: &[], sweep: Some((parameter.name(), points)) };
         write_report(dir, &pages::optimize_document(name, design.objective.name(), &runs, &search))?;
     }
     Ok(())

@@ -1,52 +1,23 @@
-//! `simulate` over very large command sets (issue 6): every command's JSON and CSV row is
+//! `simulate` over very large command sets: every command's JSON and CSV row is
 //! written as it is computed, and only a sample of the commands is kept in memory (for the
 //! text table and the plots), so memory stays bounded however many commands there are.
 
-use std::fs::{self, File};
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::Serialize;
-use spheredrive::problem::Problem;
+use spheredrive::problem::{NamedLayout, Problem};
 use spheredrive::report::{self, csv_header, csv_row, outcome_json};
 use spheredrive::{DrivePolicy, Kinematics, Simulation};
 
-use super::{Failure, to_json};
+use super::Failure;
+use super::io::{AtomicFile, to_json};
 
 /// Above this many commands `simulate` streams.
 pub const STREAM_ABOVE: usize = 100_000;
 
 /// Commands kept in memory per layout while streaming (table rows and plot points).
 pub const KEPT: usize = 3_600;
-
-/// A file written through a temporary name in the same folder and renamed when complete.
-struct AtomicFile {
-    path: PathBuf,
-    tmp: PathBuf,
-    out: BufWriter<File>,
-}
-
-impl AtomicFile {
-    fn create(path: &Path) -> Result<Self, Failure> {
-        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-        let file = File::create(&tmp).map_err(|e| Failure::Other(format!("{}: cannot write: {e}", tmp.display())))?;
-        Ok(AtomicFile { path: path.to_path_buf(), tmp, out: BufWriter::new(file) })
-    }
-
-    fn finish(mut self) -> Result<(), Failure> {
-        let fail = |e: std::io::Error| Failure::Other(format!("{}: cannot write: {e}", self.path.display()));
-        self.out.flush().map_err(fail)?;
-        self.out.get_ref().sync_all().map_err(fail)?;
-        fs::rename(&self.tmp, &self.path).map_err(fail)
-    }
-}
-
-impl Drop for AtomicFile {
-    fn drop(&mut self) {
-        let _ = fs::remove_file(&self.tmp); // a no-op once renamed
-    }
-}
 
 /// Where the streamed text goes: stdout JSON, the JSON file, the CSV file.
 struct Sinks {
@@ -80,6 +51,7 @@ struct Head<'a> {
 /// Streams every layout's simulation; returns the sampled simulations for the table and plots.
 pub fn simulate(
     problem: &Problem,
+    layouts: &[NamedLayout],
     kins: &[Kinematics],
     json: bool,
     out: Option<&Path>,
@@ -94,13 +66,14 @@ pub fn simulate(
     let keep = problem.commands.len().div_ceil(KEPT).max(1);
     let exact = problem.model.drive == DrivePolicy::Exact;
     if let Some(f) = &mut sinks.csv {
-        f.out.write_all(csv_header(problem.layouts.first().map_or(0, |l| l.layout.len())).as_bytes()).map_err(io)?;
+        f.out.write_all(csv_header(layouts.first().map_or(0, |l| l.layout.len())).as_bytes()).map_err(io)?;
     }
-    if problem.from_candidates {
+    let from_candidates = problem.layouts().is_ok_and(|l| l.from_candidates);
+    if from_candidates {
         sinks.json("{\"candidates\":[").map_err(io)?;
     }
     let mut sims = Vec::new();
-    for (li, (named, kin)) in problem.layouts.iter().zip(kins).enumerate() {
+    for (li, (named, kin)) in layouts.iter().zip(kins).enumerate() {
         let head = Head {
             name: &named.name,
             model: (&problem.model).into(),
@@ -137,7 +110,7 @@ pub fn simulate(
         sinks.json(&format!("],\"summary\":{}}}", to_json(&sim.summary)?)).map_err(io)?;
         sims.push(sim);
     }
-    if problem.from_candidates {
+    if from_candidates {
         sinks.json("]}").map_err(io)?;
     }
     sinks.json("\n").map_err(io)?;

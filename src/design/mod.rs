@@ -1,5 +1,5 @@
-//! Design optimisation (DESIGN §5): which arrangement minimises slip over the motions the
-//! machine must make, under hard holding constraints.
+//! Design optimisation (docs/models.md, "Design optimisation"): which arrangement minimises
+//! slip over the motions the machine must make, under hard holding constraints.
 //!
 //! A [`Design`] names a layout template whose angles are fixed or free in a range, the
 //! constraints, the objective and the solver settings. [`Design::evaluate`] scores one
@@ -9,12 +9,12 @@ pub mod search;
 
 use serde::Serialize;
 
-use crate::contact::ContactKind;
-use crate::drive::CommandSet;
-use crate::geometry::{Layout, Roller};
-use crate::kinematics::Kinematics;
+use crate::commands::CommandSet;
+use crate::geometry::{ContactKind, Layout, Roller};
 use crate::metrics::Summary;
-use crate::simulation::{Model, summarize};
+use crate::model::{Kinematics, Model};
+use crate::names::{Keyword, keywords};
+use crate::simulation::summarize;
 
 /// An angle of the template (radians): fixed, or free within [lo, hi].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -77,31 +77,22 @@ pub struct Constraints {
     pub min_transmission: Option<f64>,
 }
 
-/// What is minimised, over the command set: slip divided by commanded speed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Objective {
-    /// max over commands and contacts.
-    PeakSlip,
-    /// mean over commands and contacts.
-    MeanSlip,
-    /// root mean square over commands and contacts.
-    RmsSlip,
-    /// Condition number σ_max/σ_min of K (1 = isotropic map from roller speeds to ω);
-    /// a layout that cannot make every ω (rank < 3) violates it.
-    Condition,
+keywords! {
+    /// What is minimised, over the command set: slip divided by commanded speed.
+    pub enum Objective {
+        /// max over commands and contacts.
+        PeakSlip => "peak-slip",
+        /// mean over commands and contacts.
+        MeanSlip => "mean-slip",
+        /// root mean square over commands and contacts.
+        RmsSlip => "rms-slip",
+        /// Condition number σ_max/σ_min of K (1 = isotropic map from roller speeds to ω);
+        /// a layout that cannot make every ω (rank < 3) violates it.
+        Condition => "condition",
+    }
 }
 
 impl Objective {
-    /// The name used in files and JSON.
-    pub fn name(self) -> &'static str {
-        match self {
-            Objective::PeakSlip => "peak-slip",
-            Objective::MeanSlip => "mean-slip",
-            Objective::RmsSlip => "rms-slip",
-            Objective::Condition => "condition",
-        }
-    }
-
     /// The objective's value from a summary (absolute slip where there is no commanded speed).
     pub fn of(self, s: &Summary) -> f64 {
         match self {
@@ -113,22 +104,13 @@ impl Objective {
     }
 }
 
-/// Which search to run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Method {
-    /// Particle swarm over the box, then Nelder-Mead polish from the best points.
-    ParticleSwarm,
-    /// Nelder-Mead from `restarts` seeded random starts.
-    NelderMead,
-}
-
-impl Method {
-    /// The name used in files and JSON.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::ParticleSwarm => "particle-swarm",
-            Method::NelderMead => "nelder-mead",
-        }
+keywords! {
+    /// Which search to run.
+    pub enum Method {
+        /// Particle swarm over the box, then Nelder-Mead polish from the best points.
+        ParticleSwarm => "particle-swarm",
+        /// Nelder-Mead from `restarts` seeded random starts.
+        NelderMead => "nelder-mead",
     }
 }
 
@@ -138,7 +120,8 @@ pub struct SolverSettings {
     /// Search method.
     #[serde(serialize_with = "method_name")]
     pub method: Method,
-    /// Iterations of the swarm, and of each Nelder-Mead run.
+    /// Iterations (generations) of the swarm; each Nelder-Mead run gets
+    /// [`SolverSettings::polish_iterations`].
     pub iterations: u64,
     /// Particles in the swarm.
     pub population: usize,
@@ -155,6 +138,46 @@ fn method_name<S: serde::Serializer>(m: &Method, s: S) -> Result<S::Ok, S::Error
 impl Default for SolverSettings {
     fn default() -> Self {
         SolverSettings { method: Method::ParticleSwarm, iterations: 200, population: 40, restarts: 8, seed: 1 }
+    }
+}
+
+/// The ranges of the solver settings (also what the problem parser enforces).
+pub const ITERATIONS: std::ops::RangeInclusive<u64> = 1..=1_000_000;
+/// Particles in a swarm: at least 2, so that particles can exchange information.
+pub const POPULATION: std::ops::RangeInclusive<usize> = 2..=100_000;
+/// Nelder-Mead starts besides the swarm's best.
+pub const RESTARTS: std::ops::RangeInclusive<usize> = 0..=10_000;
+
+/// A solver setting outside its range.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("design.solver.{field} must be within {min}..={max}, found {found}")]
+pub struct SettingsError {
+    /// The setting's name in `design.solver`.
+    pub field: &'static str,
+    /// Its range and the value found.
+    pub min: u64,
+    pub max: u64,
+    pub found: u64,
+}
+
+impl SolverSettings {
+    /// Checks every setting against its range ([`ITERATIONS`], [`POPULATION`], [`RESTARTS`]).
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        let check = |field, found: u64, range: (u64, u64)| {
+            let (min, max) = range;
+            if (min..=max).contains(&found) { Ok(()) } else { Err(SettingsError { field, min, max, found }) }
+        };
+        let wide = |r: &std::ops::RangeInclusive<usize>| (*r.start() as u64, *r.end() as u64);
+        check("iterations", self.iterations, (*ITERATIONS.start(), *ITERATIONS.end()))?;
+        check("population", self.population as u64, wide(&POPULATION))?;
+        check("restarts", self.restarts as u64, wide(&RESTARTS))
+    }
+
+    /// Iterations of each Nelder-Mead run: 4 × max(`iterations`, 50). A simplex step moves one
+    /// vertex where a swarm generation moves every particle, so the polish gets more steps,
+    /// and at least 200 so that a short swarm still ends in a converged polish.
+    pub fn polish_iterations(&self) -> u64 {
+        self.iterations.max(50) * 4
     }
 }
 
@@ -284,32 +307,36 @@ impl Design {
             }
         }
         if let Some(min) = self.constraints.min_separation {
-            let normals: Vec<_> = layout.rollers.iter().map(|r| r.frame().normal).collect();
-            for (i, a) in normals.iter().enumerate() {
-                for b in &normals[i + 1..] {
-                    v += (min - a.cross(b).norm().atan2(a.dot(b))).max(0.0).to_degrees();
-                }
-            }
+            v += layout.separations().map(|angle| (min - angle).max(0.0).to_degrees()).sum::<f64>();
         }
         v
     }
 }
 
-/// Names of the design settings a trade-off sweep can vary.
-pub const SWEEPABLE: [&str; 4] = ["holding.min", "holding.max", "min_separation", "min_transmission"];
+keywords! {
+    /// The design settings a trade-off sweep can vary (`optimize --sweep NAME=…`).
+    pub enum Sweepable {
+        /// The lower holding bound (degrees).
+        HoldingMin => "holding.min",
+        /// The upper holding bound (degrees).
+        HoldingMax => "holding.max",
+        /// The smallest angle between contacts (degrees).
+        MinSeparation => "min_separation",
+        /// The smallest transmission (achieved / commanded speed).
+        MinTransmission => "min_transmission",
+    }
+}
 
 impl Design {
-    /// Sets one constraint by name (angles in degrees), for trade-off sweeps.
-    pub fn set(&mut self, parameter: &str, value: f64) -> Result<(), String> {
+    /// Sets one constraint (angles in degrees), for trade-off sweeps.
+    pub fn set(&mut self, parameter: Sweepable, value: f64) {
         let c = &mut self.constraints;
         let holding = c.holding.unwrap_or((-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2));
         match parameter {
-            "holding.min" => c.holding = Some((value.to_radians(), holding.1)),
-            "holding.max" => c.holding = Some((holding.0, value.to_radians())),
-            "min_separation" => c.min_separation = Some(value.to_radians()),
-            "min_transmission" => c.min_transmission = Some(value),
-            other => return Err(format!("`{other}` cannot be swept; allowed: {}", SWEEPABLE.join(", "))),
+            Sweepable::HoldingMin => c.holding = Some((value.to_radians(), holding.1)),
+            Sweepable::HoldingMax => c.holding = Some((holding.0, value.to_radians())),
+            Sweepable::MinSeparation => c.min_separation = Some(value.to_radians()),
+            Sweepable::MinTransmission => c.min_transmission = Some(value),
         }
-        Ok(())
     }
 }

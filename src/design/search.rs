@@ -1,4 +1,4 @@
-//! The search (DESIGN §5): argmin's particle swarm over the parameter box, polished by
+//! The search (docs/models.md, "Design optimisation"): argmin's particle swarm over the parameter box, polished by
 //! Nelder-Mead runs from the swarm's best and from seeded random starts, in parallel (rayon).
 //! Every random choice comes from the seed, and results are gathered in a fixed order, so the
 //! same design and seed give the same answer.
@@ -13,7 +13,7 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 
-use super::{Design, Evaluation, Method};
+use super::{Design, Evaluation, Method, SettingsError};
 
 /// How many distinct candidates a result keeps.
 pub const CANDIDATES: usize = 5;
@@ -74,7 +74,9 @@ fn record(history: &mut Vec<(usize, f64)>, count: &mut usize, costs: &[f64], chu
 }
 
 /// Runs the design's search; `progress` is called now and then with the evaluation count.
-pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> DesignResult {
+/// Fails only when the solver settings are outside their ranges ([`super::SolverSettings::validate`]).
+pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<DesignResult, SettingsError> {
+    design.solver.validate()?;
     let evaluations = AtomicUsize::new(0);
     let (mut history, mut count) = (Vec::new(), 0);
     let bounds = design.bounds();
@@ -84,24 +86,23 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> DesignRes
     let mut status = Vec::new();
     if bounds.is_empty() {
         let best = design.evaluate(&[]);
-        return DesignResult {
+        return Ok(DesignResult {
             history: vec![(1, best.cost())],
             candidates: vec![best.clone()],
             best,
             evaluations: 1,
             status: "no free parameter".into(),
-        };
+        });
     }
     match s.method {
         Method::ParticleSwarm => {
             let (lo, hi): (Vec<f64>, Vec<f64>) = bounds.iter().copied().unzip();
-            let swarm =
-                ParticleSwarm::new((lo, hi), s.population.max(2)).with_rng_generator(StdRng::seed_from_u64(s.seed));
+            let swarm = ParticleSwarm::new((lo, hi), s.population).with_rng_generator(StdRng::seed_from_u64(s.seed));
             let log = Mutex::new(Vec::new());
             let cost = Cost { design, evaluations: &evaluations, progress, log: &log };
             let result = Executor::new(cost, swarm).configure(|st| st.max_iters(s.iterations)).run();
             let costs = log.lock().map(|l| l.clone()).unwrap_or_default();
-            record(&mut history, &mut count, &costs, s.population.max(2));
+            record(&mut history, &mut count, &costs, s.population);
             match result {
                 Ok(res) => {
                     if let Some(best) = &res.state().best_individual {
@@ -112,16 +113,20 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> DesignRes
                 Err(e) => status.push(format!("particle swarm failed: {e}")),
             }
         }
-        Method::NelderMead => starts.push(bounds.iter().map(|(lo, hi)| 0.5 * (lo + hi)).collect()),
+        Method::NelderMead => starts.push(centre(&bounds)),
     }
     starts.extend((0..s.restarts).map(|_| bounds.iter().map(|(lo, hi)| rng.random_range(*lo..=*hi)).collect()));
+    if starts.is_empty() {
+        // The swarm failed and no restarts were asked for: polish from the box's centre.
+        starts.push(centre(&bounds));
+    }
     let logs: Vec<Mutex<Vec<f64>>> = starts.iter().map(|_| Mutex::new(Vec::new())).collect();
     let runs: Vec<(Vec<f64>, String)> = starts
         .par_iter()
         .zip(&logs)
         .map(|(x0, log)| {
             let cost = Cost { design, evaluations: &evaluations, progress, log };
-            nelder_mead(cost, x0, &bounds, s.iterations)
+            nelder_mead(cost, x0, &bounds, s.polish_iterations())
         })
         .collect();
     for log in logs {
@@ -132,16 +137,21 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> DesignRes
     let mut found: Vec<Evaluation> = runs.iter().map(|(x, _)| design.evaluate(x)).collect();
     found.extend(starts.iter().map(|x| design.evaluate(x)));
     let candidates = distinct_best(found);
-    DesignResult {
-        best: candidates[0].clone(),
+    Ok(DesignResult {
+        best: candidates.first().cloned().unwrap_or_else(|| design.evaluate(&centre(&bounds))),
         candidates,
         evaluations: evaluations.load(Ordering::Relaxed),
         status: status.join("; "),
         history,
-    }
+    })
 }
 
-/// One Nelder-Mead run from `x0` with a simplex of 10 % of each range.
+/// The centre of the parameter box.
+fn centre(bounds: &[(f64, f64)]) -> Vec<f64> {
+    bounds.iter().map(|(lo, hi)| 0.5 * (lo + hi)).collect()
+}
+
+/// One Nelder-Mead run from `x0` with a simplex of 10 % of each range, at most `iterations`.
 fn nelder_mead(cost: Cost, x0: &[f64], bounds: &[(f64, f64)], iterations: u64) -> (Vec<f64>, String) {
     let mut simplex = vec![x0.to_vec()];
     for (k, (lo, hi)) in bounds.iter().enumerate() {
@@ -154,7 +164,7 @@ fn nelder_mead(cost: Cost, x0: &[f64], bounds: &[(f64, f64)], iterations: u64) -
         Ok(solver) => solver,
         Err(e) => return (x0.to_vec(), format!("not started: {e}")),
     };
-    match Executor::new(cost, solver).configure(|st| st.max_iters(iterations.max(50) * 4)).run() {
+    match Executor::new(cost, solver).configure(|st| st.max_iters(iterations)).run() {
         Ok(res) => {
             let best = res.state().get_best_param().cloned().unwrap_or_else(|| x0.to_vec());
             let reason = res.state().get_termination_status().to_string();

@@ -1,4 +1,4 @@
-//! MuJoCo MJCF export of a layout driven at one command (issue 7): the sphere on a ball joint
+//! MuJoCo MJCF export of a layout driven at one command (docs/physics.md): the sphere on a ball joint
 //! at the origin (no gravity); each roller a capsule of radius ρ whose surface touches the
 //! sphere at q_i with its axis along η_i, on a slide joint along −q̂_i pressed by a constant
 //! force N_i, spinning on a hinge about η_i driven by a velocity actuator at v_i / ρ (the
@@ -14,25 +14,17 @@ use std::fmt::Write as _;
 
 use nalgebra::Vector3;
 
-use crate::contact::ContactKind;
 use crate::geometry::Layout;
+use crate::names::{Keyword, keywords};
+use crate::report::svg::esc;
 
-/// Contact settings of the exported model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Regime {
-    /// Hard contacts with dry friction (Coulomb).
-    Dry,
-    /// MuJoCo's default soft contacts (least squares).
-    Viscous,
-}
-
-impl Regime {
-    /// The name on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Regime::Dry => "dry",
-            Regime::Viscous => "viscous",
-        }
+keywords! {
+    /// Contact settings of the exported model.
+    pub enum Regime {
+        /// Hard contacts with dry friction (Coulomb).
+        Dry => "dry",
+        /// MuJoCo's default soft contacts (least squares).
+        Viscous => "viscous",
     }
 }
 
@@ -56,16 +48,17 @@ impl Default for MjcfSettings {
 }
 
 /// Why a layout cannot be exported.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct ExportError(pub String);
-
-impl std::fmt::Display for ExportError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ExportError {
+    /// An omniwheel: MuJoCo's capsule contact cannot have friction in one direction only.
+    #[error(
+        "contact {0} is an omniwheel: MuJoCo's sphere-capsule contact has isotropic friction in a frame not aligned with the capsule, so an omniwheel cannot be modelled honestly; export layouts of rollers and supports"
+    )]
+    Omniwheel(usize),
+    /// Not one roller speed per contact.
+    #[error("{given} roller speeds for {contacts} contacts")]
+    SpeedCount { given: usize, contacts: usize },
 }
-
-impl std::error::Error for ExportError {}
 
 /// Where roller i sits: capsule centre c = (r + ρ) q̂ and its axis η (unit).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -95,16 +88,16 @@ fn v3(v: &Vector3<f64>) -> String {
 /// Omniwheels are refused: MuJoCo's sphere-capsule contact frame is not aligned with the
 /// capsule axis, so their one-directional friction cannot be modelled by a capsule.
 pub fn export(name: &str, layout: &Layout, speeds: &[f64], settings: &MjcfSettings) -> Result<String, ExportError> {
-    if let Some(i) = layout.rollers.iter().position(|r| r.kind == ContactKind::Omni) {
-        return Err(ExportError(format!(
-            "contact {} is an omniwheel: MuJoCo's sphere-capsule contact has isotropic friction in a frame not aligned with the capsule, so an omniwheel cannot be modelled honestly; export layouts of rollers and supports",
-            i + 1
-        )));
+    if let Some(i) = layout.rollers.iter().position(|r| r.kind.carries_drive() && !r.kind.carries_lateral()) {
+        return Err(ExportError::Omniwheel(i + 1));
+    }
+    if speeds.len() != layout.len() {
+        return Err(ExportError::SpeedCount { given: speeds.len(), contacts: layout.len() });
     }
     let r = layout.radius;
     let mu = settings.friction;
     let mut out = String::new();
-    let _ = writeln!(out, "<mujoco model=\"{}\">", crate::plot::esc(&format!("spheredrive: {name}")));
+    let _ = writeln!(out, "<mujoco model=\"{}\">", esc(&format!("spheredrive: {name}")));
     let _ = writeln!(
         out,
         "  <!-- spheredrive export, regime {}: sphere r = {r} m at the origin -->",
@@ -134,7 +127,7 @@ pub fn export(name: &str, layout: &Layout, speeds: &[f64], settings: &MjcfSettin
     let mut qvel = vec![0.0; 3];
     for (i, roller) in layout.rollers.iter().enumerate() {
         let n = i + 1;
-        if roller.kind == ContactKind::Support || roller.weight == 0.0 {
+        if !roller.kind.carries_drive() || roller.weight == 0.0 {
             let _ = writeln!(
                 out,
                 "    <!-- contact {n}: {} without friction, omitted (it does not change ω) -->",

@@ -1,12 +1,16 @@
-//! Metrics over a command set (DESIGN §4): peak, mean and RMS slip, slip ratio, achieved
-//! speed and transmission, heading error, and the structural numbers of K.
+//! Metrics over a command set (docs/models.md, "Metrics"): peak, mean and RMS slip, slip
+//! ratio, achieved speed and transmission, heading error, and the structural numbers of K.
+//! [`SlipStats`] accumulates them command by command; [`lanes`] sums a linear response
+//! column-wise; [`continuous`] takes them over every heading at once.
+
+pub mod continuous;
+pub mod lanes;
 
 use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 
-use crate::contact::ContactKind;
-use crate::drive::WantedMotion;
-use crate::kinematics::Kinematics;
+use crate::commands::{Motions, WantedMotion};
+use crate::model::{Kinematics, LinearResponse};
 use crate::noslip::no_slip_dimension;
 
 /// Sums of slip samples ‖Π_i ζ_i‖ (or slip ratios): count, Σ s, Σ s², max s².
@@ -138,7 +142,7 @@ impl SlipStats {
         self.travel.add(Vector2::new(omega.y, -omega.x) * kin.radius(), wanted);
         let inv = wanted.map_or(0.0, |w| w.inverse_speed());
         for (slip, c) in slips.iter().zip(kin.contacts()) {
-            if c.kind != ContactKind::Support {
+            if c.is_driven() {
                 let sq = slip.norm_squared();
                 let s = sq.sqrt();
                 self.slip.add(sq, s);
@@ -150,7 +154,7 @@ impl SlipStats {
     }
 }
 
-/// Summary of one layout over one command set (JSON `summary`, DESIGN §6).
+/// Summary of one layout over one command set (JSON `summary`, docs/json.md).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
     /// max over commands and contacts of ‖Π_i ζ_i‖ (m/s).
@@ -210,6 +214,11 @@ impl Summary {
             no_slip_dimension: no_slip_dimension(kin),
             infeasible_commands: stats.infeasible,
         }
+    }
+
+    /// The summary of a linear response over wanted motions (the column-wise path).
+    pub fn linear(kin: &Kinematics, response: &LinearResponse, motions: &Motions) -> Self {
+        Summary::new(kin, &lanes::linear_stats(response, motions))
     }
 }
 

@@ -1,79 +1,107 @@
-//! Contact kinds and slip models (DESIGN §2): which tangent directions carry friction,
-//! and which law turns the friction at every contact into the sphere's steady rotation.
+//! The prepared contacts, and the one place that knows what each contact kind transmits
+//! (docs/models.md, "Contact kinds"): Π_i keeps the frictional part of a tangent slip,
+//! all of it for a roller, the drive part along e_i for an omniwheel, nothing for a support.
+//! Every model asks these methods instead of matching on the kind.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
-use crate::geometry::ContactFrame;
-
-/// Which tangent directions of a contact carry friction.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum ContactKind {
-    /// Constraint roller (the paper's): friction along e_i (drive) and along η_i (lateral).
-    Roller,
-    /// Omniwheel: friction along e_i only; its passive rollers take up the lateral part.
-    Omni,
-    /// Passive support (ball transfer unit): carries load, no friction, never slips.
-    Support,
-}
+use crate::geometry::{ContactFrame, ContactKind, Roller};
 
 impl ContactKind {
-    /// The name used in problem files and JSON.
-    pub fn name(self) -> &'static str {
-        match self {
-            ContactKind::Roller => "roller",
-            ContactKind::Omni => "omni",
-            ContactKind::Support => "support",
-        }
-    }
-
-    /// Parses a problem-file name.
-    pub fn from_name(name: &str) -> Option<Self> {
-        match name {
-            "roller" => Some(ContactKind::Roller),
-            "omni" => Some(ContactKind::Omni),
-            "support" => Some(ContactKind::Support),
-            _ => None,
-        }
-    }
-
-    /// True when a roller speed acts on the sphere through this contact.
-    pub fn is_driven(self) -> bool {
+    /// True when friction acts along the roller's surface direction e_i, so that a roller
+    /// speed acts on the sphere: rollers and omniwheels.
+    pub fn carries_drive(self) -> bool {
         self != ContactKind::Support
     }
 
-    /// Π_i ζ: the frictional part of a tangent slip vector at this contact.
-    /// Roller keeps all of it, omni keeps the part along e_i, support none.
-    pub fn frictional(self, frame: &ContactFrame, slip: Vector3<f64>) -> Vector3<f64> {
-        match self {
-            ContactKind::Roller => slip,
-            ContactKind::Omni => frame.surface * frame.surface.dot(&slip),
-            ContactKind::Support => Vector3::zeros(),
-        }
+    /// True when friction also acts along the axis η_i (sideways): constraint rollers only.
+    pub fn carries_lateral(self) -> bool {
+        self == ContactKind::Roller
     }
 }
 
-/// The friction law that fixes ω from the roller speeds (DESIGN §2).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum SlipModel {
-    /// Viscous friction, the paper's model: ω = argmin Σ c_i ‖Π_i ζ_i‖² (eqs. 8-15).
-    LeastSquares,
-    /// Dry friction: ω = argmin Σ c_i ‖Π_i ζ_i‖, a second-order cone program.
-    Coulomb,
-    /// Creep (regularised Coulomb) with creep speed s in m/s:
-    /// ω = argmin Σ c_i (√(‖Π_i ζ_i‖² + s²) − s).
-    Creep {
-        /// Creep speed s (m/s, > 0).
-        speed: f64,
-    },
+/// One contact prepared for fast evaluation: its frame, kind, weight and point q = r q̂.
+#[derive(Debug, Clone, Copy)]
+pub struct Contact {
+    /// Contact frame (q̂, X, Y, η, e).
+    pub frame: ContactFrame,
+    /// Which directions carry friction.
+    pub kind: ContactKind,
+    /// c_i = μ_i N_i.
+    pub weight: f64,
+    /// q_i = r q̂_i.
+    pub point: Vector3<f64>,
 }
 
-impl SlipModel {
-    /// The name used in problem files and JSON.
-    pub fn name(self) -> &'static str {
-        match self {
-            SlipModel::LeastSquares => "least-squares",
-            SlipModel::Coulomb => "coulomb",
-            SlipModel::Creep { .. } => "creep",
+impl Contact {
+    /// The contact of `roller` on a sphere of radius `radius`.
+    pub fn new(roller: &Roller, radius: f64) -> Self {
+        let frame = roller.frame();
+        Contact { frame, kind: roller.kind, weight: roller.weight, point: frame.normal * radius }
+    }
+
+    /// True when a roller speed acts on the sphere through this contact (not a support).
+    /// Such a contact can slip, and its slip is counted in the metrics.
+    #[inline]
+    pub fn is_driven(&self) -> bool {
+        self.kind.carries_drive()
+    }
+
+    /// True when the contact has sideways (lateral) friction: a constraint roller.
+    #[inline]
+    pub fn has_lateral(&self) -> bool {
+        self.kind.carries_lateral()
+    }
+
+    /// True when the contact exerts friction on the sphere: driven and of weight > 0.
+    #[inline]
+    pub fn is_frictional(&self) -> bool {
+        self.is_driven() && self.weight > 0.0
+    }
+
+    /// Π_i ζ_i with ζ_i = ω × q_i − v_i e_i (docs/conventions.md): the frictional part of the
+    /// slip. An omniwheel keeps the drive part ⟨ω × q, e⟩ − v = −r⟨η, ω⟩ − v along e.
+    #[inline]
+    pub fn slip(&self, omega: &Vector3<f64>, speed: f64) -> Vector3<f64> {
+        let e = &self.frame.surface;
+        match self.kind {
+            ContactKind::Roller => omega.cross(&self.point) - e * speed,
+            ContactKind::Omni => e * (omega.cross(&self.point).dot(e) - speed),
+            ContactKind::Support => Vector3::zeros(),
         }
+    }
+
+    /// Π_i applied to a linear map into the tangent plane (columns are slips).
+    pub fn frictional_map(&self, full: &Matrix3<f64>) -> Matrix3<f64> {
+        let e = &self.frame.surface;
+        match self.kind {
+            ContactKind::Roller => *full,
+            ContactKind::Omni => e * (e.transpose() * full),
+            ContactKind::Support => Matrix3::zeros(),
+        }
+    }
+
+    /// c_i η_i η_iᵀ for a driven contact (the drive slip −r⟨η, ω⟩ − v squared), else 0.
+    pub fn drive_gram(&self) -> Matrix3<f64> {
+        let eta = &self.frame.axis;
+        if self.is_driven() { eta * eta.transpose() * self.weight } else { Matrix3::zeros() }
+    }
+
+    /// c_i e_i e_iᵀ for a constraint roller (the lateral slip r⟨e, ω⟩ squared), else 0.
+    pub fn lateral_gram(&self) -> Matrix3<f64> {
+        let e = &self.frame.surface;
+        if self.has_lateral() { e * e.transpose() * self.weight } else { Matrix3::zeros() }
+    }
+
+    /// The contact's share of G / r² = Σ c_i (η_i η_iᵀ + e_i e_iᵀ) (omni: η_i η_iᵀ only):
+    /// the curvature of c_i ‖Π_i ζ_i‖² in ω.
+    pub fn gram(&self) -> Matrix3<f64> {
+        self.drive_gram() + self.lateral_gram()
+    }
+
+    /// The direction e_i of the lateral slip row r⟨e_i, ω⟩, for a constraint roller.
+    #[inline]
+    pub fn lateral_direction(&self) -> Option<Vector3<f64>> {
+        self.has_lateral().then_some(self.frame.surface)
     }
 }

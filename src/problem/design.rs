@@ -1,10 +1,12 @@
-//! Validation of `design:` (DESIGN §5-§6): template, constraints, objective, solver.
+//! Validation of `design:` (docs/problem-files.md): template, constraints, objective, solver.
 
 use serde_saphyr::Spanned;
 
 use super::schema::{AngleSpec, ConstraintsSpec, DesignSpec, RollerSpec, SolverSpec, SymmetricSpec};
-use super::{MAX_CONTACTS, ProblemError, kind, located, weight};
-use crate::design::{Angle, Constraints, Method, Objective, RollerTemplate, SolverSettings, Template};
+use super::{MAX_CONTACTS, ProblemError, keyword, kind, located, weight};
+use crate::design::{
+    Angle, Constraints, ITERATIONS, Objective, POPULATION, RESTARTS, RollerTemplate, SolverSettings, Template,
+};
 
 /// The validated parts of `design:` that do not depend on the rest of the file.
 pub struct DesignParts {
@@ -143,33 +145,14 @@ fn constraints(spec: Option<&ConstraintsSpec>) -> Result<Constraints, ProblemErr
 }
 
 fn objective(spec: Option<&Spanned<String>>) -> Result<Objective, ProblemError> {
-    let Some(o) = spec else { return Ok(Objective::PeakSlip) };
-    match o.value.as_str() {
-        "peak-slip" => Ok(Objective::PeakSlip),
-        "mean-slip" => Ok(Objective::MeanSlip),
-        "rms-slip" => Ok(Objective::RmsSlip),
-        "condition" => Ok(Objective::Condition),
-        other => {
-            let message =
-                format!("design.objective `{other}` is unknown; allowed: peak-slip, mean-slip, rms-slip, condition");
-            Err(located(o, message))
-        }
-    }
+    spec.map_or(Ok(Objective::PeakSlip), |o| keyword(o, "design.objective"))
 }
 
 fn solver(spec: Option<&SolverSpec>) -> Result<SolverSettings, ProblemError> {
     let mut s = SolverSettings::default();
     let Some(spec) = spec else { return Ok(s) };
     if let Some(m) = &spec.method {
-        s.method = match m.value.as_str() {
-            "particle-swarm" => Method::ParticleSwarm,
-            "nelder-mead" => Method::NelderMead,
-            other => {
-                let message =
-                    format!("design.solver.method `{other}` is unknown; allowed: particle-swarm, nelder-mead");
-                return Err(located(m, message));
-            }
-        };
+        s.method = keyword(m, "design.solver.method")?;
     }
     let count = |x: &Option<Spanned<i64>>, field: &str, min: i64, max: i64| -> Result<Option<i64>, ProblemError> {
         let Some(v) = x else { return Ok(None) };
@@ -178,13 +161,17 @@ fn solver(spec: Option<&SolverSpec>) -> Result<SolverSettings, ProblemError> {
         }
         Ok(Some(v.value))
     };
-    if let Some(n) = count(&spec.iterations, "iterations", 1, 1_000_000)? {
+    let wide = |r: &std::ops::RangeInclusive<usize>| (*r.start() as i64, *r.end() as i64);
+    let (lo, hi) = (*ITERATIONS.start() as i64, *ITERATIONS.end() as i64);
+    if let Some(n) = count(&spec.iterations, "iterations", lo, hi)? {
         s.iterations = n as u64;
     }
-    if let Some(n) = count(&spec.population, "population", 2, 100_000)? {
+    let (lo, hi) = wide(&POPULATION);
+    if let Some(n) = count(&spec.population, "population", lo, hi)? {
         s.population = n as usize;
     }
-    if let Some(n) = count(&spec.restarts, "restarts", 0, 10_000)? {
+    let (lo, hi) = wide(&RESTARTS);
+    if let Some(n) = count(&spec.restarts, "restarts", lo, hi)? {
         s.restarts = n as usize;
     }
     if let Some(n) = count(&spec.seed, "seed", 0, i64::MAX)? {

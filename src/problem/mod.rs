@@ -1,4 +1,5 @@
-//! Problem files (DESIGN §6): YAML text → a validated [`Problem`], or a located error.
+//! Problem files (docs/problem-files.md): YAML text → a validated [`Problem`], or a located
+//! error. A problem holds layouts to evaluate, or a design to search, never neither.
 //!
 //! The library reads text, not files: the caller names the source in its messages.
 
@@ -9,10 +10,11 @@ use std::fmt;
 
 use serde_saphyr::Spanned;
 
-use crate::contact::{ContactKind, SlipModel};
+use crate::commands::{CommandSet, Motions, WantedMotion};
 use crate::design::Design;
-use crate::drive::{CommandSet, DrivePolicy, Motions, WantedMotion};
-use crate::geometry::{Layout, Roller, reported_degrees};
+use crate::geometry::{ContactKind, Layout, Roller, reported_degrees};
+use crate::model::{Creep, DrivePolicy, Model, SlipKind, SlipLaw, SlipModel};
+use crate::names::Keyword;
 use schema::{CommandsSpec, FileSpec, HeadingsSpec, RollerSpec, SpinSpec, SymmetricSpec};
 
 /// Most contacts a layout may have, and most commands a set may have.
@@ -39,8 +41,6 @@ impl fmt::Display for ProblemError {
 
 impl std::error::Error for ProblemError {}
 
-pub use crate::simulation::Model;
-
 /// One layout with the name it is reported under.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NamedLayout {
@@ -50,7 +50,65 @@ pub struct NamedLayout {
     pub layout: Layout,
 }
 
-/// A validated problem: model, command set, and one layout or a list of candidates.
+/// The layouts of a file, in file order: one `layout:` or the `candidates:` list, never empty.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Layouts {
+    first: NamedLayout,
+    rest: Vec<NamedLayout>,
+    /// True when the file gave `candidates:` rather than `layout:`.
+    pub from_candidates: bool,
+}
+
+impl Layouts {
+    /// The single `layout:` of a file.
+    pub fn single(layout: NamedLayout) -> Self {
+        Layouts { first: layout, rest: Vec::new(), from_candidates: false }
+    }
+
+    /// A `candidates:` list; `None` when it is empty.
+    pub fn candidates(list: Vec<NamedLayout>) -> Option<Self> {
+        let mut it = list.into_iter();
+        let first = it.next()?;
+        Some(Layouts { first, rest: it.collect(), from_candidates: true })
+    }
+
+    /// The first layout.
+    pub fn first(&self) -> &NamedLayout {
+        &self.first
+    }
+
+    /// Every layout, in file order.
+    pub fn iter(&self) -> impl Iterator<Item = &NamedLayout> {
+        std::iter::once(&self.first).chain(&self.rest)
+    }
+
+    /// Number of layouts (≥ 1).
+    pub fn len(&self) -> usize {
+        1 + self.rest.len()
+    }
+
+    /// Never true: a file's layouts are never empty.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// The layout of that name.
+    pub fn find(&self, name: &str) -> Option<&NamedLayout> {
+        self.iter().find(|l| l.name == name)
+    }
+}
+
+/// What a problem file asks about.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Subject {
+    /// Layouts to evaluate; a `design:` beside them gives the constraints and objective that
+    /// `compare` scores them by, and what `optimize` searches.
+    Layouts(Layouts, Option<Design>),
+    /// A design to search: its layouts come from `spheredrive optimize`.
+    Design(Design),
+}
+
+/// A validated problem: model, command set, and layouts or a design.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Problem {
     /// Free text, used in reports.
@@ -59,12 +117,33 @@ pub struct Problem {
     pub model: Model,
     /// What the machine must do.
     pub commands: CommandSet,
-    /// The layout(s) to evaluate, in file order.
-    pub layouts: Vec<NamedLayout>,
-    /// True when the file gave `candidates:` rather than `layout:`.
-    pub from_candidates: bool,
+    /// The layouts or the design.
+    pub subject: Subject,
+}
+
+/// A command that needs layouts was given a file with only a `design:`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "the file has only a `design:` and no layout; run `spheredrive optimize FILE --out DIR` to find one, then use that layout"
+)]
+pub struct NoLayouts;
+
+impl Problem {
+    /// The layouts to evaluate, or [`NoLayouts`] for a design-only file.
+    pub fn layouts(&self) -> Result<&Layouts, NoLayouts> {
+        match &self.subject {
+            Subject::Layouts(layouts, _) => Ok(layouts),
+            Subject::Design(_) => Err(NoLayouts),
+        }
+    }
+
     /// The design problem of `design:`, if any.
-    pub design: Option<Design>,
+    pub fn design(&self) -> Option<&Design> {
+        match &self.subject {
+            Subject::Layouts(_, design) => design.as_ref(),
+            Subject::Design(design) => Some(design),
+        }
+    }
 }
 
 /// Parses and validates a problem file's text.
@@ -145,20 +224,24 @@ fn validate(spec: FileSpec) -> Result<Problem, ProblemError> {
     let model = validate_model(spec.model.as_ref())?;
     let design = spec.design.as_ref().map(design::validate).transpose()?;
     let layouts = match (&spec.layout, &spec.candidates, &design) {
-        (None, None, Some(_)) => Vec::new(),
-        _ => validate_layouts(&spec, radius)?,
+        (None, None, Some(_)) => None,
+        _ => Some(validate_layouts(&spec, radius)?),
     };
-    let n = layouts.first().map_or_else(|| design.as_ref().map_or(0, |d| d.contacts()), |l| l.layout.len());
+    let n = layouts.as_ref().map_or_else(|| design.as_ref().map_or(0, |d| d.contacts()), |l| l.first().layout.len());
     let commands = match &spec.commands {
         Some(c) => validate_commands(c, n)?,
         None => CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360),
     };
-    if let (CommandSet::Motions(m), SlipModel::Creep { .. }, Some(c)) = (&commands, model.slip, &spec.commands)
+    if let (CommandSet::Motions(m), Some(c)) = (&commands, &spec.commands)
         && m.free_spin
+        && !model.slip.has_free_spin_inverse()
         && let Some(spin) = &c.value.spin
     {
-        let message = "commands.spin `free` is available under least-squares and coulomb, not creep (not implemented); give a spin in rad/s";
-        return Err(located(spin, message.into()));
+        let message = format!(
+            "commands.spin `free` is available under least-squares and coulomb, not {} (its inverse fixes the spin); give a spin in rad/s",
+            model.slip.name()
+        );
+        return Err(located(spin, message));
     }
     let design = design.map(|d| Design {
         radius,
@@ -169,57 +252,58 @@ fn validate(spec: FileSpec) -> Result<Problem, ProblemError> {
         commands: commands.clone(),
         model,
     });
-    Ok(Problem {
-        name: spec.name.clone().unwrap_or_else(|| "unnamed problem".to_string()),
-        model,
-        commands,
-        layouts,
-        from_candidates: spec.candidates.is_some(),
-        design,
+    let subject = match (layouts, design) {
+        (Some(layouts), design) => Subject::Layouts(layouts, design),
+        (None, Some(design)) => Subject::Design(design),
+        (None, None) => {
+            return Err(located(
+                &spec.sphere,
+                "the file needs a `layout:`, a `candidates:` list or a `design:`".into(),
+            ));
+        }
+    };
+    Ok(Problem { name: spec.name.clone().unwrap_or_else(|| "unnamed problem".to_string()), model, commands, subject })
+}
+
+/// A name from a closed set of choices, or a located error listing them (with a guess).
+pub(super) fn keyword<T: Keyword>(s: &Spanned<String>, field: &str) -> Result<T, ProblemError> {
+    T::from_name(&s.value).ok_or_else(|| {
+        let names = T::names();
+        let owned: Vec<String> = names.iter().map(|n| n.to_string()).collect();
+        let hint = did_you_mean(&s.value, &owned).map(|n| format!(" (did you mean `{n}`?)")).unwrap_or_default();
+        located(s, format!("{field} `{}` is unknown{hint}; allowed: {}", s.value, names.join(", ")))
     })
 }
 
 fn validate_model(spec: Option<&schema::ModelSpec>) -> Result<Model, ProblemError> {
-    let mut model = Model { slip: SlipModel::LeastSquares, drive: DrivePolicy::Tangent };
+    let mut model = Model::default();
     let Some(spec) = spec else { return Ok(model) };
     if let Some(s) = &spec.slip {
-        model.slip = match s.value.as_str() {
-            "least-squares" => SlipModel::LeastSquares,
-            "coulomb" => SlipModel::Coulomb,
-            "creep" => {
+        model.slip = match keyword::<SlipKind>(s, "model.slip")? {
+            SlipKind::LeastSquares => SlipModel::LeastSquares,
+            SlipKind::Coulomb => SlipModel::Coulomb,
+            SlipKind::Creep => {
                 let Some(c) = &spec.creep_speed else {
                     let message = "model.slip `creep` needs model.creep_speed (m/s, > 0), e.g. creep_speed: 0.01";
                     return Err(located(s, message.into()));
                 };
                 let speed = finite(c, "model.creep_speed")?;
-                if speed <= 0.0 {
-                    return Err(located(c, format!("model.creep_speed must be > 0 (m/s), found {speed}")));
-                }
-                SlipModel::Creep { speed }
-            }
-            other => {
-                let message = format!("model.slip `{other}` is unknown; allowed: least-squares, coulomb, creep");
-                return Err(located(s, message));
+                let creep = Creep::new(speed)
+                    .map_err(|_| located(c, format!("model.creep_speed must be > 0 (m/s), found {speed}")))?;
+                SlipModel::Creep(creep)
             }
         };
     }
     if let Some(d) = &spec.drive {
-        model.drive = match d.value.as_str() {
-            "tangent" => DrivePolicy::Tangent,
-            "exact" => DrivePolicy::Exact,
-            other => {
-                let message = format!("model.drive `{other}` is unknown; allowed: tangent, exact");
-                return Err(located(d, message));
-            }
-        };
+        model.drive = keyword::<DrivePolicy>(d, "model.drive")?;
     }
-    if let (Some(s), false) = (&spec.creep_speed, matches!(model.slip, SlipModel::Creep { .. })) {
+    if let (Some(s), None) = (&spec.creep_speed, model.slip.creep_speed()) {
         return Err(located(s, "model.creep_speed only applies to model.slip: creep".into()));
     }
     Ok(model)
 }
 
-fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Vec<NamedLayout>, ProblemError> {
+fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Layouts, ProblemError> {
     let name = spec.name.clone().unwrap_or_else(|| "layout".to_string());
     match (&spec.layout, &spec.candidates) {
         (Some(_), Some(c)) => Err(located(c, "give either `layout:` or `candidates:`, not both".into())),
@@ -228,7 +312,7 @@ fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Vec<NamedLayout>, Pr
         }
         (Some(l), None) => {
             let layout = validate_layout(&l.value.layout(), l, "layout", radius)?;
-            Ok(vec![NamedLayout { name, layout }])
+            Ok(Layouts::single(NamedLayout { name, layout }))
         }
         (None, Some(list)) => {
             if list.value.is_empty() {
@@ -251,7 +335,7 @@ fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Vec<NamedLayout>, Pr
                 let name = c.value.name.clone().unwrap_or_else(|| format!("candidate {}", k + 1));
                 out.push(NamedLayout { name, layout });
             }
-            Ok(out)
+            Layouts::candidates(out).ok_or_else(|| located(list, "candidates must list at least one layout".into()))
         }
     }
 }
@@ -301,12 +385,7 @@ fn coincident(layout: &Layout) -> Option<(usize, usize)> {
 }
 
 pub(super) fn kind(s: &Option<Spanned<String>>, field: &str) -> Result<ContactKind, ProblemError> {
-    match s {
-        None => Ok(ContactKind::Roller),
-        Some(k) => ContactKind::from_name(&k.value).ok_or_else(|| {
-            located(k, format!("{field}.kind `{}` is unknown; allowed: roller, omni, support", k.value))
-        }),
-    }
+    s.as_ref().map_or(Ok(ContactKind::Roller), |k| keyword(k, &format!("{field}.kind")))
 }
 
 pub(super) fn weight(s: &Option<Spanned<f64>>, field: &str) -> Result<f64, ProblemError> {

@@ -1,4 +1,4 @@
-//! The problem file as written (DESIGN §6), before validation. Every value that validation
+//! The problem file as written (docs/problem-files.md), before validation. Every value that validation
 //! can reject is `Spanned`, so that its error points at the line and column.
 
 use std::fmt;

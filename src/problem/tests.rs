@@ -17,8 +17,9 @@ fn assert_err(text: &str, line: usize, column: usize, field: &str) {
 fn a_good_file_parses_with_defaults() {
     let p = parse(GOOD).unwrap();
     assert_eq!(p.name, "t");
-    assert_eq!(p.layouts[0].layout.len(), 2);
-    let r = p.layouts[0].layout.rollers[1];
+    let layout = &p.layouts().unwrap().first().layout;
+    assert_eq!(layout.len(), 2);
+    let r = layout.rollers[1];
     assert_eq!((r.kind, r.weight), (ContactKind::Omni, 2.0));
     assert!((r.tilt - 5f64.to_radians()).abs() < 1e-15);
     // Default command set: 1 m/s over 360 headings.
@@ -103,8 +104,8 @@ fn unknown_names_list_what_is_allowed() {
 
 #[test]
 fn malformed_and_empty_yaml_are_located_errors() {
-    let e = err("sphere: [\n");
-    assert!(e.line >= 1 && e.column >= 1);
+    // `sphere` opens a list where a map belongs: the error points at the `[`.
+    assert_err("sphere: [\n", 1, 9, "sphere");
     let e = err("");
     assert_eq!((e.line, e.column), (1, 1));
 }

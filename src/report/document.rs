@@ -4,7 +4,7 @@
 
 use std::fmt::Write as _;
 
-use crate::plot::esc;
+use super::svg::esc;
 
 /// One block of a report.
 #[derive(Debug, Clone, PartialEq)]

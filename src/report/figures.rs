@@ -5,8 +5,8 @@
 
 use nalgebra::Vector3;
 
+use super::svg::{Figure, PALETTE, Panel, Polar, Series, Style};
 use crate::geometry::Layout;
-use crate::plot::{Figure, PALETTE, Panel, Polar, Series, Style};
 use crate::simulation::Simulation;
 
 /// One candidate's simulation, under its name.

@@ -1,13 +1,14 @@
 //! The `--out DIR` reports of `simulate`, `paper`, `compare` and `optimize` as documents:
-//! a summary table per candidate and the figures of [`crate::figures`].
+//! a summary table per candidate and the figures of [`super::figures`].
 
+use super::document::{Block, Document};
+use super::figures::{self, Run};
 use crate::compare::Comparison;
-use crate::figures::{self, Run};
 use crate::geometry::{Layout, reported_degrees};
 use crate::metrics::Summary;
+use crate::model::Model;
+use crate::names::Keyword;
 use crate::paper::PatternResult;
-use crate::report::document::{Block, Document};
-use crate::simulation::Model;
 
 /// Columns of the candidate table (compare and simulate reports).
 pub const CANDIDATE_COLUMNS: [&str; 15] = [

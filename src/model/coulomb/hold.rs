@@ -1,5 +1,5 @@
-//! Exact drive under dry friction (DESIGN §3 under §2): roller speeds v for which the
-//! Coulomb equilibrium ω_C(v) = argmin Σ c_i ‖Π_i ζ_i(ω, v)‖ is the wanted ω_d.
+//! Exact drive under dry friction (docs/models.md, "Drive policies"): roller speeds v for
+//! which the Coulomb equilibrium ω_C(v) = argmin Σ c_i ‖Π_i ζ_i(ω, v)‖ is the wanted ω_d.
 //!
 //! At ω_d every roller's lateral slip l_i = r⟨e_i, ω_d⟩ is fixed (its speed only moves the
 //! drive slip d_i = −r⟨η_i, ω_d⟩ − v_i). ω_d is optimal exactly when there are forces
@@ -15,55 +15,11 @@
 //! force on its friction circle, it is the exact least-power answer; otherwise a Newton
 //! projection onto the circles finds an exact one, or the command is reported as not found.
 
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use clarabel::solver::{SolverStatus, SupportedConeT};
 use nalgebra::{Matrix3, Matrix3xX, Vector3};
 
-use crate::contact::ContactKind;
-use crate::drive::tangent_speeds;
-use crate::friction::{csc, precise_settings};
-use crate::kinematics::Kinematics;
-
-/// Why no roller speeds make the sphere turn at ω_d under dry friction.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Infeasibility {
-    /// ω_d has a part no friction acts on (outside the range of K).
-    OutOfRange,
-    /// No forces within the friction discs, each lateral one opposing its sideways slip,
-    /// have zero net torque: dry friction cannot hold this rotation (certified by the SOCP).
-    Unbalanced,
-    /// The convex relaxation balances only with a sliding force inside its friction circle,
-    /// and the projection onto the circles did not converge: no speeds found (not proven).
-    NotFound,
-}
-
-impl Infeasibility {
-    /// One sentence for reports.
-    pub fn reason(self) -> &'static str {
-        match self {
-            Infeasibility::OutOfRange => {
-                "the layout cannot produce this rotation: part of it is outside the range of K"
-            }
-            Infeasibility::Unbalanced => {
-                "dry friction cannot hold this rotation: no friction forces within the friction discs, each opposing its roller's sideways slip, have zero net torque"
-            }
-            Infeasibility::NotFound => {
-                "no roller speeds found: the convex relaxation balances only with a sliding force below its friction limit, and the projection onto the friction circles did not converge"
-            }
-        }
-    }
-}
-
-/// Roller speeds that hold ω_d under dry friction, and the power they dissipate.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DryDrive {
-    /// Roller speeds (m/s), one per contact (0 for supports).
-    pub speeds: Vec<f64>,
-    /// Σ c_i ‖Π_i ζ_i‖ at ω_d (W for weights μN in N).
-    pub power: f64,
-    /// True when the speeds are the least-power ones (the relaxation was tight).
-    pub least_power: bool,
-}
+use crate::model::socp::solve_linear_cone;
+use crate::model::{Hold, Infeasibility, Kinematics};
 
 /// How one contact enters the problem at ω_d.
 #[derive(Debug, Clone, Copy)]
@@ -100,9 +56,9 @@ const SIDE: f64 = 1e-7;
 const CIRCLE_TOL: f64 = 1e-7;
 
 /// The least-power roller speeds that hold ω_d under dry friction (see the module text).
-pub fn dry_exact(kin: &Kinematics, omega_d: &Vector3<f64>) -> Result<DryDrive, Infeasibility> {
+pub fn hold(kin: &Kinematics, omega_d: &Vector3<f64>) -> Result<Hold, Infeasibility> {
     let scale = kin.radius() * omega_d.norm();
-    if out_of_range(kin, omega_d) {
+    if kin.out_of_range(omega_d) {
         return Err(Infeasibility::OutOfRange);
     }
     let slots = slots(kin, omega_d, scale);
@@ -116,12 +72,6 @@ pub fn dry_exact(kin: &Kinematics, omega_d: &Vector3<f64>) -> Result<DryDrive, I
     }
     let x = project(kin, &slots, &x).ok_or(Infeasibility::NotFound)?;
     Ok(finish(kin, omega_d, &slots, &x, false))
-}
-
-/// True when ω_d has a part along a direction no contact's friction acts on.
-pub(crate) fn out_of_range(kin: &Kinematics, omega_d: &Vector3<f64>) -> bool {
-    let outside: f64 = kin.undetermined_directions().iter().map(|u| u.dot(omega_d).abs()).sum();
-    outside > 1e-9 * omega_d.norm().max(f64::MIN_POSITIVE)
 }
 
 /// Number of variables of a role: omni a; disc a, b; arc a, b, t.
@@ -140,12 +90,11 @@ fn slots(kin: &Kinematics, omega_d: &Vector3<f64>, scale: f64) -> Vec<Slot> {
     let mut out = Vec::with_capacity(kin.len());
     for (i, c) in kin.contacts().iter().enumerate() {
         let lateral = r * c.frame.surface.dot(omega_d);
-        let role = match c.kind {
-            _ if c.weight == 0.0 => Role::Free,
-            ContactKind::Support => Role::Free,
-            ContactKind::Omni => Role::Omni,
-            ContactKind::Roller if lateral.abs() <= LATERAL_TOL * scale => Role::Disc,
-            ContactKind::Roller => Role::Arc(lateral),
+        let role = match () {
+            _ if !c.is_frictional() => Role::Free,
+            _ if !c.has_lateral() => Role::Omni,
+            _ if lateral.abs() <= LATERAL_TOL * scale => Role::Disc,
+            _ => Role::Arc(lateral),
         };
         out.push(Slot { contact: i, role, a: next });
         next += width(role);
@@ -204,14 +153,9 @@ fn relaxation(kin: &Kinematics, slots: &[Slot], n: usize) -> Result<Vec<f64>, In
             q[s.a + 2] = c * l.abs();
         }
     }
-    let a = csc(b.len(), &columns);
-    let p = CscMatrix::zeros((n, n));
-    let settings = precise_settings(200);
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).map_err(|_| Infeasibility::NotFound)?;
-    solver.solve();
-    let sol = &solver.solution;
+    let sol = solve_linear_cone(&q, &columns, &b, &cones, 200).map_err(|_| Infeasibility::NotFound)?;
     match sol.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(sol.x.clone()),
+        SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(sol.x),
         SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Err(Infeasibility::Unbalanced),
         _ => Err(Infeasibility::NotFound),
     }
@@ -459,9 +403,9 @@ fn balance(kin: &Kinematics, slots: &[Slot], beta: &[f64], free: &[f64]) -> (Vec
 }
 
 /// Speeds v_i = −r⟨η_i, ω_d⟩ − d_i with d_i = l_i a_i / b_i for sliding rollers, 0 otherwise.
-fn finish(kin: &Kinematics, omega_d: &Vector3<f64>, slots: &[Slot], x: &[f64], least_power: bool) -> DryDrive {
+fn finish(kin: &Kinematics, omega_d: &Vector3<f64>, slots: &[Slot], x: &[f64], least_power: bool) -> Hold {
     let mut power = 0.0;
-    let mut speeds = tangent_speeds(kin, omega_d);
+    let mut speeds = kin.tangent_speeds(omega_d);
     for s in slots {
         if let Role::Arc(l) = s.role {
             let d = l * x[s.a] / x[s.a + 1];
@@ -469,7 +413,7 @@ fn finish(kin: &Kinematics, omega_d: &Vector3<f64>, slots: &[Slot], x: &[f64], l
             speeds[s.contact] -= d;
         }
     }
-    DryDrive { speeds, power, least_power }
+    Hold { speeds, power, least_power }
 }
 
 /// `spin: free` under dry friction: the spin (rad/s) and speeds of least power for the travel
@@ -478,11 +422,11 @@ fn finish(kin: &Kinematics, omega_d: &Vector3<f64>, slots: &[Slot], x: &[f64], l
 /// linear in |l_i|, so concave in the spin between sign changes: the optimum is at a spin
 /// where some roller's lateral slip vanishes (it sticks), or the limit there. Those spins (and
 /// either side of them) are tried, or the wanted spin when no lateral slip depends on it.
-pub fn dry_free_spin(kin: &Kinematics, omega_d: &Vector3<f64>) -> Result<(f64, DryDrive), Infeasibility> {
+pub fn hold_free_spin(kin: &Kinematics, omega_d: &Vector3<f64>) -> Result<(f64, Hold), Infeasibility> {
     let mut spins: Vec<f64> = kin
         .contacts()
         .iter()
-        .filter(|c| c.kind == ContactKind::Roller && c.weight > 0.0)
+        .filter(|c| c.has_lateral() && c.weight > 0.0)
         .filter(|c| c.frame.surface.z.abs() > 1e-12)
         .map(|c| -(c.frame.surface.x * omega_d.x + c.frame.surface.y * omega_d.y) / c.frame.surface.z)
         .collect();
@@ -493,9 +437,9 @@ pub fn dry_free_spin(kin: &Kinematics, omega_d: &Vector3<f64>) -> Result<(f64, D
     // whose sticking force lies on the edge of its disc, which Newton rarely lands on.
     let sides: Vec<f64> = spins.iter().flat_map(|s| [s - SIDE * (1.0 + s.abs()), s + SIDE * (1.0 + s.abs())]).collect();
     spins.extend(sides);
-    let mut best: Result<(f64, DryDrive), Infeasibility> = Err(Infeasibility::Unbalanced);
+    let mut best: Result<(f64, Hold), Infeasibility> = Err(Infeasibility::Unbalanced);
     for spin in spins {
-        match dry_exact(kin, &Vector3::new(omega_d.x, omega_d.y, spin)) {
+        match hold(kin, &Vector3::new(omega_d.x, omega_d.y, spin)) {
             Ok(d) if best.as_ref().is_ok_and(|(_, b)| b.power <= d.power) => {}
             Ok(d) => best = Ok((spin, d)),
             Err(e) if best.is_err() && e != Infeasibility::Unbalanced => best = Err(e),

@@ -1,45 +1,24 @@
-//! Forward kinematics under the least-squares slip model (DESIGN §2, paper eqs. 8-15).
+//! The paper's least-squares (viscous) slip law (docs/models.md, "Least squares"; paper
+//! eqs. 8-15), and the prepared layout every law works on.
 //!
 //! ω = argmin Σ c_i ‖Π_i ζ_i‖² has the closed form ω = K v with the 3×N layout matrix
 //! K = −r G⁺ [c_1 η_1 … c_N η_N], G = Σ c_i r² (η_i η_iᵀ + e_i e_iᵀ) (omni: η_i η_iᵀ only).
 //! K depends on the layout alone, so it is built once and every command is a product.
+//! The exact inverse is v_i = −r⟨η_i, (I + D⁺E) ω_d⟩ (docs/models.md, "Drive policies"), and
+//! under either drive policy every speed, ω and slip is linear in ω_d ([`LinearResponse`]).
 
-use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+mod linear;
 
-use crate::contact::ContactKind;
-use crate::geometry::{ContactFrame, Layout};
+use nalgebra::{Matrix3, Vector3};
 
-/// Eigenvalues at or below this fraction of the largest count as zero (rank decisions).
-const RANK_TOL: f64 = 1e-12;
+pub use linear::{FEASIBILITY_TOL, LinearResponse};
 
-/// One contact prepared for fast evaluation: its frame, kind, weight and point q = r q̂.
-#[derive(Debug, Clone, Copy)]
-pub struct Contact {
-    /// Contact frame (q̂, X, Y, η, e).
-    pub frame: ContactFrame,
-    /// Which directions carry friction.
-    pub kind: ContactKind,
-    /// c_i = μ_i N_i.
-    pub weight: f64,
-    /// q_i = r q̂_i.
-    pub point: Vector3<f64>,
-}
+use super::{Contact, DrivePolicy, Forward, Hold, Infeasibility, SlipLaw, SolveFailure};
+use crate::geometry::Layout;
+use crate::linalg::{RANK_TOL, pseudo_inverse};
 
-impl Contact {
-    /// ζ_i = ω × q_i − v_i e_i, reduced to its frictional part Π_i ζ_i (DESIGN §1-§2).
-    #[inline]
-    pub fn slip(&self, omega: &Vector3<f64>, speed: f64) -> Vector3<f64> {
-        let e = &self.frame.surface;
-        match self.kind {
-            ContactKind::Roller => omega.cross(&self.point) - e * speed,
-            // Drive part only: ⟨ω × q, e⟩ = −r⟨η, ω⟩.
-            ContactKind::Omni => e * (omega.cross(&self.point).dot(e) - speed),
-            ContactKind::Support => Vector3::zeros(),
-        }
-    }
-}
-
-/// The layout matrix K and what it says about the layout (rank, undetermined directions).
+/// A layout prepared for the slip laws: its contacts, the layout matrix K and what K says
+/// about the layout (rank, undetermined directions).
 #[derive(Debug, Clone)]
 pub struct Kinematics {
     radius: f64,
@@ -54,32 +33,12 @@ impl Kinematics {
     /// Builds K = −r G⁺ [c_i η_i] with a rank-aware pseudo-inverse of the 3×3 matrix G.
     pub fn new(layout: &Layout) -> Self {
         let r = layout.radius;
-        let contacts: Vec<Contact> = layout
-            .rollers
-            .iter()
-            .map(|roller| {
-                let frame = roller.frame();
-                Contact { frame, kind: roller.kind, weight: roller.weight, point: frame.normal * r }
-            })
-            .collect();
+        let contacts: Vec<Contact> = layout.rollers.iter().map(|roller| Contact::new(roller, r)).collect();
         // G / r², so that the tolerance does not depend on the units of r.
-        let mut gram = Matrix3::zeros();
-        for c in &contacts {
-            let (eta, e) = (&c.frame.axis, &c.frame.surface);
-            match c.kind {
-                ContactKind::Roller => gram += (eta * eta.transpose() + e * e.transpose()) * c.weight,
-                ContactKind::Omni => gram += eta * eta.transpose() * c.weight,
-                ContactKind::Support => {}
-            }
-        }
+        let gram = contacts.iter().fold(Matrix3::zeros(), |g, c| g + c.gram());
         let (pinv, undetermined) = pseudo_inverse(&gram);
-        let columns = contacts
-            .iter()
-            .map(|c| match c.kind {
-                ContactKind::Support => Vector3::zeros(),
-                _ => pinv * c.frame.axis * (-c.weight / r),
-            })
-            .collect();
+        let column = |c: &Contact| if c.is_driven() { pinv * c.frame.axis * (-c.weight / r) } else { Vector3::zeros() };
+        let columns = contacts.iter().map(column).collect();
         Kinematics { radius: r, contacts, columns, undetermined }
     }
 
@@ -95,7 +54,7 @@ impl Kinematics {
 
     /// The contacts that carry friction (not supports, weight > 0), with their indices.
     pub fn frictional(&self) -> impl Iterator<Item = (usize, &Contact)> {
-        self.contacts.iter().enumerate().filter(|(_, c)| c.kind != ContactKind::Support && c.weight > 0.0)
+        self.contacts.iter().enumerate().filter(|(_, c)| c.is_frictional())
     }
 
     /// Number of contacts N.
@@ -125,6 +84,12 @@ impl Kinematics {
         &self.undetermined
     }
 
+    /// True when ω_d has a part along a direction no contact's friction acts on.
+    pub fn out_of_range(&self, omega_d: &Vector3<f64>) -> bool {
+        let outside: f64 = self.undetermined.iter().map(|u| u.dot(omega_d).abs()).sum();
+        outside > 1e-9 * omega_d.norm().max(f64::MIN_POSITIVE)
+    }
+
     /// Singular values of K, largest first (from the eigenvalues of K Kᵀ).
     pub fn singular_values(&self) -> [f64; 3] {
         let kkt = self.columns.iter().fold(Matrix3::zeros(), |acc, k| acc + k * k.transpose());
@@ -150,49 +115,81 @@ impl Kinematics {
     pub fn condition(&self) -> Option<f64> {
         self.rank_and_condition().1
     }
+
+    /// The rows h_i of the linear policy v = H ω_d: `tangent` has h_i = −r η_i, `exact`
+    /// h_i = −r (I + E D⁺) η_i (the least-squares inverse); 0 for supports, which have no drive.
+    pub fn speed_rows(&self, drive: DrivePolicy) -> Vec<Vector3<f64>> {
+        let r = self.radius;
+        let correction = match drive {
+            DrivePolicy::Tangent => Matrix3::zeros(),
+            DrivePolicy::Exact => self.exact_correction(),
+        };
+        let row = |c: &Contact| match () {
+            _ if !c.is_driven() => Vector3::zeros(),
+            _ if c.weight == 0.0 => -c.frame.axis * r,
+            _ => -(c.frame.axis + correction * c.frame.axis) * r,
+        };
+        self.contacts.iter().map(row).collect()
+    }
+
+    /// The `tangent` speeds v_i = −r⟨η_i, ω_d⟩ for one rotation (0 for supports).
+    pub fn tangent_speeds(&self, omega_d: &Vector3<f64>) -> Vec<f64> {
+        self.speed_rows(DrivePolicy::Tangent).iter().map(|h| h.dot(omega_d)).collect()
+    }
+
+    /// E D⁺ (symmetric factors, so (D⁺E)ᵀ) with D = Σ c_i η_i η_iᵀ (driven contacts) and
+    /// E = Σ c_i e_i e_iᵀ (rollers): the change of the tangent speeds that makes the drive
+    /// torques balance the lateral friction of the rollers at ω = ω_d.
+    fn exact_correction(&self) -> Matrix3<f64> {
+        let d = self.contacts.iter().fold(Matrix3::zeros(), |m, c| m + c.drive_gram());
+        let e = self.contacts.iter().fold(Matrix3::zeros(), |m, c| m + c.lateral_gram());
+        e * pseudo_inverse(&d).0
+    }
 }
 
-/// det(G) ≥ WELL_POSED · (tr G / 3)³ means every eigenvalue of the positive semi-definite G
-/// is at least 10⁻³/27 of the largest: G is regular and the closed-form inverse is accurate.
-const WELL_POSED: f64 = 1e-3;
+/// The paper's viscous law: ω = argmin Σ c_i ‖Π_i ζ_i‖², solved by ω = K v.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct LeastSquares;
 
-/// Rank-aware pseudo-inverse of a symmetric positive semi-definite 3×3 matrix, and the unit
-/// eigenvectors of its null space. Well-conditioned matrices take the closed-form inverse;
-/// the others an eigendecomposition with a relative cut-off.
-pub(crate) fn pseudo_inverse(g: &Matrix3<f64>) -> (Matrix3<f64>, Vec<Vector3<f64>>) {
-    let mean = g.trace() / 3.0;
-    let well_posed = mean > 0.0 && g.determinant() >= WELL_POSED * mean * mean * mean;
-    if well_posed && let Some(inv) = g.try_inverse() {
-        return (inv, Vec::new());
+impl SlipLaw for LeastSquares {
+    fn forward(&self, kin: &Kinematics, v: &[f64]) -> Result<Forward, SolveFailure> {
+        Ok(Forward::Rotation(kin.omega(v)))
     }
-    let eig = SymmetricEigen::new(*g);
-    let largest = eig.eigenvalues.max();
-    let mut pinv = Matrix3::zeros();
-    let mut null = Vec::new();
-    for k in 0..3 {
-        let u: Vector3<f64> = eig.eigenvectors.column(k).into();
-        let lambda = eig.eigenvalues[k];
-        if largest > 0.0 && lambda > largest * RANK_TOL {
-            pinv += u * u.transpose() / lambda;
-        } else {
-            // A direction has no sign: make its largest component positive, for stable reports.
-            let big = u.iamax();
-            null.push(if u[big] < 0.0 { -u } else { u }.map(|x| if x.abs() < 1e-12 { 0.0 } else { x }));
-        }
+
+    /// v_i = −r⟨η_i, (I + D⁺E) ω_d⟩: K v = ω_d with the least Σ c_i ‖Π_i ζ_i‖².
+    fn hold(&self, kin: &Kinematics, omega_d: &Vector3<f64>) -> Result<Hold, Infeasibility> {
+        let speeds: Vec<f64> = kin.speed_rows(DrivePolicy::Exact).iter().map(|h| h.dot(omega_d)).collect();
+        held(kin, omega_d, speeds)
     }
-    (pinv, null)
+
+    /// The spin that makes Σ c_i ‖Π_i ζ_i‖² least among the producible ones.
+    fn hold_free_spin(&self, kin: &Kinematics, omega_d: &Vector3<f64>) -> Option<Result<(f64, Hold), Infeasibility>> {
+        let response = LinearResponse::new(kin, DrivePolicy::Exact, true);
+        let target = response.target(omega_d);
+        let speeds: Vec<f64> = kin.speed_rows(DrivePolicy::Exact).iter().map(|h| h.dot(&target)).collect();
+        Some(held(kin, &target, speeds).map(|h| (target.z, h)))
+    }
+
+    fn linear_response(&self, kin: &Kinematics, drive: DrivePolicy, free_spin: bool) -> Option<LinearResponse> {
+        Some(LinearResponse::new(kin, drive, free_spin))
+    }
 }
 
-/// Null space of Σ w_i w_iᵀ over the given vectors, as orthonormal columns (all of ℝ³ if none).
-pub(crate) fn common_orthogonal(vectors: impl Iterator<Item = Vector3<f64>>) -> Vec<Vector3<f64>> {
-    let gram = vectors.fold(Matrix3::zeros(), |acc, w| acc + w * w.transpose());
-    pseudo_inverse(&gram).1
+/// The speeds if K v reaches ω_d (to [`FEASIBILITY_TOL`]), with their dissipation.
+fn held(kin: &Kinematics, omega_d: &Vector3<f64>, speeds: Vec<f64>) -> Result<Hold, Infeasibility> {
+    let omega = kin.omega(&speeds);
+    if (omega - omega_d).norm() > FEASIBILITY_TOL * omega_d.norm().max(f64::MIN_POSITIVE) {
+        return Err(Infeasibility::OutOfRange);
+    }
+    let power = kin.contacts().iter().zip(&speeds).map(|(c, &v)| c.weight * c.slip(&omega, v).norm_squared()).sum();
+    Ok(Hold { speeds, power, least_power: true })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Roller;
+    use crate::commands::WantedMotion;
+    use crate::geometry::{ContactKind, Roller};
 
     #[test]
     fn single_roller_leaves_spin_about_its_normal_undetermined() {
@@ -216,5 +213,23 @@ mod tests {
         assert_eq!(kin.omega(&[1.0]), Vector3::zeros());
         assert_eq!(kin.rank(), 0);
         assert_eq!(kin.condition(), None);
+    }
+
+    #[test]
+    fn tangent_policy_gives_the_papers_inputs() {
+        // Paper §3: v1 = sin(φ+240°), v2 = sin(φ+120°), v3 = sin φ for ‖V‖ = 1 m/s, ψ = 0.
+        let layout = Layout::symmetric(0.1, 3, Roller::new(30f64.to_radians(), 0.3, 0.0));
+        let kin = Kinematics::new(&layout);
+        for phi in [0.0, 17.0, 123.0, 300.0] {
+            let m = WantedMotion::new(1.0, phi, 0.0);
+            let rows = kin.speed_rows(DrivePolicy::Tangent);
+            let v: Vec<f64> = rows.iter().map(|h| h.dot(&m.omega(0.1))).collect();
+            assert_eq!(v, kin.tangent_speeds(&m.omega(0.1)));
+            let p = f64::to_radians(phi);
+            let want = [(p + 240f64.to_radians()).sin(), (p + 120f64.to_radians()).sin(), p.sin()];
+            for (a, b) in v.iter().zip(want) {
+                assert!((a - b).abs() < 1e-12, "{phi}: {v:?} vs {want:?}");
+            }
+        }
     }
 }

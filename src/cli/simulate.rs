@@ -1,0 +1,112 @@
+//! `spheredrive simulate` (forward kinematics over the file's commands) and `spheredrive
+//! inverse` (the same under the `exact` drive policy: the roller speeds for the wanted motions).
+
+use std::path::Path;
+
+use spheredrive::problem::{NamedLayout, Problem};
+use spheredrive::report::figures::Run;
+use spheredrive::report::{self, pages};
+use spheredrive::{CommandSet, DrivePolicy, Kinematics, Simulation};
+
+use super::io::{check_out_dir, load, to_json, write_atomic, write_report};
+use super::{Failure, Output, stream};
+
+/// Which way the file's commands are run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Direction {
+    /// The file's drive policy (`simulate`).
+    Forward,
+    /// The `exact` drive policy whatever the file says (`inverse`).
+    Inverse,
+}
+
+/// Runs `simulate` or `inverse` on one file.
+pub fn run(file: &Path, output: &Output, rows: usize, direction: Direction) -> Result<(), Failure> {
+    check_out_dir(output.out.as_deref())?;
+    let mut problem = load(file)?;
+    let shown = file.display();
+    let layouts: Vec<NamedLayout> =
+        problem.layouts().map_err(|e| Failure::Input(format!("{shown}: {e}")))?.iter().cloned().collect();
+    let stem = match direction {
+        Direction::Forward => "simulate",
+        Direction::Inverse => {
+            if !matches!(problem.commands, CommandSet::Motions(_)) {
+                return Err(Failure::Input(format!(
+                    "{shown}: `inverse` needs wanted motions (commands.speed / headings / spin), not commands.roller_speeds"
+                )));
+            }
+            problem.model.drive = DrivePolicy::Exact;
+            "inverse"
+        }
+    };
+    let streamed = problem.commands.len() > stream::STREAM_ABOVE;
+    let kins: Vec<Kinematics> = layouts.iter().map(|n| Kinematics::new(&n.layout)).collect();
+    let sims = if streamed {
+        stream::simulate(&problem, &layouts, &kins, output.json, output.out.as_deref(), stem)
+            .map_err(|e| Failure::Other(format!("{shown}: {}", e.message())))?
+    } else {
+        let run = |(named, kin): (&NamedLayout, &Kinematics)| {
+            Simulation::run(kin, &problem.commands, problem.model)
+                .map_err(|e| Failure::Other(format!("{shown}: {}: {e}", named.name)))
+        };
+        layouts.iter().zip(&kins).map(run).collect::<Result<Vec<_>, _>>()?
+    };
+    for ((named, kin), sim) in layouts.iter().zip(&kins).zip(&sims) {
+        if !output.json {
+            print!("{}", report::simulation_text(&named.name, &named.layout, kin, sim, rows));
+            if streamed {
+                println!(
+                    "   (table and plots sample 1 in {} of {} commands)",
+                    problem.commands.len().div_ceil(sim.len().max(1)),
+                    problem.commands.len()
+                );
+            }
+        }
+        for w in report::warnings(kin) {
+            eprintln!("warning: {}: {}", named.name, w);
+        }
+    }
+    if !streamed {
+        write_stored(&problem, &layouts, &kins, &sims, output, stem)?;
+    }
+    if let Some(dir) = &output.out {
+        let runs: Vec<Run> = layouts
+            .iter()
+            .zip(&sims)
+            .map(|(named, sim)| Run { name: &named.name, layout: &named.layout, sim })
+            .collect();
+        write_report(dir, &pages::simulation_document(&problem.name, &problem.model, &runs))?;
+    }
+    Ok(())
+}
+
+/// The JSON (stdout, `--out`) and CSV of simulations held in memory.
+fn write_stored(
+    problem: &Problem,
+    layouts: &[NamedLayout],
+    kins: &[Kinematics],
+    sims: &[Simulation],
+    output: &Output,
+    stem: &str,
+) -> Result<(), Failure> {
+    let objects: Vec<_> = layouts
+        .iter()
+        .zip(kins)
+        .zip(sims)
+        .map(|((named, kin), sim)| report::simulation_json(&named.name, &problem.model, &named.layout, kin, sim))
+        .collect();
+    let from_candidates = problem.layouts().is_ok_and(|l| l.from_candidates);
+    let json = match objects.first() {
+        Some(first) if !from_candidates => to_json(first)?,
+        _ => to_json(&serde_json::json!({ "candidates": objects }))?,
+    };
+    if output.json {
+        println!("{json}");
+    }
+    if let Some(dir) = &output.out {
+        let entries: Vec<(&str, &Simulation)> = layouts.iter().zip(sims).map(|(n, s)| (n.name.as_str(), s)).collect();
+        write_atomic(&dir.join(format!("{stem}.json")), &json)?;
+        write_atomic(&dir.join("commands.csv"), &report::commands_csv(&entries))?;
+    }
+    Ok(())
+}

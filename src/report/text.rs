@@ -1,0 +1,204 @@
+//! Human-readable text: the tables `simulate`, `inverse`, `paper` and `optimize` print.
+
+use std::fmt::Write as _;
+
+use super::json::command_json;
+use super::warnings;
+use crate::design::Design;
+use crate::design::search::DesignResult;
+use crate::geometry::Layout;
+use crate::model::Kinematics;
+use crate::names::Keyword;
+use crate::noslip::slip_free;
+use crate::paper::PatternResult;
+use crate::simulation::Simulation;
+
+fn fmt_opt(x: Option<f64>, digits: usize) -> String {
+    x.map_or_else(|| "-".to_string(), |v| format!("{v:.digits$}"))
+}
+
+/// One line per contact: kind, angles in degrees, weight.
+fn contact_lines(layout: &Layout) -> String {
+    let mut out = String::new();
+    for (i, r) in layout.rollers.iter().enumerate() {
+        // Values that print as 0.000 print without a sign.
+        let shown = |x: f64| if x.abs() < 5e-4 { 0.0 } else { x };
+        let (a, e, t) = (shown(r.azimuth.to_degrees()), shown(r.elevation.to_degrees()), shown(r.tilt.to_degrees()));
+        let kind = r.kind.name();
+        writeln!(
+            out,
+            "   contact {}: {kind:<7} azimuth {a:8.3}°  elevation {e:7.3}°  tilt {t:8.3}°  weight {}",
+            i + 1,
+            r.weight
+        )
+        .unwrap();
+    }
+    out
+}
+
+/// A human-readable summary and command table of one simulation. At most `rows` commands
+/// are listed (evenly spaced); `--json` or `--out` give all of them.
+pub fn simulation_text(name: &str, layout: &Layout, kin: &Kinematics, sim: &Simulation, rows: usize) -> String {
+    let mut out = String::new();
+    let s = &sim.summary;
+    writeln!(out, "== {name}: {} contacts, r = {} m", layout.len(), layout.radius).unwrap();
+    out.push_str(&contact_lines(layout));
+    writeln!(
+        out,
+        "   slip: peak {:.4} m/s, mean {:.4}, rms {:.4}; slip ratio peak {}, mean {}",
+        s.peak_slip,
+        s.mean_slip,
+        s.rms_slip,
+        fmt_opt(s.peak_slip_ratio, 4),
+        fmt_opt(s.mean_slip_ratio, 4)
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "   speed {:.4}..{:.4} m/s, transmission {}..{}, max heading error {}°",
+        s.min_speed,
+        s.max_speed,
+        fmt_opt(s.min_transmission, 4),
+        fmt_opt(s.max_transmission, 4),
+        fmt_opt(s.max_heading_error, 3)
+    )
+    .unwrap();
+    writeln!(
+        out,
+        "   K: rank {}, condition {}; no-slip input space dimension {}",
+        s.rank,
+        fmt_opt(s.condition, 4),
+        s.no_slip_dimension
+    )
+    .unwrap();
+    let free = slip_free(kin);
+    let headings = if free.all_headings {
+        "every heading".to_string()
+    } else if free.headings.is_empty() {
+        "none".to_string()
+    } else {
+        headings_list(&free.headings)
+    };
+    writeln!(out, "   slip-free travel directions: {headings}").unwrap();
+    if s.infeasible_commands > 0 {
+        writeln!(
+            out,
+            "   {} wanted motions cannot be produced by this layout (marked infeasible)",
+            s.infeasible_commands
+        )
+        .unwrap();
+    }
+    for w in warnings(kin) {
+        writeln!(out, "   warning: {w}").unwrap();
+    }
+    out.push_str(&command_table(sim, rows));
+    out
+}
+
+fn command_table(sim: &Simulation, rows: usize) -> String {
+    let mut out = String::new();
+    if sim.is_empty() || rows == 0 {
+        return out;
+    }
+    let n = sim.roller_speeds(0).len();
+    write!(out, "   {:>8} {:>9}", "heading", "dir").unwrap();
+    write!(out, " {:>9} {:>9} {:>9} {:>8}", "ω_x", "ω_y", "ω_z", "‖V‖").unwrap();
+    for i in 1..=n.min(6) {
+        write!(out, " {:>9}", format!("‖ζ{i}‖")).unwrap();
+    }
+    out.push('\n');
+    let step = sim.len().div_ceil(rows).max(1);
+    for k in (0..sim.len()).step_by(step) {
+        let c = command_json(sim, k, true);
+        write!(out, "   {:>8} {:>9}", fmt_opt(c.heading, 2), fmt_opt(c.direction, 3)).unwrap();
+        write!(out, " {:>9.4} {:>9.4} {:>9.4} {:>8.4}", c.omega[0], c.omega[1], c.omega[2], c.speed).unwrap();
+        let sticks = c.sticking.clone().unwrap_or_default();
+        for (i, sp) in c.slip_speed.iter().enumerate().take(6) {
+            let mark = if sticks.get(i) == Some(&true) { "*" } else { " " };
+            write!(out, " {sp:>8.4}{mark}").unwrap();
+        }
+        if c.feasible == Some(false) {
+            out.push_str("  infeasible");
+        }
+        out.push('\n');
+    }
+    if sim.sticking(0).is_some() {
+        out.push_str("   (* the contact sticks)\n");
+    }
+    if step > 1 {
+        writeln!(out, "   (1 in {step} of {} commands shown; --json or --out DIR for all)", sim.len()).unwrap();
+    }
+    out
+}
+
+/// The paper's slip table (paper §3) as text.
+pub fn paper_text(patterns: &[PatternResult]) -> String {
+    let mut out = String::from(
+        "Paper §3: three constraint rollers at azimuths 30°, 150°, 270°, ψ = 0, 1 m/s over 360 headings\n",
+    );
+    for p in patterns {
+        writeln!(
+            out,
+            "Pattern {:<4} elevation {:>4.1}°   travel speed {:.4}..{:.4} m/s",
+            p.name, p.elevation, p.speed.min, p.speed.max
+        )
+        .unwrap();
+        for (i, r) in p.rollers.iter().enumerate() {
+            writeln!(
+                out,
+                "   roller {}: min slip {:.4} m/s at {}   max slip {:.4} m/s at {}",
+                i + 1,
+                r.min_slip,
+                headings_list(&r.min_at),
+                r.max_slip,
+                headings_list(&r.max_at)
+            )
+            .unwrap();
+        }
+    }
+    out
+}
+
+fn headings_list(at: &[f64]) -> String {
+    if at.len() > 8 {
+        return format!("every heading ({} samples)", at.len());
+    }
+    let degrees = |h: f64| if (h - h.round()).abs() < 1e-9 { format!("{}°", h.round()) } else { format!("{h:.3}°") };
+    let list: Vec<String> = at.iter().map(|h| degrees(*h)).collect();
+    list.join(", ")
+}
+
+/// A human-readable report of one search.
+pub fn optimize_text(name: &str, design: &Design, result: &DesignResult, elapsed_s: f64) -> String {
+    let mut out = String::new();
+    let b = &result.best;
+    let verdict = if b.feasible() { "best feasible layout" } else { "NO FEASIBLE LAYOUT FOUND; closest" };
+    writeln!(out, "== {name}: {verdict}, {} {:.6}", design.objective.name(), b.objective).unwrap();
+    writeln!(out, "   {} evaluations in {elapsed_s:.3} s; {}", result.evaluations, result.status).unwrap();
+    out.push_str(&contact_lines(&b.layout));
+    if let Some(s) = &b.summary {
+        writeln!(
+            out,
+            "   slip ratio peak {}, mean {}, rms {}; transmission {}..{}; separation {}°",
+            fmt_opt(s.peak_slip_ratio, 4),
+            fmt_opt(s.mean_slip_ratio, 4),
+            fmt_opt(s.rms_slip_ratio, 4),
+            fmt_opt(s.min_transmission, 4),
+            fmt_opt(s.max_transmission, 4),
+            fmt_opt(b.layout.min_separation().map(f64::to_degrees), 2)
+        )
+        .unwrap();
+    }
+    if !b.feasible() {
+        writeln!(out, "   constraint violation {:.4}", b.violation).unwrap();
+    }
+    if result.candidates.len() > 1 {
+        writeln!(out, "   other distinct candidates:").unwrap();
+        for c in &result.candidates[1..] {
+            let angles: Vec<String> = c.params.iter().map(|x| format!("{:.2}°", x.to_degrees())).collect();
+            let state = if c.feasible() { "" } else { " (infeasible)" };
+            writeln!(out, "     {:.6}{state}  [{}]", c.objective, angles.join(", ")).unwrap();
+        }
+    }
+    out
+}
