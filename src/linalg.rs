@@ -1,44 +1,187 @@
-//! Small dense linear algebra shared by the models: the rank rule and pseudo-inverses of
-//! 3×3 symmetric positive semi-definite matrices (docs/models.md, "Least squares").
+//! Small dense linear algebra shared by the models (docs/models.md, "Least squares"): the one
+//! rank rule of the library, least squares on stacked systems of three unknowns by a thin SVD
+//! (faer), and the closed forms that stand in for it where they are provably as accurate.
+//!
+//! A least-squares problem min ‖A x − b‖ over x ∈ ℝ³ with A of m rows is solved from the SVD
+//! A = U Σ Vᵀ, x = V Σ⁻¹ Uᵀ b, whose error grows like ε·κ(A). The normal equations
+//! (AᵀA) x = Aᵀ b lose ε·κ(A)² instead, so they are used only where κ(AᵀA) is provably ≤
+//! [`CLOSED_FORM_CONDITION`] (then κ(A) ≤ 10 and both errors are below 100 ε κ(A)).
 
-use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use faer::Mat;
+use nalgebra::{Matrix3, Vector3};
 
-/// Eigenvalues at or below this fraction of the largest count as zero (rank decisions).
-pub const RANK_TOL: f64 = 1e-12;
-
-/// det(G) ≥ WELL_POSED · (tr G / 3)³ means every eigenvalue of the positive semi-definite G
-/// is at least 10⁻³/27 of the largest: G is regular and the closed-form inverse is accurate.
-const WELL_POSED: f64 = 1e-3;
-
-/// Rank-aware pseudo-inverse of a symmetric positive semi-definite 3×3 matrix, and the unit
-/// eigenvectors of its null space. Well-conditioned matrices take the closed-form inverse;
-/// the others an eigendecomposition with the relative cut-off [`RANK_TOL`].
-pub fn pseudo_inverse(g: &Matrix3<f64>) -> (Matrix3<f64>, Vec<Vector3<f64>>) {
-    let mean = g.trace() / 3.0;
-    let well_posed = mean > 0.0 && g.determinant() >= WELL_POSED * mean * mean * mean;
-    if well_posed && let Some(inv) = g.try_inverse() {
-        return (inv, Vec::new());
-    }
-    let eig = SymmetricEigen::new(*g);
-    let largest = eig.eigenvalues.max();
-    let mut pinv = Matrix3::zeros();
-    let mut null = Vec::new();
-    for k in 0..3 {
-        let u: Vector3<f64> = eig.eigenvectors.column(k).into();
-        let lambda = eig.eigenvalues[k];
-        if largest > 0.0 && lambda > largest * RANK_TOL {
-            pinv += u * u.transpose() / lambda;
-        } else {
-            // A direction has no sign: make its largest component positive, for stable reports.
-            let big = u.iamax();
-            null.push(if u[big] < 0.0 { -u } else { u }.map(|x| if x.abs() < 1e-12 { 0.0 } else { x }));
-        }
-    }
-    (pinv, null)
+/// The rank rule: of the singular values σ_1 ≥ σ_2 ≥ σ_3 of a matrix with `rows` rows, σ_k
+/// counts when σ_k > max(rows, 3) · ε · σ_1 (ε the machine epsilon): the size of the
+/// round-off an SVD leaves on a zero singular value. Returns that cut-off.
+pub fn rank_cutoff(rows: usize, sigma_max: f64) -> f64 {
+    rows.max(3) as f64 * f64::EPSILON * sigma_max
 }
 
-/// Null space of Σ w_i w_iᵀ over the given vectors, as orthonormal columns (all of ℝ³ if none).
+/// The number of singular values (descending) above the [`rank_cutoff`].
+pub fn rank(sigma: &[f64; 3], rows: usize) -> usize {
+    let cut = rank_cutoff(rows, sigma[0]);
+    sigma.iter().filter(|&&s| s > 0.0 && s > cut).count()
+}
+
+/// κ(AᵀA) bound below which the closed forms on the 3×3 Gram matrix are used.
+pub const CLOSED_FORM_CONDITION: f64 = 100.0;
+
+/// True when the symmetric positive semi-definite G is provably well conditioned:
+/// λ_max ≤ tr G and λ_min ≥ det G / (tr G / 2)², so tr(G)³ ≤ 4 κ det G bounds κ(G) by
+/// [`CLOSED_FORM_CONDITION`].
+pub fn well_conditioned(g: &Matrix3<f64>) -> bool {
+    let (t, d) = (g.trace(), g.determinant());
+    t > 0.0 && d > 0.0 && t * t * t <= 4.0 * CLOSED_FORM_CONDITION * d
+}
+
+/// The Gram matrix AᵀA = Σ a_k a_kᵀ of a stack of rows.
+pub fn gram(rows: &[Vector3<f64>]) -> Matrix3<f64> {
+    rows.iter().fold(Matrix3::zeros(), |g, a| g + a * a.transpose())
+}
+
+/// The thin SVD A = U Σ Vᵀ of the m×3 matrix whose rows are given, singular values descending.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Svd {
+    /// σ_1 ≥ σ_2 ≥ σ_3 ≥ 0 (zeros when there are fewer than three rows).
+    pub sigma: [f64; 3],
+    /// Right singular vectors v_k (unit), in the order of `sigma`.
+    pub v: [Vector3<f64>; 3],
+    /// Row i of U (the first three columns), for each row of A.
+    pub u: Vec<[f64; 3]>,
+    /// The rank by the [`rank_cutoff`].
+    pub rank: usize,
+}
+
+impl Svd {
+    /// The thin SVD of the stack (faer). A stack of fewer than three rows is padded with zero
+    /// rows, which change neither Σ nor V.
+    pub fn of_rows(rows: &[Vector3<f64>]) -> Self {
+        let m = rows.len();
+        let padded = m.max(3);
+        let a = Mat::<f64>::from_fn(padded, 3, |i, j| if i < m { rows[i][j] } else { 0.0 });
+        let Ok(svd) = a.thin_svd() else {
+            // faer reports no convergence only for non-finite input: nothing is determined.
+            return Svd::nothing(m);
+        };
+        let s = svd.S().column_vector();
+        let mut order = [0usize, 1, 2];
+        order.sort_by(|&p, &q| s[q].total_cmp(&s[p]));
+        let sigma = order.map(|k| s[k].max(0.0));
+        let v = order.map(|k| Vector3::new(svd.V()[(0, k)], svd.V()[(1, k)], svd.V()[(2, k)]));
+        let u = (0..m).map(|i| order.map(|k| svd.U()[(i, k)])).collect();
+        let rank = if sigma.iter().all(|x| x.is_finite()) { rank(&sigma, m) } else { 0 };
+        Svd { sigma, v, u, rank }
+    }
+
+    /// The SVD of a stack that determines nothing (m rows, all zero).
+    fn nothing(m: usize) -> Self {
+        let v = [Vector3::x(), Vector3::y(), Vector3::z()];
+        Svd { sigma: [0.0; 3], v, u: vec![[0.0; 3]; m], rank: 0 }
+    }
+
+    /// Unit vectors spanning the null space (the v_k beyond the rank), each with its largest
+    /// component made positive and round-off entries (< 1e-12) zeroed, for stable reports.
+    pub fn null_space(&self) -> Vec<Vector3<f64>> {
+        self.v[self.rank..].iter().map(signed_direction).collect()
+    }
+
+    /// (AᵀA)⁺ = Σ_{k ≤ rank} v_k v_kᵀ / σ_k².
+    pub fn gram_pseudo_inverse(&self) -> Matrix3<f64> {
+        (0..self.rank)
+            .fold(Matrix3::zeros(), |p, k| p + self.v[k] * self.v[k].transpose() / (self.sigma[k] * self.sigma[k]))
+    }
+
+    /// A⁺ applied to the unit vector of row `i`: Σ_{k ≤ rank} v_k U_ik / σ_k.
+    pub fn pseudo_inverse_column(&self, i: usize) -> Vector3<f64> {
+        (0..self.rank).fold(Vector3::zeros(), |x, k| x + self.v[k] * (self.u[i][k] / self.sigma[k]))
+    }
+
+    /// σ_1 / σ_rank, `None` for rank 0.
+    pub fn condition(&self) -> Option<f64> {
+        (self.rank > 0).then(|| self.sigma[0] / self.sigma[self.rank - 1])
+    }
+}
+
+/// A direction has no sign: make its largest component positive and zero round-off entries.
+fn signed_direction(u: &Vector3<f64>) -> Vector3<f64> {
+    let big = u.iamax();
+    let u = if u[big] < 0.0 { -u } else { *u };
+    u.map(|x| if x.abs() < 1e-12 { 0.0 } else { x })
+}
+
+/// (AᵀA)⁺ and the null space of A for a stack of rows: the closed-form inverse of the Gram
+/// matrix where it is [`well_conditioned`], else the SVD with the rank rule.
+pub fn gram_pseudo_inverse(rows: &[Vector3<f64>]) -> (Matrix3<f64>, Vec<Vector3<f64>>) {
+    let g = gram(rows);
+    if well_conditioned(&g)
+        && let Some(inv) = g.try_inverse()
+    {
+        return (inv, Vec::new());
+    }
+    let svd = Svd::of_rows(rows);
+    (svd.gram_pseudo_inverse(), svd.null_space())
+}
+
+/// The null space of the stack whose rows are `vectors`, as orthonormal columns (all of ℝ³
+/// when there are none).
 pub fn common_orthogonal(vectors: impl Iterator<Item = Vector3<f64>>) -> Vec<Vector3<f64>> {
-    let gram = vectors.fold(Matrix3::zeros(), |acc, w| acc + w * w.transpose());
-    pseudo_inverse(&gram).1
+    gram_pseudo_inverse(&vectors.collect::<Vec<_>>()).1
+}
+
+/// Singular values (descending) of the stack: from the eigenvalues of its Gram matrix where
+/// they resolve every σ (all eigenvalues ≥ 1e-8 λ_max, so each σ is accurate to 1e-8
+/// relative and far above the [`rank_cutoff`]), else from the SVD.
+pub fn singular_values(rows: &[Vector3<f64>]) -> [f64; 3] {
+    let mut l: Vec<f64> = gram(rows).symmetric_eigenvalues().iter().copied().collect();
+    l.sort_by(|a, b| b.total_cmp(a));
+    if l[0] > 0.0 && l[2] >= 1e-8 * l[0] {
+        return [l[0].sqrt(), l[1].sqrt(), l[2].sqrt()];
+    }
+    Svd::of_rows(rows).sigma
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_svd_solves_a_badly_conditioned_stack_to_eps_kappa() {
+        // Rows spanning ℝ³ with σ_3 / σ_1 = 1e-10: x = A⁺ (A x*) recovers x* to ~ε κ.
+        let rows = [Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 1.0, 0.0), Vector3::new(0.0, 1.0, 1e-10)];
+        let svd = Svd::of_rows(&rows);
+        assert_eq!(svd.rank, 3);
+        let want = Vector3::new(1.0, -2.0, 3.0);
+        let x = (0..3).fold(Vector3::zeros(), |x, i| x + svd.pseudo_inverse_column(i) * rows[i].dot(&want));
+        let kappa = svd.condition().unwrap();
+        assert!(kappa > 1e10 && kappa < 1e11, "{kappa}");
+        assert!((x - want).norm() / want.norm() <= 100.0 * f64::EPSILON * kappa, "{x:?}");
+    }
+
+    #[test]
+    fn exactly_dependent_rows_lose_rank_and_name_the_null_direction() {
+        let rows = [Vector3::new(1.0, 1.0, 0.0), Vector3::new(2.0, 2.0, 0.0), Vector3::new(0.0, 0.0, 3.0)];
+        let svd = Svd::of_rows(&rows);
+        assert_eq!(svd.rank, 2);
+        let null = svd.null_space();
+        let want = Vector3::new(1.0, -1.0, 0.0).normalize();
+        assert_eq!(null.len(), 1);
+        assert!((null[0].dot(&want).abs() - 1.0).abs() < 1e-12, "{null:?}");
+        assert!(Svd::of_rows(&[]).null_space().len() == 3);
+    }
+
+    #[test]
+    fn the_closed_form_is_taken_only_below_its_condition_bound() {
+        let g = |l: [f64; 3]| Matrix3::from_diagonal(&Vector3::from(l));
+        assert!(well_conditioned(&g([1.0, 1.0, 1.0])));
+        assert!(well_conditioned(&g([4.0, 2.0, 1.0])));
+        assert!(!well_conditioned(&g([1.0, 1.0, 1e-3])));
+        // Whatever the eigenvalues, acceptance proves κ ≤ CLOSED_FORM_CONDITION.
+        for k in 0..200 {
+            let t = k as f64 / 199.0;
+            let l = [1.0, 0.5 + 0.5 * t, 10f64.powf(-3.0 * t)];
+            if well_conditioned(&g(l)) {
+                assert!(l[0] / l[2] <= CLOSED_FORM_CONDITION, "{l:?}");
+            }
+        }
+    }
 }

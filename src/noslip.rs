@@ -7,14 +7,11 @@
 //! driven axes η_iᵀ, and u is free on the passive supports, whose speed acts on nothing.
 
 use faer::Mat;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 use crate::geometry::degrees_in_circle;
-use crate::linalg::common_orthogonal;
+use crate::linalg::{common_orthogonal, rank, rank_cutoff, singular_values};
 use crate::model::Kinematics;
-
-/// Relative cut-off on eigenvalues of MᵀM (σ² of M) below which a direction counts as zero.
-const TOL: f64 = 1e-12;
 
 /// M = H W as rows m_j = (⟨η_j, w_a⟩)_a over the driven contacts j, and the driven indices.
 fn driven_rows(kin: &Kinematics) -> (Vec<usize>, Vec<Vector3<f64>>, usize) {
@@ -33,13 +30,11 @@ fn driven_rows(kin: &Kinematics) -> (Vec<usize>, Vec<Vector3<f64>>, usize) {
     (indices, rows, w.len())
 }
 
-/// Dimension of the no-slip input space: rank(H W) plus the number of supports.
+/// Dimension of the no-slip input space: rank(H W) (the library's rank rule) plus the number
+/// of supports.
 pub fn no_slip_dimension(kin: &Kinematics) -> usize {
-    let (_, rows, _) = driven_rows(kin);
-    let mtm = rows.iter().fold(Matrix3::zeros(), |acc, m| acc + m * m.transpose());
-    let eig = mtm.symmetric_eigenvalues();
-    let largest = eig.max();
-    let rank = eig.iter().filter(|&&l| largest > 0.0 && l > largest * TOL).count();
+    let (_, rows, k) = driven_rows(kin);
+    let rank = if k == 0 { 0 } else { rank(&singular_values(&rows), rows.len()) };
     rank + supports(kin)
 }
 
@@ -57,9 +52,9 @@ pub fn no_slip_basis(kin: &Kinematics) -> Vec<Vec<f64>> {
         let m = Mat::<f64>::from_fn(rows.len(), k, |j, a| rows[j][a]);
         if let Ok(svd) = m.thin_svd() {
             let s = svd.S().column_vector();
-            let largest = s[0];
+            let cut = rank_cutoff(rows.len(), s[0]);
             for a in 0..s.nrows() {
-                if largest > 0.0 && s[a] * s[a] > largest * largest * TOL {
+                if s[0] > 0.0 && s[a] > cut {
                     let mut v = vec![0.0; n];
                     for (j, &i) in indices.iter().enumerate() {
                         v[i] = svd.U()[(j, a)];

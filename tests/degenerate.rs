@@ -9,10 +9,11 @@ use std::fs;
 use assert_cmd::Command;
 use serde_json::Value;
 
-/// Fields that may be null: undefined ratios and directions, K = 0.
-const OPTIONAL: [&str; 8] = [
+/// Fields that may be null: undefined ratios and directions, K = 0, undetermined ω.
+const OPTIONAL: [&str; 9] = [
     "direction",
     "condition",
+    "condition_stacked",
     "peak_slip_ratio",
     "mean_slip_ratio",
     "rms_slip_ratio",

@@ -51,15 +51,14 @@ proptest! {
         let kin = Kinematics::new(&layout);
         // Both sides use a rank cut-off; compare only where the rank decision is clear.
         let s = kin.singular_values();
-        prop_assume!(s[0] == 0.0 || s.iter().all(|&x| x == 0.0 || x > 1e-4 * s[0]));
+        let zero = spheredrive::linalg::rank_cutoff(layout.len(), s[0]);
+        prop_assume!(s[0] == 0.0 || s.iter().all(|&x| x <= zero || x > 1e-4 * s[0]));
         let want = reference_omega(&layout, &v);
         let got = kin.omega(&v);
         let scale = want.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-        // Solving through the 3×3 normal matrix loses about κ(K)² ε (κ ≤ 1e4 here).
-        let kappa = kin.condition().unwrap_or(1.0);
-        let tol = (1e-9 + 1e-15 * kappa * kappa) * scale;
+        let tol = 1e-12 * scale;
         for k in 0..3 {
-            prop_assert!((got[k] - want[k]).abs() <= tol, "{:?} vs {:?} (κ {kappa:.3e})", got, want);
+            prop_assert!((got[k] - want[k]).abs() <= tol, "{:?} vs {:?} (κ {:?})", got, want, kin.stacked_condition());
         }
     }
 }

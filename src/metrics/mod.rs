@@ -183,6 +183,9 @@ pub struct Summary {
     pub rank: usize,
     /// σ_max / σ_min of K over its non-zero singular values.
     pub condition: Option<f64>,
+    /// σ_max / σ_min of the stacked least-squares system (docs/models.md, "Least squares");
+    /// `null` when a direction of ω is undetermined.
+    pub condition_stacked: Option<f64>,
     /// Dimension of the no-slip input space.
     pub no_slip_dimension: usize,
     /// Wanted motions the layout cannot produce (`exact` drive); 0 under `tangent`.
@@ -211,6 +214,7 @@ impl Summary {
             max_heading_error: motion(t.min_heading_cos.clamp(-1.0, 1.0).acos().to_degrees()),
             rank,
             condition,
+            condition_stacked: kin.stacked_condition(),
             no_slip_dimension: no_slip_dimension(kin),
             infeasible_commands: stats.infeasible,
         }

@@ -124,7 +124,8 @@ pub fn outcome_json(o: &Outcome, radius: f64, exact: bool) -> CommandJson {
 
 /// Why a wanted motion is infeasible, with how far the speeds given instead miss it.
 fn miss_reason(m: &Miss) -> String {
-    let (n, d) = (m.by.norm(), m.by.normalize());
+    // Components that print as 0.0000 print without a sign.
+    let (n, d) = (m.by.norm(), m.by.normalize().map(|x| if x.abs() < 5e-5 { 0.0 } else { x }));
     match m.why {
         Infeasibility::OutOfRange => format!(
             "the layout cannot produce this rotation: ω misses it by {n:.3e} rad/s along [{:.4}, {:.4}, {:.4}], outside the range of K",

@@ -15,31 +15,52 @@ pub use linear::{FEASIBILITY_TOL, LinearResponse};
 
 use super::{Contact, DrivePolicy, Forward, Hold, Infeasibility, SlipLaw, SolveFailure};
 use crate::geometry::Layout;
-use crate::linalg::{RANK_TOL, pseudo_inverse};
+use crate::linalg::{self, Svd, gram_pseudo_inverse, well_conditioned};
 
-/// A layout prepared for the slip laws: its contacts, the layout matrix K and what K says
-/// about the layout (rank, undetermined directions).
+/// A layout prepared for the slip laws: its contacts, the layout matrix K and what the
+/// stacked least-squares system says about the layout (rank, undetermined directions).
 #[derive(Debug, Clone)]
 pub struct Kinematics {
     radius: f64,
     contacts: Vec<Contact>,
     /// Column i of K: the ω produced by unit speed of roller i.
     columns: Vec<Vector3<f64>>,
-    /// Directions of ω on which no contact exerts friction torque (null space of G).
+    /// Directions of ω on which no contact exerts friction torque (null space of A).
     undetermined: Vec<Vector3<f64>>,
+    /// G / r² = AᵀA of the stacked system.
+    gram: Matrix3<f64>,
+    /// The singular values of A (/ r) and its row count, where the SVD was taken.
+    stacked: Option<([f64; 3], usize)>,
 }
 
 impl Kinematics {
-    /// Builds K = −r G⁺ [c_i η_i] with a rank-aware pseudo-inverse of the 3×3 matrix G.
+    /// Builds K from the weighted, projected stacked system (docs/models.md, "Least
+    /// squares"): per contact the rows √c_i Π_i of ζ_i in ω, −√c_i η_iᵀ (drive, driven
+    /// contacts) and √c_i e_iᵀ (lateral, rollers), all / r; the right-hand side of the drive
+    /// row is √c_i v_i / r. Then ω = A⁺ b, K_i = (√c_i / r) A⁺ e_(drive row of i), by a thin
+    /// SVD with the library's rank rule. Where G = AᵀA is provably well conditioned the
+    /// closed form K = −r G⁻¹ [c_i η_i] is as accurate and is taken instead.
     pub fn new(layout: &Layout) -> Self {
         let r = layout.radius;
         let contacts: Vec<Contact> = layout.rollers.iter().map(|roller| Contact::new(roller, r)).collect();
-        // G / r², so that the tolerance does not depend on the units of r.
         let gram = contacts.iter().fold(Matrix3::zeros(), |g, c| g + c.gram());
-        let (pinv, undetermined) = pseudo_inverse(&gram);
-        let column = |c: &Contact| if c.is_driven() { pinv * c.frame.axis * (-c.weight / r) } else { Vector3::zeros() };
-        let columns = contacts.iter().map(column).collect();
-        Kinematics { radius: r, contacts, columns, undetermined }
+        if well_conditioned(&gram)
+            && let Some(inv) = gram.try_inverse()
+        {
+            let column =
+                |c: &Contact| if c.is_driven() { inv * c.frame.axis * (-c.weight / r) } else { Vector3::zeros() };
+            let columns = contacts.iter().map(column).collect();
+            return Kinematics { radius: r, contacts, columns, undetermined: Vec::new(), gram, stacked: None };
+        }
+        let (rows, drive_rows) = stacked_rows(&contacts);
+        let svd = Svd::of_rows(&rows);
+        let column = |(c, row): (&Contact, &Option<usize>)| match row {
+            Some(k) => svd.pseudo_inverse_column(*k) * (c.weight.sqrt() / r),
+            None => Vector3::zeros(),
+        };
+        let columns = contacts.iter().zip(&drive_rows).map(column).collect();
+        let stacked = Some((svd.sigma, rows.len()));
+        Kinematics { radius: r, contacts, columns, undetermined: svd.null_space(), gram, stacked }
     }
 
     /// Sphere radius r.
@@ -90,20 +111,31 @@ impl Kinematics {
         outside > 1e-9 * omega_d.norm().max(f64::MIN_POSITIVE)
     }
 
-    /// Singular values of K, largest first (from the eigenvalues of K Kᵀ).
+    /// Singular values of K, largest first ([`linalg::singular_values`] of its columns).
     pub fn singular_values(&self) -> [f64; 3] {
-        let kkt = self.columns.iter().fold(Matrix3::zeros(), |acc, k| acc + k * k.transpose());
-        let mut s: Vec<f64> = kkt.symmetric_eigenvalues().iter().map(|l| l.max(0.0).sqrt()).collect();
-        s.sort_by(|a, b| b.total_cmp(a));
-        [s[0], s[1], s[2]]
+        linalg::singular_values(&self.columns)
     }
 
-    /// Rank of K (how many independent ω directions the roller speeds produce) and
-    /// σ_max / σ_min over its non-zero singular values (1 = isotropic; `None` if K = 0).
+    /// Rank of K (how many independent ω directions the roller speeds produce, by the
+    /// library's rank rule, [`linalg::rank_cutoff`]) and σ_max / σ_min over its non-zero
+    /// singular values (1 = isotropic; `None` if K = 0).
     pub fn rank_and_condition(&self) -> (usize, Option<f64>) {
         let s = self.singular_values();
-        let rank = s.iter().filter(|&&x| x > 0.0 && x > s[0] * RANK_TOL.sqrt()).count();
+        let rank = linalg::rank(&s, self.columns.len());
         (rank, (rank > 0).then(|| s[0] / s[rank - 1]))
+    }
+
+    /// σ_max / σ_min of the stacked least-squares system A (`None` when A has rank < 3 or no
+    /// rows): how close the layout is to leaving a direction of ω undetermined.
+    pub fn stacked_condition(&self) -> Option<f64> {
+        let sigma = match self.stacked {
+            Some((sigma, rows)) => (linalg::rank(&sigma, rows) == 3).then_some(sigma)?,
+            None => {
+                let l = self.gram.symmetric_eigenvalues();
+                [l.max().max(0.0).sqrt(), 0.0, l.min().max(0.0).sqrt()]
+            }
+        };
+        (sigma[2] > 0.0).then(|| sigma[0] / sigma[2])
     }
 
     /// Rank of K.
@@ -139,12 +171,32 @@ impl Kinematics {
 
     /// E D⁺ (symmetric factors, so (D⁺E)ᵀ) with D = Σ c_i η_i η_iᵀ (driven contacts) and
     /// E = Σ c_i e_i e_iᵀ (rollers): the change of the tangent speeds that makes the drive
-    /// torques balance the lateral friction of the rollers at ω = ω_d.
+    /// torques balance the lateral friction of the rollers at ω = ω_d. D⁺ comes from the
+    /// stack of rows √c_i η_iᵀ under the library's rank rule.
     fn exact_correction(&self) -> Matrix3<f64> {
-        let d = self.contacts.iter().fold(Matrix3::zeros(), |m, c| m + c.drive_gram());
+        let drive: Vec<Vector3<f64>> =
+            self.contacts.iter().filter(|c| c.is_driven()).map(|c| c.frame.axis * c.weight.sqrt()).collect();
         let e = self.contacts.iter().fold(Matrix3::zeros(), |m, c| m + c.lateral_gram());
-        e * pseudo_inverse(&d).0
+        e * gram_pseudo_inverse(&drive).0
     }
+}
+
+/// The rows of the stacked system A / r (docs/models.md, "Least squares"), and for each contact
+/// the index of its drive row (`None` for supports).
+fn stacked_rows(contacts: &[Contact]) -> (Vec<Vector3<f64>>, Vec<Option<usize>>) {
+    let mut rows = Vec::with_capacity(2 * contacts.len());
+    let mut drive = Vec::with_capacity(contacts.len());
+    for c in contacts {
+        let w = c.weight.sqrt();
+        drive.push(c.is_driven().then(|| {
+            rows.push(-c.frame.axis * w);
+            rows.len() - 1
+        }));
+        if let Some(e) = c.lateral_direction() {
+            rows.push(e * w);
+        }
+    }
+    (rows, drive)
 }
 
 /// The paper's viscous law: ω = argmin Σ c_i ‖Π_i ζ_i‖², solved by ω = K v.
