@@ -12,10 +12,13 @@
 //! 4. [`noslip`]: the no-slip input space of a layout.
 //! 5. [`metrics`]: summaries, the column-wise lanes, metrics over every heading at once.
 //! 6. [`simulation`]: a command set run on a layout under a model, with its summary.
-//! 7. [`design`]: parameter space, constraints, objective and the argmin search.
-//! 8. [`problem`]: YAML text → a validated problem (layouts or a design), located errors.
-//! 9. [`paper`], [`compare`]: the paper's simulation and candidate rankings.
-//! 10. [`report`], [`export`]: JSON, CSV, text, report pages, SVG figures; MuJoCo MJCF.
+//! 7. [`tolerance`]: mounting tolerances and friction spread: the tolerance box, seeded
+//!    deviation samples, statistics, the worst case and the sensitivities of a layout.
+//! 8. [`design`]: parameter space, constraints, objective and the argmin search; robust
+//!    design over a tolerance box.
+//! 9. [`problem`]: YAML text → a validated problem (layouts or a design), located errors.
+//! 10. [`paper`], [`compare`]: the paper's simulation and candidate rankings.
+//! 11. [`report`], [`export`]: JSON, CSV, text, report pages, SVG figures; MuJoCo MJCF.
 //!
 //! Data flows the other way: a problem file becomes layouts and commands, the model solves
 //! each command, the metrics sum the outcomes, and the reports write them. The library never
@@ -49,6 +52,8 @@ pub mod noslip;
 pub mod metrics;
 
 pub mod simulation;
+
+pub mod tolerance;
 
 pub mod design;
 

@@ -14,6 +14,7 @@ const FLOORS: &[&[&str]] = &[
     &["noslip"],
     &["metrics"],
     &["simulation"],
+    &["tolerance"],
     &["design"],
     &["problem"],
     &["compare", "paper"],

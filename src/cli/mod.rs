@@ -13,6 +13,7 @@ mod optimize;
 mod paper;
 mod simulate;
 mod stream;
+mod tolerance;
 
 /// A failure, with the exit code it maps to.
 #[derive(Debug)]
@@ -119,6 +120,23 @@ enum Command {
         #[command(subcommand)]
         what: export::Export,
     },
+    /// How much each layout's slip grows under its `tolerances:`: the spread over seeded
+    /// samples, the worst case over the tolerance box, and the sensitivities.
+    Tolerance {
+        /// Problem file (YAML) with a `tolerances:` section.
+        file: PathBuf,
+        #[command(flatten)]
+        output: Output,
+        /// Deviation samples per layout (1 to 1,000,000).
+        #[arg(long, default_value_t = 1000)]
+        samples: usize,
+        /// Seed of the samples: the same seed gives the same result.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Validate problem files without running them.
     Check {
         /// Problem files (YAML).
@@ -143,6 +161,9 @@ pub fn run() -> Result<(), Failure> {
         Command::Simulate { file, output, rows } => simulate::run(&file, &output, rows, simulate::Direction::Forward),
         Command::Inverse { file, output, rows } => simulate::run(&file, &output, rows, simulate::Direction::Inverse),
         Command::Check { files } => check::run(&files),
+        Command::Tolerance { file, output, samples, seed, quiet } => {
+            tolerance::run(&file, &output, samples, seed, quiet)
+        }
         Command::Compare { files, output } => compare::run(&files, &output),
         Command::Export { what } => export::run(&what),
         Command::Optimize { file, output, seed, quiet, sweep } => {

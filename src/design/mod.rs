@@ -3,8 +3,10 @@
 //!
 //! A [`Design`] names a layout template whose angles are fixed or free in a range, the
 //! constraints, the objective and the solver settings. [`Design::evaluate`] scores one
-//! parameter vector; [`search::optimize`] finds the best.
+//! parameter vector; [`search::optimize`] finds the best. With `design.robust` every design
+//! is also scored over its tolerance box ([`robust`]).
 
+pub mod robust;
 pub mod search;
 
 use serde::Serialize;
@@ -15,6 +17,7 @@ use crate::metrics::Summary;
 use crate::model::{Kinematics, Model};
 use crate::names::{Keyword, keywords};
 use crate::simulation::summarize;
+pub use robust::Robust;
 
 /// An angle of the template (radians): fixed, or free within [lo, hi].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -198,6 +201,8 @@ pub struct Design {
     pub commands: CommandSet,
     /// Slip model and drive policy.
     pub model: Model,
+    /// `design.robust`: score every design over its tolerance box.
+    pub robust: Option<Robust>,
 }
 
 /// Designs that violate a constraint cost this much more than any feasible one.
@@ -212,9 +217,12 @@ pub struct Evaluation {
     pub layout: Layout,
     /// Metrics over the command set (`None` if the friction solve failed).
     pub summary: Option<Summary>,
-    /// The objective (slip ratio).
+    /// The objective (slip ratio) of the nominal layout.
     pub objective: f64,
+    /// Under `design.robust`: the statistic of the objective over the tolerance box.
+    pub robust_objective: Option<f64>,
     /// Total constraint violation (degrees, or 100 × transmission shortfall); 0 = feasible.
+    /// Under `design.robust` the constraints over the whole tolerance box.
     pub violation: f64,
 }
 
@@ -224,9 +232,10 @@ impl Evaluation {
         self.violation == 0.0
     }
 
-    /// What the search minimises: the objective if feasible, else [`INFEASIBLE`] + violation.
+    /// What the search minimises: the (robust) objective if feasible, else [`INFEASIBLE`] +
+    /// violation.
     pub fn cost(&self) -> f64 {
-        if self.feasible() { self.objective } else { INFEASIBLE + self.violation }
+        if self.feasible() { self.robust_objective.unwrap_or(self.objective) } else { INFEASIBLE + self.violation }
     }
 }
 
@@ -269,33 +278,34 @@ impl Design {
         Evaluation { params, ..self.judge(layout) }
     }
 
-    /// Scores a given layout against this design's objective and constraints (no parameters).
+    /// Scores a given layout against this design's objective and constraints (no parameters),
+    /// over the tolerance box under `design.robust`.
     pub fn judge(&self, layout: Layout) -> Evaluation {
         let summary = summarize(&Kinematics::new(&layout), &self.commands, self.model).ok();
-        self.score(layout, summary)
+        self.robust_score(self.score(layout, summary))
     }
 
     /// Scores a layout whose summary over this design's commands is already known (`None`
-    /// when its evaluation failed).
+    /// when its evaluation failed): the nominal layout alone ([`Design::robust_score`] adds
+    /// the tolerance box).
     pub fn score(&self, layout: Layout, summary: Option<Summary>) -> Evaluation {
-        let mut violation = self.geometric_violation(&layout);
-        let objective = match &summary {
-            Some(s) => {
-                violation += s.infeasible_commands as f64;
-                if self.objective == Objective::Condition {
-                    violation += 3usize.saturating_sub(s.rank) as f64;
-                }
-                if let (Some(min), Some(t)) = (self.constraints.min_transmission, s.min_transmission) {
-                    violation += 100.0 * (min - t).max(0.0);
-                }
-                self.objective.of(s)
-            }
-            None => {
-                violation += INFEASIBLE;
-                f64::INFINITY
-            }
-        };
-        Evaluation { params: Vec::new(), layout, summary, objective, violation }
+        let (objective, violation) = self.rate(summary.as_ref());
+        let violation = violation + self.geometric_violation(&layout);
+        Evaluation { params: Vec::new(), layout, summary, objective, robust_objective: None, violation }
+    }
+
+    /// The objective and the constraint violation that a summary decides (infeasible
+    /// commands, rank under `condition`, transmission; [`INFEASIBLE`] when it is missing).
+    fn rate(&self, summary: Option<&Summary>) -> (f64, f64) {
+        let Some(s) = summary else { return (f64::INFINITY, INFEASIBLE) };
+        let mut violation = s.infeasible_commands as f64;
+        if self.objective == Objective::Condition {
+            violation += 3usize.saturating_sub(s.rank) as f64;
+        }
+        if let (Some(min), Some(t)) = (self.constraints.min_transmission, s.min_transmission) {
+            violation += 100.0 * (min - t).max(0.0);
+        }
+        (self.objective.of(s), violation)
     }
 
     /// Holding and separation shortfalls in degrees.

@@ -77,6 +77,15 @@ fn record(history: &mut Vec<(usize, f64)>, count: &mut usize, costs: &[f64], chu
 /// Fails only when the solver settings are outside their ranges ([`super::SolverSettings::validate`]).
 pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<DesignResult, SettingsError> {
     design.solver.validate()?;
+    // Robust designs score over deviations drawn from the solver's seed: draw them once here
+    // when the seed changed since the design was made (`optimize --seed`).
+    let seed = design.solver.seed;
+    let reseeded = design
+        .robust
+        .as_ref()
+        .filter(|r| r.seed() != seed)
+        .map(|r| Design { robust: Some(r.reseeded(seed)), ..design.clone() });
+    let design = reseeded.as_ref().unwrap_or(design);
     let evaluations = AtomicUsize::new(0);
     let (mut history, mut count) = (Vec::new(), 0);
     let bounds = design.bounds();

@@ -3,10 +3,12 @@
 use serde_saphyr::Spanned;
 
 use super::schema::{AngleSpec, ConstraintsSpec, DesignSpec, RollerSpec, SolverSpec, SymmetricSpec};
-use super::{MAX_CONTACTS, ProblemError, keyword, kind, located, weight};
+use super::tolerances::{self, Bound};
+use super::{MAX_CONTACTS, ProblemError, keyword, kind, located, located_at, weight};
 use crate::design::{
-    Angle, Constraints, ITERATIONS, Objective, POPULATION, RESTARTS, RollerTemplate, SolverSettings, Template,
+    Angle, Constraints, ITERATIONS, Objective, POPULATION, RESTARTS, Robust, RollerTemplate, SolverSettings, Template,
 };
+use crate::tolerance::Quantity;
 
 /// The validated parts of `design:` that do not depend on the rest of the file.
 pub struct DesignParts {
@@ -14,6 +16,7 @@ pub struct DesignParts {
     pub constraints: Constraints,
     pub objective: Objective,
     pub solver: SolverSettings,
+    pub robust: Option<Robust>,
 }
 
 impl DesignParts {
@@ -45,12 +48,86 @@ pub fn validate(spec: &Spanned<DesignSpec>) -> Result<DesignParts, ProblemError>
             Template::Symmetric { count, first }
         }
     };
-    Ok(DesignParts {
-        template,
-        constraints: constraints(d.constraints.as_ref())?,
-        objective: objective(d.objective.as_ref())?,
-        solver: solver(d.solver.as_ref())?,
-    })
+    let constraints = constraints(d.constraints.as_ref())?;
+    let solver = solver(d.solver.as_ref())?;
+    let robust = robust(spec, &template, &constraints, solver.seed)?;
+    Ok(DesignParts { template, constraints, objective: objective(d.objective.as_ref())?, solver, robust })
+}
+
+/// `design.robust` with `design.tolerances` (and `design.rollers[i].tolerances`): each needs
+/// the other, and every contact's elevation tolerance must leave a holding angle of its range
+/// whose ± tolerance stays within `holding`.
+fn robust(
+    spec: &Spanned<DesignSpec>,
+    template: &Template,
+    constraints: &Constraints,
+    seed: u64,
+) -> Result<Option<Robust>, ProblemError> {
+    let d = &spec.value;
+    let section = d.tolerances.as_ref().map(|t| tolerances::section(t, "design.tolerances")).transpose()?;
+    let rollers: Vec<&Spanned<RollerSpec>> = d.rollers.as_ref().map_or(Vec::new(), |l| l.value.iter().collect());
+    let count = match template {
+        Template::Symmetric { count, .. } => *count,
+        Template::Rollers(list) => list.len(),
+    };
+    let found = tolerances::for_layout(section.as_ref(), &rollers, count, "design")?;
+    let (box_, written) = match (found, &d.robust) {
+        (None, None) => return Ok(None),
+        (None, Some(r)) => {
+            let message = "design.robust needs design.tolerances: the ± bounds to be robust against, e.g. tolerances: {elevation: 1, tilt: 2}";
+            return Err(located(r, message.into()));
+        }
+        (Some(_), None) => {
+            let at = d.tolerances.as_ref().map_or(spec.referenced, |t| t.referenced);
+            let message = "design.tolerances needs design.robust: what to minimise over them, e.g. robust: {statistic: worst-case, samples: 256}";
+            return Err(located_at(at, message.into()));
+        }
+        (Some(found), Some(_)) => found,
+    };
+    if let Some((lo, hi)) = constraints.holding {
+        fits_holding(template, &written, (lo, hi), spec)?;
+    }
+    let (statistic, samples) = match &d.robust {
+        Some(r) => tolerances::robust(r)?,
+        None => (crate::tolerance::Statistic::WorstCase, tolerances::DEFAULT_ROBUST_SAMPLES),
+    };
+    let robust = Robust::new(box_, statistic, samples, seed).map_err(|e| located(spec, e.to_string()))?;
+    Ok(Some(robust))
+}
+
+/// Every contact has an elevation θ2 in its range with θ2 ± b within `holding`.
+fn fits_holding(
+    template: &Template,
+    written: &[[Bound; 4]],
+    (lo, hi): (f64, f64),
+    spec: &Spanned<DesignSpec>,
+) -> Result<(), ProblemError> {
+    let k = Quantity::CONTACT.iter().position(|q| *q == Quantity::Elevation).unwrap_or(1);
+    let elevations: Vec<Angle> = match template {
+        Template::Symmetric { count, first } => vec![first.elevation; *count],
+        Template::Rollers(list) => list.iter().map(|t| t.elevation).collect(),
+    };
+    for (i, (e, b)) in elevations.iter().zip(written).enumerate() {
+        let (b, at) = (b[k].value, b[k].at.unwrap_or(spec.referenced));
+        let (from, to) = match *e {
+            Angle::Fixed(x) => (x, x),
+            Angle::Free(a, z) => (a, z),
+        };
+        if from.max(lo + b) > to.min(hi - b) + 1e-12 {
+            let deg = |x: f64| crate::geometry::reported_degrees(x);
+            let message = format!(
+                "the elevation tolerance ±{}° of contact {i} is larger than its design range allows: no elevation in [{}, {}] stays within design.constraints.holding [{}, {}] by ±{}°",
+                deg(b),
+                deg(from),
+                deg(to),
+                deg(lo),
+                deg(hi),
+                deg(b)
+            );
+            return Err(located_at(at, message));
+        }
+    }
+    Ok(())
 }
 
 /// An angle in degrees, or a range if `ranges` (under `design:`); elevations within [-90, 90].

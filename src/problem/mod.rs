@@ -5,6 +5,7 @@
 
 mod design;
 mod schema;
+mod tolerances;
 
 use std::fmt;
 
@@ -15,6 +16,7 @@ use crate::design::Design;
 use crate::geometry::{ContactKind, Layout, Roller, reported_degrees};
 use crate::model::{Creep, DrivePolicy, Model, SlipKind, SlipLaw, SlipModel};
 use crate::names::Keyword;
+use crate::tolerance::Tolerances;
 use schema::{CommandsSpec, FileSpec, HeadingsSpec, RollerSpec, SpinSpec, SymmetricSpec};
 
 /// Most contacts a layout may have, and most commands a set may have.
@@ -48,6 +50,9 @@ pub struct NamedLayout {
     pub name: String,
     /// The contacts.
     pub layout: Layout,
+    /// Its tolerance box: the file's `tolerances:` with each contact's own; `None` without
+    /// either.
+    pub tolerances: Option<Tolerances>,
 }
 
 /// The layouts of a file, in file order: one `layout:` or the `candidates:` list, never empty.
@@ -204,7 +209,7 @@ pub(super) fn located<T>(s: &Spanned<T>, message: String) -> ProblemError {
     located_at(s.referenced, message)
 }
 
-fn located_at(l: serde_saphyr::Location, message: String) -> ProblemError {
+pub(super) fn located_at(l: serde_saphyr::Location, message: String) -> ProblemError {
     ProblemError { line: l.line().max(1) as usize, column: l.column().max(1) as usize, message }
 }
 
@@ -251,6 +256,7 @@ fn validate(spec: FileSpec) -> Result<Problem, ProblemError> {
         solver: d.solver,
         commands: commands.clone(),
         model,
+        robust: d.robust,
     });
     let subject = match (layouts, design) {
         (Some(layouts), design) => Subject::Layouts(layouts, design),
@@ -303,8 +309,21 @@ fn validate_model(spec: Option<&schema::ModelSpec>) -> Result<Model, ProblemErro
     Ok(model)
 }
 
+/// The tolerance box of one layout from the file's `tolerances:` and its contacts' own.
+fn layout_tolerances(
+    section: Option<&tolerances::Section>,
+    parts: &LayoutParts,
+    count: usize,
+    field: &str,
+) -> Result<Option<Tolerances>, ProblemError> {
+    let rollers: Vec<&Spanned<RollerSpec>> = parts.0.as_ref().map_or(Vec::new(), |l| l.value.iter().collect());
+    Ok(tolerances::for_layout(section, &rollers, count, field)?.map(|(t, _)| t))
+}
+
 fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Layouts, ProblemError> {
     let name = spec.name.clone().unwrap_or_else(|| "layout".to_string());
+    let section = spec.tolerances.as_ref().map(|t| tolerances::section(t, "tolerances")).transpose()?;
+    let section = section.as_ref();
     match (&spec.layout, &spec.candidates) {
         (Some(_), Some(c)) => Err(located(c, "give either `layout:` or `candidates:`, not both".into())),
         (None, None) => {
@@ -312,7 +331,8 @@ fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Layouts, ProblemErro
         }
         (Some(l), None) => {
             let layout = validate_layout(&l.value.layout(), l, "layout", radius)?;
-            Ok(Layouts::single(NamedLayout { name, layout }))
+            let tolerances = layout_tolerances(section, &l.value.layout(), layout.len(), "layout")?;
+            Ok(Layouts::single(NamedLayout { name, layout, tolerances }))
         }
         (None, Some(list)) => {
             if list.value.is_empty() {
@@ -333,7 +353,8 @@ fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Layouts, ProblemErro
                     ));
                 }
                 let name = c.value.name.clone().unwrap_or_else(|| format!("candidate {}", k + 1));
-                out.push(NamedLayout { name, layout });
+                let tolerances = layout_tolerances(section, &c.value.layout(), layout.len(), &field)?;
+                out.push(NamedLayout { name, layout, tolerances });
             }
             Layouts::candidates(out).ok_or_else(|| located(list, "candidates must list at least one layout".into()))
         }

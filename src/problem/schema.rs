@@ -25,6 +25,39 @@ pub struct FileSpec {
     pub layout: Option<Spanned<LayoutSpec>>,
     pub candidates: Option<Spanned<Vec<Spanned<CandidateSpec>>>>,
     pub design: Option<Spanned<DesignSpec>>,
+    pub tolerances: Option<Spanned<TolerancesSpec>>,
+}
+
+/// `tolerances:` (top level and `design.tolerances`): ± bounds shared by every contact, the
+/// radius bound, the distribution, common mode.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TolerancesSpec {
+    pub azimuth: Option<Spanned<f64>>,
+    pub elevation: Option<Spanned<f64>>,
+    pub tilt: Option<Spanned<f64>>,
+    pub weight: Option<Spanned<f64>>,
+    pub radius: Option<Spanned<f64>>,
+    pub distribution: Option<Spanned<String>>,
+    pub common: Option<Spanned<bool>>,
+}
+
+/// `rollers[i].tolerances`: one contact's bounds over the section's.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RollerTolerancesSpec {
+    pub azimuth: Option<Spanned<f64>>,
+    pub elevation: Option<Spanned<f64>>,
+    pub tilt: Option<Spanned<f64>>,
+    pub weight: Option<Spanned<f64>>,
+}
+
+/// `design.robust:` what a robust design minimises over its tolerance box.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobustSpec {
+    pub statistic: Option<Spanned<String>>,
+    pub samples: Option<Spanned<i64>>,
 }
 
 /// `design:` a layout template with free ranges, constraints, objective and solver.
@@ -36,6 +69,8 @@ pub struct DesignSpec {
     pub constraints: Option<ConstraintsSpec>,
     pub objective: Option<Spanned<String>>,
     pub solver: Option<SolverSpec>,
+    pub tolerances: Option<Spanned<TolerancesSpec>>,
+    pub robust: Option<Spanned<RobustSpec>>,
 }
 
 impl DesignSpec {
@@ -146,6 +181,7 @@ pub struct RollerSpec {
     pub tilt: Option<Spanned<AngleSpec>>,
     pub kind: Option<Spanned<String>>,
     pub weight: Option<Spanned<f64>>,
+    pub tolerances: Option<Spanned<RollerTolerancesSpec>>,
 }
 
 #[derive(Debug, Deserialize)]

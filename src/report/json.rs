@@ -174,6 +174,9 @@ pub fn simulation_json(
 pub struct DesignJson {
     pub layout: LayoutJson,
     pub objective: f64,
+    /// Under `design.robust`: the statistic of the objective over the tolerance box.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robust_objective: Option<f64>,
     pub feasible: bool,
     /// Total constraint violation (degrees; 0 when feasible).
     pub violation: f64,
@@ -186,6 +189,7 @@ impl From<&Evaluation> for DesignJson {
         DesignJson {
             layout: (&e.layout).into(),
             objective: finite(e.objective),
+            robust_objective: e.robust_objective.map(finite),
             feasible: e.feasible(),
             violation: finite(e.violation),
             summary: e.summary.clone(),

@@ -9,6 +9,7 @@ pub mod json;
 pub mod pages;
 pub mod svg;
 pub mod text;
+pub mod tolerance;
 
 pub use csv::{commands_csv, csv_header, csv_row};
 pub use json::{

@@ -21,6 +21,8 @@ pub enum Style {
     Markers,
     /// A segment between each consecutive pair of points (0-1, 2-3, …).
     Segments,
+    /// As `Segments`, drawn as thick bars (bar charts).
+    Bars,
 }
 
 /// One named data series.
@@ -65,6 +67,8 @@ pub struct Panel {
     pub circle: Option<f64>,
     /// Fixed x range, instead of the data's.
     pub x_range: Option<[f64; 2]>,
+    /// Named y ticks (value, label), instead of numbered ones (categories of a bar chart).
+    pub y_ticks: Option<Vec<(f64, String)>>,
 }
 
 /// A figure: a title, panels side by side and one legend.
@@ -300,7 +304,11 @@ fn draw_panel(out: &mut String, panel: &Panel, left: f64, top: f64) {
             num(*t)
         );
     }
-    for t in yt.iter().filter(|t| **t >= yr[0] && **t <= yr[1]) {
+    let named: Vec<(f64, String)> = match &panel.y_ticks {
+        Some(ticks) => ticks.clone(),
+        None => yt.iter().map(|t| (*t, num(*t))).collect(),
+    };
+    for (t, label) in named.iter().filter(|(t, _)| *t >= yr[0] && *t <= yr[1]) {
         let y = map(&[xr[0], *t])[1];
         let _ = writeln!(
             out,
@@ -308,7 +316,7 @@ fn draw_panel(out: &mut String, panel: &Panel, left: f64, top: f64) {
             bx + bw,
             bx - 4.0,
             y + 3.0,
-            num(*t)
+            esc(label)
         );
     }
     let _ = writeln!(
@@ -363,11 +371,12 @@ fn draw_series(out: &mut String, s: &Series, runs: &[Vec<[f64; 2]>]) {
                     let _ = writeln!(out, r#"<circle cx="{:.2}" cy="{:.2}" r="3.2" fill="{}"/>"#, p[0], p[1], s.color);
                 }
             }
-            Style::Segments => {
+            Style::Segments | Style::Bars => {
+                let width = if s.style == Style::Bars { 10.0 } else { 2.4 };
                 for pair in run.chunks_exact(2) {
                     let _ = writeln!(
                         out,
-                        r#"<line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="{}" stroke-width="2.4"/>"#,
+                        r#"<line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="{}" stroke-width="{width}"/>"#,
                         pair[0][0], pair[0][1], pair[1][0], pair[1][1], s.color
                     );
                 }

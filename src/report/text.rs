@@ -174,6 +174,16 @@ pub fn optimize_text(name: &str, design: &Design, result: &DesignResult, elapsed
     let b = &result.best;
     let verdict = if b.feasible() { "best feasible layout" } else { "NO FEASIBLE LAYOUT FOUND; closest" };
     writeln!(out, "== {name}: {verdict}, {} {:.6}", design.objective.name(), b.objective).unwrap();
+    if let (Some(robust), Some(r)) = (b.robust_objective, &design.robust) {
+        writeln!(
+            out,
+            "   robust: {} {} {robust:.6} over the tolerance box ({} samples); the line above is the nominal layout's",
+            r.statistic().name(),
+            design.objective.name(),
+            r.samples()
+        )
+        .unwrap();
+    }
     writeln!(out, "   {} evaluations in {elapsed_s:.3} s; {}", result.evaluations, result.status).unwrap();
     out.push_str(&contact_lines(&b.layout));
     if let Some(s) = &b.summary {
@@ -197,7 +207,8 @@ pub fn optimize_text(name: &str, design: &Design, result: &DesignResult, elapsed
         for c in &result.candidates[1..] {
             let angles: Vec<String> = c.params.iter().map(|x| format!("{:.2}°", x.to_degrees())).collect();
             let state = if c.feasible() { "" } else { " (infeasible)" };
-            writeln!(out, "     {:.6}{state}  [{}]", c.objective, angles.join(", ")).unwrap();
+            let robust = c.robust_objective.map_or(String::new(), |r| format!(" (robust {r:.6})"));
+            writeln!(out, "     {:.6}{robust}{state}  [{}]", c.objective, angles.join(", ")).unwrap();
         }
     }
     out
