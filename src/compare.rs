@@ -1,12 +1,13 @@
 //! Candidate layouts side by side (`spheredrive compare`): every candidate simulated over the
 //! same command set, scored and put in rank order. With a design problem the score is its
-//! objective and infeasible candidates rank last; otherwise the peak slip ratio.
+//! objective (or, by [`Ranking::Robust`], its robust objective over the tolerance box) and
+//! infeasible candidates rank last; otherwise the peak slip ratio.
 
 use crate::commands::CommandSet;
 use crate::design::{Design, Objective};
 use crate::geometry::Layout;
 use crate::model::{Kinematics, Model};
-use crate::names::Keyword;
+use crate::names::{Keyword, keywords};
 use crate::simulation::{CommandFailure, Simulation};
 
 /// One candidate's result.
@@ -24,6 +25,8 @@ pub struct Entry {
     pub score: f64,
     /// Constraint status under the design problem: total violation (degrees; 0 = feasible).
     pub violation: Option<f64>,
+    /// Under `design.robust`: the robust objective over the tolerance box.
+    pub robust: Option<f64>,
 }
 
 impl Entry {
@@ -55,6 +58,17 @@ pub struct CompareError {
     pub failure: CommandFailure,
 }
 
+keywords! {
+    /// Which objective of a design ranks the candidates (`compare --by`).
+    pub enum Ranking {
+        /// The objective of the nominal layout.
+        Nominal => "nominal",
+        /// `design.robust`'s statistic of the objective over the tolerance box, with the
+        /// constraints over the box.
+        Robust => "robust",
+    }
+}
+
 /// Simulates and ranks the candidates. The score is `design`'s objective (feasible first),
 /// else the peak slip ratio (the peak slip for explicit roller speeds); ties keep input order.
 pub fn compare(
@@ -63,21 +77,46 @@ pub fn compare(
     model: Model,
     design: Option<&Design>,
 ) -> Result<Comparison, CompareError> {
+    compare_by(candidates, commands, model, design, Ranking::Nominal)
+}
+
+/// [`compare`], ranked by the nominal or the robust objective of `design` (the robust one
+/// only where the design has `design.robust`; otherwise the nominal one). Under
+/// `design.robust` every entry carries its robust objective either way.
+pub fn compare_by(
+    candidates: Vec<Candidate>,
+    commands: &CommandSet,
+    model: Model,
+    design: Option<&Design>,
+    by: Ranking,
+) -> Result<Comparison, CompareError> {
+    let robust = design.is_some_and(|d| d.robust.is_some());
+    let by = if robust { by } else { Ranking::Nominal };
     let mut entries = Vec::with_capacity(candidates.len());
     for (name, source, layout) in candidates {
         let kin = Kinematics::new(&layout);
         let sim = Simulation::run(&kin, commands, model)
             .map_err(|failure| CompareError { candidate: name.clone(), failure })?;
-        let (score, violation) = match design {
+        let (score, violation, robust) = match design {
             Some(d) => {
-                let e = d.score(layout.clone(), Some(sim.summary.clone()));
-                (e.objective, Some(e.violation))
+                let nominal = d.score(layout.clone(), Some(sim.summary.clone()));
+                let over_box = robust.then(|| d.robust_score(nominal.clone()));
+                let robust_objective = over_box.as_ref().and_then(|e| e.robust_objective);
+                let e = match (by, over_box) {
+                    (Ranking::Robust, Some(e)) => e,
+                    _ => nominal,
+                };
+                (e.robust_objective.unwrap_or(e.objective), Some(e.violation), robust_objective)
             }
-            None => (Objective::PeakSlip.of(&sim.summary), None),
+            None => (Objective::PeakSlip.of(&sim.summary), None, None),
         };
-        entries.push(Entry { name, source, layout, sim, score, violation });
+        entries.push(Entry { name, source, layout, sim, score, violation, robust });
     }
     entries.sort_by(|a, b| b.feasible().cmp(&a.feasible()).then(a.score.total_cmp(&b.score)));
-    let ranked_by = design.map_or("peak-slip", |d| d.objective.name());
+    let ranked_by = match (design, by) {
+        (Some(_), Ranking::Robust) => "robust",
+        (Some(d), Ranking::Nominal) => d.objective.name(),
+        (None, _) => "peak-slip",
+    };
     Ok(Comparison { ranked_by, entries })
 }

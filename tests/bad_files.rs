@@ -6,6 +6,8 @@ use std::fs;
 use assert_cmd::Command;
 
 const OK_LAYOUT: &str = "layout: {symmetric: {count: 3, elevation: 20}}\n";
+/// A design up to its last key, for the `design.tolerances` and `design.robust` cases.
+const ROBUST: &str = "design: {symmetric: {count: 3, elevation: [20, 60]}, constraints: {holding: [20, 60]}";
 
 /// (what, file text, line, column, words the message must contain)
 fn cases() -> Vec<(&'static str, String, usize, usize, &'static str)> {
@@ -131,6 +133,94 @@ fn cases() -> Vec<(&'static str, String, usize, usize, &'static str)> {
             2,
             59,
             "design.objective",
+        ),
+        (
+            "negative tolerance",
+            format!("{s}{OK_LAYOUT}tolerances: {{elevation: -1}}\n"),
+            3,
+            25,
+            "tolerances.elevation must be a finite number >= 0",
+        ),
+        ("non-finite tolerance", format!("{s}{OK_LAYOUT}tolerances: {{tilt: .nan}}\n"), 3, 20, "tolerances.tilt"),
+        ("tolerance above 90°", format!("{s}{OK_LAYOUT}tolerances: {{azimuth: 120}}\n"), 3, 23, "at most 90°"),
+        (
+            "weight tolerance above 100 %",
+            format!("{s}{OK_LAYOUT}tolerances: {{weight: 1.5}}\n"),
+            3,
+            22,
+            "tolerances.weight",
+        ),
+        (
+            "radius tolerance of 100 %",
+            format!("{s}{OK_LAYOUT}tolerances: {{radius: 1}}\n"),
+            3,
+            22,
+            "tolerances.radius must be below 1",
+        ),
+        (
+            "unknown distribution",
+            format!("{s}{OK_LAYOUT}tolerances: {{distribution: gaussian}}\n"),
+            3,
+            28,
+            "allowed: uniform, normal",
+        ),
+        (
+            "per-roller tolerances in common mode",
+            format!(
+                "{s}layout: {{rollers: [{{azimuth: 0, elevation: 30, tolerances: {{tilt: 1}}}}, {{azimuth: 120, elevation: 30}}]}}\ntolerances: {{elevation: 1, common: true}}\n"
+            ),
+            2,
+            60,
+            "layout.rollers[0].tolerances: common-mode",
+        ),
+        (
+            "negative per-roller tolerance",
+            format!("{s}layout: {{rollers: [{{azimuth: 0, elevation: 30, tolerances: {{elevation: -2}}}}]}}\n"),
+            2,
+            72,
+            "layout.rollers[0].tolerances.elevation",
+        ),
+        (
+            "tolerance larger than the design range",
+            format!("{s}{ROBUST}, tolerances: {{elevation: 25}}, robust: {{samples: 16}}}}\n"),
+            2,
+            112,
+            "design.tolerances.elevation ±25° is larger than the design range allows",
+        ),
+        (
+            "robust without tolerances",
+            format!("{s}{ROBUST}, robust: {{samples: 16}}}}\n"),
+            2,
+            96,
+            "design.robust needs design.tolerances",
+        ),
+        (
+            "design tolerances without robust",
+            format!("{s}{ROBUST}, tolerances: {{elevation: 1}}}}\n"),
+            2,
+            100,
+            "design.tolerances needs design.robust",
+        ),
+        (
+            "zero robust samples",
+            format!("{s}{ROBUST}, tolerances: {{elevation: 1}}, robust: {{samples: 0}}}}\n"),
+            2,
+            134,
+            "design.robust.samples must be within 1..=1000000, found 0",
+        ),
+        (
+            "too many robust samples",
+            format!("{s}{ROBUST}, tolerances: {{elevation: 1}}, robust: {{samples: 1000001}}}}\n"),
+            2,
+            134,
+            "design.robust.samples",
+        ),
+        (
+            "unknown robust statistic",
+            format!("{s}{ROBUST}, tolerances: {{elevation: 1}}, robust: {{statistic: p90}}}}\n"),
+            2,
+            136,
+            "did you mean `p95`",
         ),
         ("empty file", String::new(), 1, 1, ""),
         // The strict schema refuses both before any alias is expanded or any depth is reached.

@@ -31,6 +31,7 @@ fn every_command_on_every_shipped_problem_exits_cleanly() {
             vec!["compare", f, "--json"],
             vec!["export", "mjcf", f],
             vec!["optimize", f, "--json", "--quiet"],
+            vec!["tolerance", f, "--json", "--quiet", "--samples", "20"],
         ] {
             wrong.extend(misbehaves(&args));
         }
@@ -41,7 +42,7 @@ fn every_command_on_every_shipped_problem_exits_cleanly() {
 #[test]
 fn a_design_only_file_says_how_to_get_a_layout() {
     let f = common::problem("design-paper-holder.yaml");
-    for command in [vec!["simulate"], vec!["inverse"], vec!["export", "mjcf"]] {
+    for command in [vec!["simulate"], vec!["inverse"], vec!["export", "mjcf"], vec!["tolerance"]] {
         let out = Command::cargo_bin("spheredrive").unwrap().args(&command).arg(&f).output().unwrap();
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{command:?}: {stderr}");

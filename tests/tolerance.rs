@@ -302,3 +302,32 @@ fn tolerance_needs_tolerances_and_valid_samples() {
         assert!(String::from_utf8_lossy(&out.stderr).contains("--samples"));
     }
 }
+
+#[test]
+fn compare_ranks_by_the_nominal_or_the_robust_objective() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("c.yaml");
+    let text = format!(
+        "{EXACT_ALL}candidates:\n  - {{name: nominal, symmetric: {{count: 3, azimuth: 30, elevation: 20}}}}\n  - {{name: robust, symmetric: {{count: 3, azimuth: 30, elevation: 22}}}}\n{ROBUST_HOLDER}  tolerances: {{elevation: 2, common: true}}\n  robust: {{samples: 16}}\n"
+    );
+    std::fs::write(&f, text).unwrap();
+    let json = |by: &str| -> Value {
+        let out = bin().args(["compare", f.to_str().unwrap(), "--json", "--by", by]).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let nominal = json("nominal");
+    assert_eq!(nominal["ranked_by"], "peak-slip");
+    assert_eq!(nominal["candidates"][0]["name"], "nominal");
+    let robust = json("robust");
+    assert_eq!(robust["ranked_by"], "robust");
+    let best = &robust["candidates"][0];
+    assert_eq!(best["name"], "robust");
+    assert!((best["score"].as_f64().unwrap() - 24f64.to_radians().sin()).abs() < 1e-12, "{best}");
+    assert_eq!(robust["candidates"][1]["feasible"], false, "20° ± 2° leaves the holding range");
+    let out = bin()
+        .args(["compare", &format!("{}/problems/paper.yaml", env!("CARGO_MANIFEST_DIR")), "--by", "robust"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "--by robust without design.robust");
+}

@@ -1,10 +1,12 @@
 //! Fuzz target: any bytes as a problem file. Parsing must give a problem or a located error;
-//! a problem must evaluate to finite numbers under its own model (or a solver failure),
-//! and a design must score without panicking. Sizes are capped so that one input stays fast.
+//! a problem must evaluate to finite numbers under its own model (or a solver failure), a
+//! tolerance analysis must run, and a design must score without panicking. Sizes are capped
+//! so that one input stays fast.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
 use spheredrive::simulation::summarize;
+use spheredrive::tolerance::{Settings, analyze};
 use spheredrive::{CommandSet, Kinematics, problem};
 
 fuzz_target!(|data: &[u8]| {
@@ -29,8 +31,18 @@ fuzz_target!(|data: &[u8]| {
             }
         }
     }
+    let layouts = p.layouts().into_iter().flat_map(|l| l.iter());
+    for named in layouts.filter(|l| small(l.layout.len())) {
+        let (Some(t), Ok(mut settings)) = (&named.tolerances, Settings::new(4, 1, p.model)) else { continue };
+        settings.vertex_limit = 16;
+        settings.refinement.evaluations = 20;
+        if let Ok(a) = analyze(&named.layout, t, &p.commands, p.model, settings, &|_| {}) {
+            assert!(!a.worst.summary.peak_slip.is_nan(), "NaN worst case");
+        }
+    }
     if let Some(d) = p.design() {
-        if matches!(d.commands, CommandSet::Motions(_)) && small(d.bounds().len()) {
+        let cheap = d.robust.as_ref().is_none_or(|r| r.samples() <= 16);
+        if matches!(d.commands, CommandSet::Motions(_)) && small(d.bounds().len()) && cheap {
             let mid: Vec<f64> = d.bounds().iter().map(|(lo, hi)| 0.5 * (lo + hi)).collect();
             let e = d.evaluate(&mid);
             assert!(!e.cost().is_nan());

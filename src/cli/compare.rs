@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 use serde_json::Value;
-use spheredrive::compare::{Candidate, compare};
+use spheredrive::compare::{Candidate, Ranking, compare_by};
 use spheredrive::report::document::text_table;
 use spheredrive::report::{self, pages};
 use spheredrive::{ContactKind, Keyword, Layout, Problem, Roller};
@@ -14,8 +14,9 @@ use spheredrive::{ContactKind, Keyword, Layout, Problem, Roller};
 use super::io::{check_out_dir, load, to_json, write_atomic, write_report};
 use super::{Failure, Output};
 
-/// Runs `compare`; the command set and model come from the first problem file.
-pub fn run(files: &[PathBuf], output: &Output) -> Result<(), Failure> {
+/// Runs `compare`; the command set and model come from the first problem file; `by` ranks
+/// by the design's nominal or robust objective.
+pub fn run(files: &[PathBuf], output: &Output, by: Ranking) -> Result<(), Failure> {
     check_out_dir(output.out.as_deref())?;
     let mut base: Option<Problem> = None;
     let mut candidates: Vec<Candidate> = Vec::new();
@@ -45,8 +46,13 @@ pub fn run(files: &[PathBuf], output: &Output) -> Result<(), Failure> {
                 .into(),
         )
     })?;
-    let cmp =
-        compare(candidates, &base.commands, base.model, base.design()).map_err(|e| Failure::Other(e.to_string()))?;
+    if by == Ranking::Robust && base.design().is_none_or(|d| d.robust.is_none()) {
+        return Err(Failure::Input(
+            "--by robust needs `design.robust` (with `design.tolerances`) in the first problem file".into(),
+        ));
+    }
+    let cmp = compare_by(candidates, &base.commands, base.model, base.design(), by)
+        .map_err(|e| Failure::Other(e.to_string()))?;
     let json = to_json(&report::comparison_json(&cmp, &base.model))?;
     if output.json {
         println!("{json}");

@@ -4,6 +4,8 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
+use spheredrive::Keyword;
+use spheredrive::compare::Ranking;
 
 mod check;
 mod compare;
@@ -114,6 +116,9 @@ enum Command {
         files: Vec<PathBuf>,
         #[command(flatten)]
         output: Output,
+        /// Rank by the design's `nominal` objective or its `robust` one (needs `design.robust`).
+        #[arg(long, default_value = "nominal", value_parser = ranking)]
+        by: Ranking,
     },
     /// Export a layout for another tool (`export mjcf FILE`: a MuJoCo model).
     Export {
@@ -145,6 +150,12 @@ enum Command {
     },
 }
 
+/// `--by NAME` of `compare`.
+fn ranking(name: &str) -> Result<Ranking, String> {
+    Ranking::from_name(name)
+        .ok_or_else(|| format!("`{name}` is not a ranking; allowed: {}", Ranking::names().join(", ")))
+}
+
 /// Parses the arguments and runs the command.
 pub fn run() -> Result<(), Failure> {
     let cli = match Cli::try_parse() {
@@ -164,7 +175,7 @@ pub fn run() -> Result<(), Failure> {
         Command::Tolerance { file, output, samples, seed, quiet } => {
             tolerance::run(&file, &output, samples, seed, quiet)
         }
-        Command::Compare { files, output } => compare::run(&files, &output),
+        Command::Compare { files, output, by } => compare::run(&files, &output, by),
         Command::Export { what } => export::run(&what),
         Command::Optimize { file, output, seed, quiet, sweep } => {
             optimize::run(file.as_deref(), &output, seed, quiet, sweep.as_deref())

@@ -103,26 +103,35 @@ fn fits_holding(
     spec: &Spanned<DesignSpec>,
 ) -> Result<(), ProblemError> {
     let k = Quantity::CONTACT.iter().position(|q| *q == Quantity::Elevation).unwrap_or(1);
-    let elevations: Vec<Angle> = match template {
-        Template::Symmetric { count, first } => vec![first.elevation; *count],
-        Template::Rollers(list) => list.iter().map(|t| t.elevation).collect(),
+    let elevations: Vec<(Angle, String)> = match template {
+        Template::Symmetric { count, first } => vec![(first.elevation, "design.symmetric.elevation".into()); *count],
+        Template::Rollers(list) => {
+            list.iter().enumerate().map(|(i, t)| (t.elevation, format!("design.rollers[{i}].elevation"))).collect()
+        }
     };
-    for (i, (e, b)) in elevations.iter().zip(written).enumerate() {
+    let rollers = spec.value.rollers.as_ref().map_or(&[][..], |l| &l.value[..]);
+    for (i, ((e, range), b)) in elevations.iter().zip(written).enumerate() {
         let (b, at) = (b[k].value, b[k].at.unwrap_or(spec.referenced));
+        let own = rollers.get(i).and_then(|r| r.value.tolerances.as_ref()).is_some_and(|t| t.value.elevation.is_some());
+        let field = if own {
+            format!("design.rollers[{i}].tolerances.elevation")
+        } else {
+            "design.tolerances.elevation".into()
+        };
         let (from, to) = match *e {
             Angle::Fixed(x) => (x, x),
             Angle::Free(a, z) => (a, z),
         };
         if from.max(lo + b) > to.min(hi - b) + 1e-12 {
-            let deg = |x: f64| crate::geometry::reported_degrees(x);
+            let deg = crate::geometry::reported_degrees;
             let message = format!(
-                "the elevation tolerance ±{}° of contact {i} is larger than its design range allows: no elevation in [{}, {}] stays within design.constraints.holding [{}, {}] by ±{}°",
+                "{field} ±{}° is larger than the design range allows: no elevation of {range} [{}, {}] keeps ±{}° within design.constraints.holding [{}, {}]",
                 deg(b),
                 deg(from),
                 deg(to),
+                deg(b),
                 deg(lo),
-                deg(hi),
-                deg(b)
+                deg(hi)
             );
             return Err(located_at(at, message));
         }

@@ -246,6 +246,9 @@ pub struct ComparedJson {
     pub feasible: bool,
     /// Total constraint violation (degrees) under the design, `null` without one.
     pub violation: Option<f64>,
+    /// Under `design.robust`: the robust objective over the tolerance box.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robust_score: Option<f64>,
     /// Holding angles (elevations) in degrees, per contact.
     pub holding: Vec<f64>,
     /// Smallest angle between two contacts (degrees), `null` for one contact.
@@ -277,6 +280,7 @@ pub fn comparison_json(cmp: &Comparison, model: &Model) -> ComparisonJson {
             score: finite(e.score),
             feasible: e.feasible(),
             violation: e.violation.map(finite),
+            robust_score: e.robust.map(finite),
             holding: e.layout.rollers.iter().map(|r| reported_degrees(r.elevation)).collect(),
             min_separation: e.layout.min_separation().map(reported_degrees),
             layout: (&e.layout).into(),

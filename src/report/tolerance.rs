@@ -355,43 +355,53 @@ fn indent(text: &str) -> String {
     text.lines().map(|l| format!("   {l}\n")).collect()
 }
 
-/// A histogram of the sampled peak slip with the nominal, p95 and worst case marked.
+/// The samples span more than this ratio (max / min): the histogram bins log10 of the peak.
+const LOG_SPAN: f64 = 100.0;
+
+/// A histogram of the sampled peak slip with the nominal, p95 and worst case marked; over
+/// log10 of the peak slip when the samples span more than [`LOG_SPAN`].
 pub fn histogram_figure(a: &Analysed) -> Figure {
-    let peaks = &a.analysis.peaks;
     let nominal = a.analysis.nominal.peak_slip;
     let worst = a.analysis.worst.summary.peak_slip;
     let p95 = a.analysis.spread.peak_slip.map_or(nominal, |s| s.p95);
-    let lo = peaks.iter().copied().fold(nominal, f64::min);
-    let hi = peaks.iter().copied().fold(worst, f64::max);
-    let bins = ((peaks.len() as f64).sqrt().ceil() as usize).clamp(5, 60);
+    let smallest = a.analysis.peaks.iter().copied().fold(nominal, f64::min);
+    let largest = a.analysis.peaks.iter().copied().fold(worst, f64::max);
+    let log = smallest > 0.0 && largest / smallest > LOG_SPAN;
+    let x = |v: f64| if log { v.log10() } else { v };
+    let values: Vec<f64> = a.analysis.peaks.iter().map(|p| x(*p)).collect();
+    let (lo, hi) = (x(smallest), x(largest));
+    let bins = ((values.len() as f64).sqrt().ceil() as usize).clamp(5, 60);
     let width = if hi > lo { (hi - lo) / bins as f64 } else { lo.abs().max(1e-9) * 0.01 };
     let mut counts = vec![0usize; bins];
-    for p in peaks {
-        let k = (((p - lo) / width).floor() as usize).min(bins - 1);
-        counts[k] += 1;
+    for v in &values {
+        counts[(((v - lo) / width).floor() as usize).min(bins - 1)] += 1;
     }
     let mut outline = vec![[lo, 0.0]];
     for (k, c) in counts.iter().enumerate() {
         let (x0, x1) = (lo + width * k as f64, lo + width * (k + 1) as f64);
         outline.extend([[x0, *c as f64], [x1, *c as f64]]);
     }
-    outline.push([lo + width * bins as f64, 0.0]);
+    let end = lo + width * bins as f64;
+    outline.push([end, 0.0]);
     let top = counts.iter().copied().max().unwrap_or(0).max(1) as f64;
-    let mark =
-        |name: &str, color: &str, x: f64| Series::line(name, color, vec![[x, 0.0], [x, top]]).styled(Style::Segments);
+    let mark = |name: &str, color: &str, v: f64| {
+        Series::line(name, color, vec![[x(v), 0.0], [x(v), top]]).styled(Style::Segments)
+    };
+    let pad = 0.05 * (end - lo);
     let panel = Panel {
-        title: format!("{} samples", peaks.len()),
-        x_label: "peak slip (m/s)".into(),
+        title: format!("{} samples", values.len()),
+        x_label: if log { "log10 of the peak slip (m/s)".into() } else { "peak slip (m/s)".into() },
         y_label: "samples per bin".into(),
         series: vec![
             Series::line("samples", PALETTE[2], outline),
             mark("nominal", PALETTE[0], nominal),
             mark("p95", PALETTE[4], p95),
-            mark("worst case", PALETTE[1], worst),
+            mark("worst", PALETTE[1], worst),
         ],
+        x_range: Some([lo - pad, end + pad]),
         ..Panel::default()
     };
-    Figure { title: format!("Peak slip over the tolerance box: {}", a.name), panels: vec![panel] }
+    Figure { title: "Peak slip over the box".into(), panels: vec![panel] }
 }
 
 /// Bars of the tornado chart, at most this many.
@@ -412,18 +422,19 @@ pub fn tornado_figure(a: &Analysed) -> Figure {
         ticks.push((y, axis_label(&s.axis)));
     }
     let centre = vec![[nominal, 0.4], [nominal, n as f64 + 0.6]];
+    let reach = shown.first().map_or(0.0, |s| s.effect).max(1e-12 * nominal.abs()).max(1e-300);
     let panel = Panel {
         title: "peak slip ± |∂P/∂x| × tolerance".into(),
         x_label: "peak slip (m/s)".into(),
-        y_label: "deviation".into(),
         series: vec![
-            Series::line("effect of one tolerance", PALETTE[2], bars).styled(Style::Bars),
+            Series::line("± effect", PALETTE[2], bars).styled(Style::Bars),
             Series::line("nominal", PALETTE[0], centre).styled(Style::Segments),
         ],
+        x_range: Some([nominal - 1.15 * reach, nominal + 1.15 * reach]),
         y_ticks: Some(ticks),
         ..Panel::default()
     };
-    Figure { title: format!("Which tolerance matters most: {}", a.name), panels: vec![panel] }
+    Figure { title: "Sensitivity × tolerance".into(), panels: vec![panel] }
 }
 
 /// Magnifications a drawing may use: the smallest that draws the largest angular deviation
@@ -478,9 +489,9 @@ pub fn worst_layout_figure(a: &Analysed) -> Figure {
             ..Panel::default()
         }
     };
-    let scale = if m > 1.0 { format!(", angular deviations drawn ×{m}") } else { String::new() };
+    let scale = if m > 1.0 { format!(" (angular deviations ×{m})") } else { String::new() };
     Figure {
-        title: format!("Worst case over nominal: {}{scale}", a.name),
+        title: format!("Worst case over nominal{scale}"),
         panels: vec![view("top view", 0, 1, ("x", "y")), view("side view", 0, 2, ("x", "z"))],
     }
 }
