@@ -331,3 +331,56 @@ fn compare_ranks_by_the_nominal_or_the_robust_objective() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2), "--by robust without design.robust");
 }
+
+/// The numbers after `key="` in an SVG element.
+fn attr(element: &str, key: &str) -> Vec<f64> {
+    let Some(start) = element.find(&format!(" {key}=\"")) else { return Vec::new() };
+    let rest = &element[start + key.len() + 3..];
+    rest[..rest.find('"').unwrap()].split([' ', ',']).filter_map(|x| x.parse().ok()).collect()
+}
+
+#[test]
+fn the_report_has_its_figures_and_every_mark_inside_its_axes() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = format!("{}/problems/holder-tolerances.yaml", env!("CARGO_MANIFEST_DIR"));
+    let out =
+        bin().args(["tolerance", &f, "--samples", "200", "--out", dir.path().to_str().unwrap()]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
+    assert!(!html.contains("http"), "no external resource");
+    assert_eq!(html.matches("<svg").count(), 6, "three figures per layout, inline");
+    for k in 1..=2 {
+        for stem in ["histogram", "tornado", "worst-layout"] {
+            let name = format!("{stem}-{k}.svg");
+            let svg = std::fs::read_to_string(dir.path().join(&name)).unwrap();
+            // Every mark of every panel lies within the panel's plot box.
+            for panel in svg.split("<g class=\"panel\"").skip(1) {
+                let b = attr(panel, "data-box");
+                let (x0, y0, x1, y1) = (b[0] - 0.6, b[1] - 0.6, b[0] + b[2] + 0.6, b[1] + b[3] + 0.6);
+                let body = &panel[..panel.find("<g class=\"legend\"").unwrap_or(panel.len())];
+                for element in body
+                    .split('<')
+                    .filter(|e| e.starts_with("polyline") || e.starts_with("line x1") || e.starts_with("circle cx"))
+                {
+                    if element.contains("stroke=\"#eee\"") || element.contains("fill=\"#f4f4f4\"") {
+                        continue; // grid lines and the sphere
+                    }
+                    let pts = attr(element, "points");
+                    let coords: Vec<(f64, f64)> = if pts.is_empty() {
+                        let (x, y) = (["x1", "x2", "cx"], ["y1", "y2", "cy"]);
+                        x.iter().zip(y).flat_map(|(a, b)| attr(element, a).into_iter().zip(attr(element, b))).collect()
+                    } else {
+                        pts.chunks(2).map(|c| (c[0], c[1])).collect()
+                    };
+                    assert!(!coords.is_empty(), "{name}: a mark without coordinates: {element}");
+                    for (x, y) in coords {
+                        assert!(
+                            x >= x0 && x <= x1 && y >= y0 && y <= y1,
+                            "{name}: ({x}, {y}) outside the box {b:?}: {element}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

@@ -35,7 +35,8 @@ pub struct RobustSamples(pub usize);
 
 impl Robust {
     /// Scores over `samples` deviations of `tolerances` drawn from `seed` (the design's
-    /// `solver.seed`); under `worst-case` also the nominal layout and the vertices (≤ 64).
+    /// `solver.seed`); under `worst-case` also over the vertices (when ≤ 64), and the nominal
+    /// layout's own objective joins the maximum.
     pub fn new(tolerances: Tolerances, statistic: Statistic, samples: usize, seed: u64) -> Result<Self, RobustSamples> {
         if !ROBUST_SAMPLES.contains(&samples) {
             return Err(RobustSamples(samples));
@@ -47,11 +48,7 @@ impl Robust {
     }
 
     fn draw(&self, seed: u64) -> Vec<Vec<f64>> {
-        let mut points = Vec::new();
-        if self.statistic == Statistic::WorstCase {
-            points.push(vec![0.0; self.axes.len()]);
-        }
-        points.extend(samples(&self.axes, self.tolerances.distribution(), self.samples, seed));
+        let mut points = samples(&self.axes, self.tolerances.distribution(), self.samples, seed);
         if self.statistic == Statistic::WorstCase {
             points.extend(vertices(&self.axes, ROBUST_VERTICES).filter(|_| !self.axes.is_empty()).unwrap_or_default());
         }
@@ -131,7 +128,10 @@ impl Design {
     pub fn robust_score(&self, nominal: Evaluation) -> Evaluation {
         let Some(robust) = &self.robust else { return nominal };
         let points = robust.points(self.solver.seed);
-        let mut objectives = Vec::with_capacity(points.len());
+        let mut objectives = Vec::with_capacity(points.len() + 1);
+        if robust.statistic == Statistic::WorstCase {
+            objectives.push(nominal.objective);
+        }
         let mut worst_violation = nominal.violation;
         for x in points.iter() {
             let layout = deviate(&nominal.layout, &robust.axes, x);

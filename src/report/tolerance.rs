@@ -308,7 +308,9 @@ fn sensitivity_rows(a: &Analysed, max: usize) -> Vec<Vec<String>> {
 
 fn worst_line(a: &Analysed) -> String {
     let (nominal, worst) = (a.analysis.nominal.peak_slip, a.analysis.worst.summary.peak_slip);
-    let growth = if nominal > 0.0 {
+    // A nominal slip at round-off level (a layout that does not slip) has no growth to speak of.
+    let scale = worst.max(a.analysis.nominal.max_speed);
+    let growth = if nominal > 1e-9 * scale {
         format!(" ({:+.2} % over nominal)", 100.0 * (worst / nominal - 1.0))
     } else {
         String::new()
@@ -329,11 +331,10 @@ pub fn tolerance_text_report(name: &str, model: &Model, analysed: &[Analysed], e
     for a in analysed {
         let _ = writeln!(
             out,
-            "== {} ({name}): tolerance analysis under {} / {}, {:.3} s",
+            "== {} ({name}): tolerance analysis under {} / {}",
             a.name,
             model.slip.name(),
-            model.drive.name(),
-            elapsed_s
+            model.drive.name()
         );
         let _ = writeln!(out, "   box: {}", box_text(a.tolerances));
         if a.analysis.failed > 0 {
@@ -348,6 +349,7 @@ pub fn tolerance_text_report(name: &str, model: &Model, analysed: &[Analysed], e
         let head: Vec<String> = SENSITIVITY_COLUMNS.iter().map(|s| s.to_string()).collect();
         out.push_str(&indent(&text_table(&head, &sensitivity_rows(a, 10))));
     }
+    let _ = writeln!(out, "({} layouts in {elapsed_s:.3} s)", analysed.len());
     out
 }
 
@@ -356,7 +358,7 @@ fn indent(text: &str) -> String {
 }
 
 /// The samples span more than this ratio (max / min): the histogram bins log10 of the peak.
-const LOG_SPAN: f64 = 100.0;
+pub const LOG_SPAN: f64 = 100.0;
 
 /// A histogram of the sampled peak slip with the nominal, p95 and worst case marked; over
 /// log10 of the peak slip when the samples span more than [`LOG_SPAN`].

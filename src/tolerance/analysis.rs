@@ -40,17 +40,19 @@ pub struct Settings {
 }
 
 impl Settings {
-    /// `samples` seeded samples; the vertices up to [`VERTEX_LIMIT`] under a law that is linear
-    /// in ω_d (least squares), up to min([`VERTEX_LIMIT`], samples) under the others, where
-    /// each evaluation solves a friction problem per command; a local search of about
-    /// max(samples, 200) evaluations in at most four runs.
+    /// `samples` seeded samples. Under a law that is linear in ω_d (least squares) every
+    /// vertex up to [`VERTEX_LIMIT`] and a local search of about max(samples, 200)
+    /// evaluations; under the others, where each evaluation solves a friction problem per
+    /// command, the vertices only up to samples / 2 and a local search of about samples / 2,
+    /// so that the worst case costs at most about what the samples do. At most four runs.
     pub fn new(samples: usize, seed: u64, model: Model) -> Result<Self, AnalysisError> {
         if !SAMPLES.contains(&samples) {
             return Err(AnalysisError::Samples(samples));
         }
         let linear = model.slip.kind() == SlipKind::LeastSquares;
-        let vertex_limit = if linear { VERTEX_LIMIT } else { VERTEX_LIMIT.min(samples) };
-        let refinement = Refinement { starts: 4, evaluations: samples.max(200) };
+        let (vertex_limit, evaluations) =
+            if linear { (VERTEX_LIMIT, samples.max(200)) } else { (VERTEX_LIMIT.min(samples / 2), samples / 2) };
+        let refinement = Refinement { starts: 4, evaluations };
         Ok(Settings { samples, seed, vertex_limit, refinement })
     }
 }

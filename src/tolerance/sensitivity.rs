@@ -1,7 +1,9 @@
 //! Sensitivities of the peak slip at the nominal layout (docs/models.md, "Tolerances and
 //! robust design"): ∂(peak slip)/∂x_k along every axis of the box, by central differences
 //!
-//!     ∂P/∂x_k ≈ (P(x + h e_k) − P(x − h e_k)) / 2h,   h = clamp(b_k / 100, 1e-6, 1e-3)
+//! ```text
+//! ∂P/∂x_k ≈ (P(x + h e_k) − P(x − h e_k)) / 2h,   h = clamp(b_k / 100, 1e-6, 1e-3)
+//! ```
 //!
 //! (h = 1e-4 where b_k = 0), and the linear effect of the tolerance, |∂P/∂x_k| b_k, that ranks
 //! which error to control first. Where several contacts share the peak (a symmetric layout),
