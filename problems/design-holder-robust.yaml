@@ -25,4 +25,4 @@ design:
   objective: peak-slip
   tolerances: {azimuth: 1, elevation: 1, tilt: 2, weight: 0.2}
   robust: {statistic: worst-case, samples: 256}
-  solver: {method: particle-swarm, iterations: 60, population: 24, restarts: 4, seed: 1}
+  solver: {method: particle-swarm, iterations: 30, population: 16, restarts: 2, seed: 1}

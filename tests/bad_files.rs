@@ -141,6 +141,13 @@ fn cases() -> Vec<(&'static str, String, usize, usize, &'static str)> {
             25,
             "tolerances.elevation must be a finite number >= 0",
         ),
+        (
+            "bad tolerances beside a design only",
+            format!("{s}design: {{symmetric: {{count: 3, elevation: [20, 60]}}}}\ntolerances: {{tilt: -1}}\n"),
+            3,
+            20,
+            "tolerances.tilt must be a finite number >= 0",
+        ),
         ("non-finite tolerance", format!("{s}{OK_LAYOUT}tolerances: {{tilt: .nan}}\n"), 3, 20, "tolerances.tilt"),
         ("tolerance above 90°", format!("{s}{OK_LAYOUT}tolerances: {{azimuth: 120}}\n"), 3, 23, "at most 90°"),
         (

@@ -228,9 +228,10 @@ fn validate(spec: FileSpec) -> Result<Problem, ProblemError> {
     }
     let model = validate_model(spec.model.as_ref())?;
     let design = spec.design.as_ref().map(design::validate).transpose()?;
+    let section = spec.tolerances.as_ref().map(|t| tolerances::section(t, "tolerances")).transpose()?;
     let layouts = match (&spec.layout, &spec.candidates, &design) {
         (None, None, Some(_)) => None,
-        _ => Some(validate_layouts(&spec, radius)?),
+        _ => Some(validate_layouts(&spec, radius, section.as_ref())?),
     };
     let n = layouts.as_ref().map_or_else(|| design.as_ref().map_or(0, |d| d.contacts()), |l| l.first().layout.len());
     let commands = match &spec.commands {
@@ -320,10 +321,12 @@ fn layout_tolerances(
     Ok(tolerances::for_layout(section, &rollers, count, field)?.map(|(t, _)| t))
 }
 
-fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Layouts, ProblemError> {
+fn validate_layouts(
+    spec: &FileSpec,
+    radius: f64,
+    section: Option<&tolerances::Section>,
+) -> Result<Layouts, ProblemError> {
     let name = spec.name.clone().unwrap_or_else(|| "layout".to_string());
-    let section = spec.tolerances.as_ref().map(|t| tolerances::section(t, "tolerances")).transpose()?;
-    let section = section.as_ref();
     match (&spec.layout, &spec.candidates) {
         (Some(_), Some(c)) => Err(located(c, "give either `layout:` or `candidates:`, not both".into())),
         (None, None) => {
