@@ -409,8 +409,9 @@ pub fn histogram_figure(a: &Analysed) -> Figure {
 /// Bars of the tornado chart, at most this many.
 pub const TORNADO_BARS: usize = 12;
 
-/// A tornado chart: for each deviation (largest effect on top) a bar from nominal − effect to
-/// nominal + effect, the first-order range of the peak slip across its tolerance alone.
+/// A tornado chart: for each deviation (largest effect on top) a bar from nominal − effect
+/// (at least 0) to nominal + effect, the first-order range of the peak slip across its
+/// tolerance alone.
 pub fn tornado_figure(a: &Analysed) -> Figure {
     let nominal = a.analysis.nominal.peak_slip;
     let shown: Vec<&Sensitivity> =
@@ -420,7 +421,8 @@ pub fn tornado_figure(a: &Analysed) -> Figure {
     let mut ticks = Vec::new();
     for (k, s) in shown.iter().enumerate() {
         let y = (n - k) as f64;
-        bars.extend([[nominal - s.effect, y], [nominal + s.effect, y]]);
+        // A slip speed is never negative: the bar stops at 0.
+        bars.extend([[(nominal - s.effect).max(0.0), y], [nominal + s.effect, y]]);
         ticks.push((y, axis_label(&s.axis)));
     }
     let centre = vec![[nominal, 0.4], [nominal, n as f64 + 0.6]];
@@ -432,7 +434,7 @@ pub fn tornado_figure(a: &Analysed) -> Figure {
             Series::line("± effect", PALETTE[2], bars).styled(Style::Bars),
             Series::line("nominal", PALETTE[0], centre).styled(Style::Segments),
         ],
-        x_range: Some([nominal - 1.15 * reach, nominal + 1.15 * reach]),
+        x_range: Some([(nominal - 1.15 * reach).max(-0.15 * reach), nominal + 1.15 * reach]),
         y_ticks: Some(ticks),
         ..Panel::default()
     };
