@@ -4,6 +4,8 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
+use spheredrive::Keyword;
+use spheredrive::compare::Ranking;
 
 mod check;
 mod compare;
@@ -13,6 +15,7 @@ mod optimize;
 mod paper;
 mod simulate;
 mod stream;
+mod tolerance;
 
 /// A failure, with the exit code it maps to.
 #[derive(Debug)]
@@ -113,11 +116,31 @@ enum Command {
         files: Vec<PathBuf>,
         #[command(flatten)]
         output: Output,
+        /// Rank by the design's `nominal` objective or its `robust` one (needs `design.robust`).
+        #[arg(long, default_value = "nominal", value_parser = ranking)]
+        by: Ranking,
     },
     /// Export a layout for another tool (`export mjcf FILE`: a MuJoCo model).
     Export {
         #[command(subcommand)]
         what: export::Export,
+    },
+    /// How much each layout's slip grows under its `tolerances:`: the spread over seeded
+    /// samples, the worst case over the tolerance box, and the sensitivities.
+    Tolerance {
+        /// Problem file (YAML) with a `tolerances:` section.
+        file: PathBuf,
+        #[command(flatten)]
+        output: Output,
+        /// Deviation samples per layout (1 to 1,000,000).
+        #[arg(long, default_value_t = 1000)]
+        samples: usize,
+        /// Seed of the samples: the same seed gives the same result.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Validate problem files without running them.
     Check {
@@ -125,6 +148,12 @@ enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+}
+
+/// `--by NAME` of `compare`.
+fn ranking(name: &str) -> Result<Ranking, String> {
+    Ranking::from_name(name)
+        .ok_or_else(|| format!("`{name}` is not a ranking; allowed: {}", Ranking::names().join(", ")))
 }
 
 /// Parses the arguments and runs the command.
@@ -143,7 +172,10 @@ pub fn run() -> Result<(), Failure> {
         Command::Simulate { file, output, rows } => simulate::run(&file, &output, rows, simulate::Direction::Forward),
         Command::Inverse { file, output, rows } => simulate::run(&file, &output, rows, simulate::Direction::Inverse),
         Command::Check { files } => check::run(&files),
-        Command::Compare { files, output } => compare::run(&files, &output),
+        Command::Tolerance { file, output, samples, seed, quiet } => {
+            tolerance::run(&file, &output, samples, seed, quiet)
+        }
+        Command::Compare { files, output, by } => compare::run(&files, &output, by),
         Command::Export { what } => export::run(&what),
         Command::Optimize { file, output, seed, quiet, sweep } => {
             optimize::run(file.as_deref(), &output, seed, quiet, sweep.as_deref())
