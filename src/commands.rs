@@ -46,11 +46,56 @@ impl WantedMotion {
     }
 }
 
+/// How the headings of wanted motions were given (`commands.headings`, docs/problem-files.md).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Headings {
+    /// `{from, to, count}`: `count` headings from `from` (included) to `to` (excluded), degrees.
+    Sweep {
+        /// First heading (degrees).
+        from: f64,
+        /// End of the sweep (degrees, excluded).
+        to: f64,
+        /// Number of headings (≥ 1).
+        count: usize,
+    },
+    /// The headings as listed (degrees, not brought into [0, 360)).
+    List(Vec<f64>),
+    /// `all`: 360 headings 0°, 1°, …, 359°, and the exact peak over the circle where it applies.
+    All,
+}
+
+impl Headings {
+    /// The headings in degrees, in order.
+    pub fn degrees(&self) -> Vec<f64> {
+        match self {
+            Headings::Sweep { from, to, count } => {
+                let step = (to - from) / *count as f64;
+                (0..*count).map(|k| from + step * k as f64).collect()
+            }
+            Headings::List(list) => list.clone(),
+            Headings::All => Headings::Sweep { from: 0.0, to: 360.0, count: 360 }.degrees(),
+        }
+    }
+}
+
+/// Wanted motions as a problem file gives them: one speed, one spin (or `free`) and the
+/// headings; kept with the motions so that a result can name the commands it ran.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotionSpec {
+    /// |V_d| (m/s).
+    pub speed: f64,
+    /// ω_z (rad/s); `None` for `spin: free`.
+    pub spin: Option<f64>,
+    /// The headings.
+    pub headings: Headings,
+}
+
 /// Wanted motions, with the same data also laid out column-wise for fast sweeps.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Motions {
     list: Vec<WantedMotion>,
     batch: MotionBatch,
+    spec: Option<MotionSpec>,
     /// `spin: free`: each layout picks the spin that minimises its slip (exact drive).
     pub free_spin: bool,
     /// `headings: all`: the list samples the circle, and the peak slip is taken over every
@@ -88,7 +133,31 @@ impl Motions {
             dir_x: col(|m| m.direction.x),
             dir_y: col(|m| m.direction.y),
         };
-        Motions { list, batch, free_spin: false, all_headings: false }
+        Motions { list, batch, spec: None, free_spin: false, all_headings: false }
+    }
+
+    /// The motions of a problem file's `commands:` (free spin starts at spin 0).
+    pub fn from_spec(spec: MotionSpec) -> Self {
+        let spin = spec.spin.unwrap_or(0.0);
+        let list = spec.headings.degrees().into_iter().map(|h| WantedMotion::new(spec.speed, h, spin)).collect();
+        let mut motions = Motions::new(list);
+        motions.free_spin = spec.spin.is_none();
+        motions.all_headings = spec.headings == Headings::All;
+        motions.spec = Some(spec);
+        motions
+    }
+
+    /// How the motions were given, when they came from one speed, spin and heading set (with
+    /// `free_spin` and `all_headings` as they are now).
+    pub fn spec(&self) -> Option<MotionSpec> {
+        let given = self.spec.as_ref()?;
+        let spin = if self.free_spin { None } else { Some(given.spin.unwrap_or(0.0)) };
+        let headings = match (&given.headings, self.all_headings) {
+            (_, true) => Headings::All,
+            (Headings::All, false) => Headings::Sweep { from: 0.0, to: 360.0, count: 360 },
+            (h, false) => h.clone(),
+        };
+        Some(MotionSpec { speed: given.speed, spin, headings })
     }
 
     /// The column-wise data.
@@ -121,8 +190,8 @@ impl CommandSet {
 
     /// An even heading sweep: `count` headings from `from` (included) to `to` (excluded), degrees.
     pub fn sweep(speed: f64, spin: f64, from: f64, to: f64, count: usize) -> Self {
-        let step = (to - from) / count as f64;
-        Self::motions((0..count).map(|k| WantedMotion::new(speed, from + step * k as f64, spin)).collect())
+        let headings = Headings::Sweep { from, to, count };
+        CommandSet::Motions(Motions::from_spec(MotionSpec { speed, spin: Some(spin), headings }))
     }
 
     /// Number of commands.

@@ -3,7 +3,7 @@
 //! objective and infeasible candidates rank last; otherwise the peak slip ratio.
 
 use crate::commands::CommandSet;
-use crate::design::{Design, Objective};
+use crate::design::{Design, Objective, Violation};
 use crate::geometry::Layout;
 use crate::model::{Kinematics, Model};
 use crate::names::Keyword;
@@ -24,6 +24,8 @@ pub struct Entry {
     pub score: f64,
     /// Constraint status under the design problem: total violation (degrees; 0 = feasible).
     pub violation: Option<f64>,
+    /// Each violated constraint under the design problem (empty when feasible or without one).
+    pub violations: Vec<Violation>,
 }
 
 impl Entry {
@@ -68,14 +70,14 @@ pub fn compare(
         let kin = Kinematics::new(&layout);
         let sim = Simulation::run(&kin, commands, model)
             .map_err(|failure| CompareError { candidate: name.clone(), failure })?;
-        let (score, violation) = match design {
+        let (score, violation, violations) = match design {
             Some(d) => {
                 let e = d.score(layout.clone(), Some(sim.summary.clone()));
-                (e.objective, Some(e.violation))
+                (e.objective, Some(e.violation), d.violations(&layout, Some(&sim.summary)))
             }
-            None => (Objective::PeakSlip.of(&sim.summary), None),
+            None => (Objective::PeakSlip.of(&sim.summary), None, Vec::new()),
         };
-        entries.push(Entry { name, source, layout, sim, score, violation });
+        entries.push(Entry { name, source, layout, sim, score, violation, violations });
     }
     entries.sort_by(|a, b| b.feasible().cmp(&a.feasible()).then(a.score.total_cmp(&b.score)));
     let ranked_by = design.map_or("peak-slip", |d| d.objective.name());

@@ -1,5 +1,8 @@
 //! Table-driven bad problem files: each gets exit code 2 and one line
-//! `FILE:LINE:COL: message` naming the field, on stderr, with nothing on stdout.
+//! `FILE:LINE:COL: message` naming the field, on stderr, with nothing on stdout; and every key
+//! of the schema, given a value of the wrong type, gets a message in the user's words.
+
+mod common;
 
 use std::fs;
 
@@ -140,7 +143,42 @@ fn cases() -> Vec<(&'static str, String, usize, usize, &'static str)> {
             format!("{s}name: {}{}\n{OK_LAYOUT}", "[".repeat(5000), "]".repeat(5000)),
             2,
             7,
-            "name: expected string",
+            "`name` must be text, found a list",
+        ),
+        (
+            "sphere not a map",
+            format!("sphere: 0.1\n{OK_LAYOUT}"),
+            1,
+            9,
+            "`sphere` must be a map such as `{radius: 0.1}`",
+        ),
+        (
+            "count in e-notation",
+            format!("{s}layout: {{symmetric: {{count: 1e12, elevation: 20}}}}\n"),
+            2,
+            29,
+            "`layout.symmetric.count` must be a whole number written in digits, found 1e12",
+        ),
+        (
+            "speed in words",
+            format!("{s}commands: {{speed: fast}}\n{OK_LAYOUT}"),
+            2,
+            19,
+            "`commands.speed` must be a number in m/s, found `fast`",
+        ),
+        (
+            "symmetric contacts at the pole",
+            format!("{s}layout: {{symmetric: {{count: 3, elevation: 90}}}}\n"),
+            2,
+            43,
+            "layout.symmetric: its 3 contacts touch the sphere at one point",
+        ),
+        (
+            "design whose every layout is coincident",
+            format!("{s}design: {{symmetric: {{count: 4, elevation: 90, tilt: [0, 90]}}}}\n"),
+            2,
+            43,
+            "design.symmetric: its 4 contacts touch the sphere at one point",
         ),
     ]
 }
@@ -153,6 +191,26 @@ fn alias_bomb() -> String {
         t += &format!("a{k}: &a{k} [*a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}]\n");
     }
     t + "sphere: {radius: 0.1}\n"
+}
+
+#[test]
+fn every_key_with_a_value_of_the_wrong_type_is_named_in_the_users_words() {
+    // `[[[]]]` fits no key: a number, text, map or list of numbers or maps all refuse it.
+    let mut wrong = Vec::new();
+    for (path, keys) in common::accepted_keys() {
+        for k in keys {
+            let key = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+            let text = common::with_value_at(&key, "[[[]]]");
+            let message = match spheredrive::problem::parse(&text) {
+                Ok(_) => "accepted".to_string(),
+                Err(e) => e.message,
+            };
+            if !(message.starts_with('`') && message.contains("` must be ") && message.contains(", found ")) {
+                wrong.push(format!("{key}: {message}"));
+            }
+        }
+    }
+    assert!(wrong.is_empty(), "\n{}", wrong.join("\n"));
 }
 
 #[test]

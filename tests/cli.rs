@@ -151,10 +151,16 @@ fn missing_files_folders_and_bad_out_are_input_errors() {
     let (code, err) = failure(&["check", latin1.to_str().unwrap()]);
     assert_eq!(code, 2);
     assert!(err.contains(":1:10: the file is not UTF-8"), "{err}");
-    let missing_out = dir.path().join("nope");
-    let (code, err) = failure(&["simulate", &problem("paper.yaml"), "--out", missing_out.to_str().unwrap()]);
+    // `--out` under a plain file cannot be created.
+    let plain = dir.path().join("plain");
+    fs::write(&plain, "x").unwrap();
+    let under = plain.join("out");
+    let (code, err) = failure(&["simulate", &problem("paper.yaml"), "--out", under.to_str().unwrap()]);
     assert_eq!(code, 2);
-    assert!(err.contains("no such folder"), "{err}");
+    assert!(err.contains("cannot create the folder"), "{err}");
+    let (code, err) = failure(&["simulate", &problem("paper.yaml"), "--out", plain.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("exists and is not a folder"), "{err}");
     let (code, _) = failure(&["simulate"]);
     assert_eq!(code, 2, "a missing argument is a usage error");
 }
@@ -313,7 +319,177 @@ fn optimize_sweeps_the_holding_angle() {
         assert!((p["objective"].as_f64().unwrap() / want - 1.0).abs() < 1e-3, "{p}");
     }
     assert!(dir.path().join("sweep.json").exists());
-    let (code, err) = failure(&["optimize", &problem("design-paper-holder.yaml"), "--sweep", "holding.min=20"]);
-    assert_eq!(code, 2);
-    assert!(err.contains("NAME=FROM:TO:STEP"), "{err}");
+    for value in ["20", "30", "40"] {
+        let best = dir.path().join(format!("best-{value}.yaml"));
+        assert!(best.exists(), "{}", best.display());
+    }
+    let holder = problem("design-paper-holder.yaml");
+    for (spec, words) in [
+        ("holding.min=20", "FROM:TO:STEP must be three finite numbers"),
+        ("holding.min", "expected NAME=FROM:TO:STEP"),
+        ("holding.min=60:10:5", "FROM > TO (60 > 10)"),
+        ("holding.min=0:60:0.0001", "STEP too small: 600001 points, at most 10001"),
+        ("holding.min=0:60:0", "STEP must be > 0"),
+        ("holding.min=0:100:10", "within [-90, 90]"),
+        ("tilt=0:10:1", "`tilt` cannot be swept"),
+    ] {
+        let (code, err) = failure(&["optimize", &holder, "--sweep", spec]);
+        assert_eq!(code, 2, "{spec}");
+        assert!(err.contains(words), "{spec}: {err}");
+    }
+}
+
+#[test]
+fn sweep_warnings_name_inactive_values_and_failing_constraints() {
+    // The template's elevations lie in [20, 60]: holding.min 10 is inactive.
+    let out = bin()
+        .args(["optimize", &problem("design-paper-holder.yaml"), "--quiet", "--sweep", "holding.min=10:30:10"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("warning: --sweep holding.min = 10: inactive: the template's elevations lie within [20, 60]"),
+        "{stderr}"
+    );
+    // Above the template's range every layout violates holding: by 10° at 70.
+    let out = bin()
+        .args(["optimize", &problem("design-paper-holder.yaml"), "--sweep", "holding.min=60:70:10", "--json"])
+        .output()
+        .unwrap();
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let high = &v["points"][1];
+    assert_eq!(high["feasible"], false);
+    let violation = &high["best"]["violations"][0];
+    assert_eq!((violation["constraint"].as_str(), violation["unit"].as_str()), (Some("holding"), Some("degrees")));
+    assert!((violation["amount"].as_f64().unwrap() - 10.0).abs() < 1e-6, "{violation}");
+    let text = bin()
+        .args(["optimize", &problem("design-paper-holder.yaml"), "--sweep", "holding.min=60:70:10"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        text.contains("no feasible layout: the closest violates holding: 3 contact(s) outside [70.00°, 60.00°]"),
+        "{text}"
+    );
+    assert!(text.contains("is 10.00° outside"), "{text}");
+}
+
+#[test]
+fn best_yaml_reproduces_the_best_summary_and_results_are_problems() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("new/folder");
+    let out = bin()
+        .args(["optimize", &problem("design-dribbler.yaml"), "--out", out_dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    for file in ["optimize.json", "best.yaml", "commands.csv", "report.html", "convergence.svg"] {
+        assert!(stderr.contains(&format!("wrote {}", out_dir.join(file).display())), "{file}: {stderr}");
+    }
+    let result: Value = serde_json::from_str(&fs::read_to_string(out_dir.join("optimize.json")).unwrap()).unwrap();
+    assert_eq!(result["problem"]["sphere"]["radius"], 0.1105);
+    assert_eq!(result["problem"]["commands"]["headings"], serde_json::json!({"from": 0.0, "to": 360.0, "count": 72}));
+    let yaml = fs::read_to_string(out_dir.join("best.yaml")).unwrap();
+    assert!(yaml.starts_with("# The best layout that `spheredrive optimize` found for"), "{yaml}");
+    assert!(
+        yaml.contains("design-dribbler.yaml") && yaml.contains("(seed 1)") && yaml.contains("rms-slip ="),
+        "{yaml}"
+    );
+    assert!(yaml.contains("kind: support"), "{yaml}");
+    // Simulating best.yaml, or the result itself, gives the search's summary.
+    let want = &result["best"]["summary"];
+    for file in [out_dir.join("best.yaml"), out_dir.join("optimize.json")] {
+        let sim = json_of(&["simulate", file.to_str().unwrap(), "--json"]);
+        for (key, w) in want.as_object().unwrap() {
+            let got = &sim["summary"][key];
+            match (w.as_f64(), got.as_f64()) {
+                (Some(a), Some(b)) => assert!((a - b).abs() <= 1e-9 * a.abs().max(1.0), "{key}: {a} vs {b}"),
+                _ => assert_eq!(w, got, "{key}"),
+            }
+        }
+    }
+    // inverse, export and compare take the result too.
+    let result_file = out_dir.join("optimize.json");
+    let f = result_file.to_str().unwrap();
+    let inv = json_of(&["inverse", f, "--json"]);
+    assert_eq!(inv["commands"].as_array().unwrap().len(), 72);
+    let xml = bin().args(["export", "mjcf", f]).output().unwrap();
+    assert!(xml.status.success() && String::from_utf8_lossy(&xml.stdout).contains("<mujoco"));
+    let cmp = json_of(&["compare", f, "--json"]);
+    assert_eq!(cmp["commands"], 72);
+}
+
+#[test]
+fn a_closed_stdout_ends_the_command_quietly() {
+    use std::io::Read;
+    use std::process::{Command as Process, Stdio};
+    let dir = tempfile::tempdir().unwrap();
+    let big = dir.path().join("big.yaml");
+    fs::write(&big, "sphere: {radius: 0.1}\ncommands: {headings: {count: 150000}}\nlayout: {symmetric: {count: 3, azimuth: 30, elevation: 30}}\n").unwrap();
+    let bin = assert_cmd::cargo::cargo_bin("spheredrive");
+    // Held in memory, and streamed (more than 100,000 commands).
+    for file in [problem("paper.yaml"), big.display().to_string()] {
+        let mut child = Process::new(&bin)
+            .args(["simulate", &file, "--json"])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut first = [0u8; 10];
+        child.stdout.take().unwrap().read_exact(&mut first).unwrap(); // then the pipe closes
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{file}: {stderr}");
+        assert!(!stderr.contains("panicked") && stderr.is_empty(), "{file}: {stderr}");
+    }
+}
+
+#[test]
+fn text_output_names_what_it_shows() {
+    let out = bin().args(["optimize", &problem("design-paper-holder.yaml"), "--quiet"]).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("other distinct candidates (peak-slip; lower is better):"), "{text}");
+    let runner = text.lines().find(|l| l.contains("elevation") && l.contains(", tilt ")).expect("runners-up by name");
+    assert!(runner.trim_start().split("  ").nth(1).unwrap().starts_with("elevation "), "{runner}");
+    assert!(text.contains("converged (spread of the simplex's costs below 1e-13)"), "{text}");
+    let inv = bin().args(["inverse", &problem("holder-exact.yaml")]).output().unwrap();
+    let inv = String::from_utf8_lossy(&inv.stdout);
+    assert!(inv.contains("roller speeds v_i") && inv.contains("v1") && inv.contains("produced"), "{inv}");
+    let sim = bin().args(["simulate", &problem("paper.yaml"), "--rows", "360"]).output().unwrap();
+    let sim = String::from_utf8_lossy(&sim.stdout);
+    assert!(sim.contains("per command (heading φ and achieved direction in °, ω in rad/s"), "{sim}");
+    assert!(!sim.contains("-0.0000") && !sim.contains("-0.000°"), "no negative zero in tables");
+}
+
+#[test]
+fn angles_that_look_like_radians_get_a_located_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("radians.yaml");
+    fs::write(&f, "sphere: {radius: 0.1}\nlayout: {symmetric: {count: 3, elevation: 0.5236}}\n").unwrap();
+    let out = bin().args(["check", f.to_str().unwrap()]).output().unwrap();
+    assert!(out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let want = format!("warning: {}:2:43: layout: angles are degrees; these look like radians", f.display());
+    assert!(stderr.contains(&want), "{stderr}");
+}
+
+#[test]
+fn csv_numbers_are_shortest_round_trip_with_e_notation_for_tiny_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    bin()
+        .args(["simulate", &problem("paper.yaml"), "--quiet", "--out", dir.path().to_str().unwrap()])
+        .assert()
+        .success();
+    let csv = fs::read_to_string(dir.path().join("commands.csv")).unwrap();
+    let json: Value = serde_json::from_str(&fs::read_to_string(dir.path().join("simulate.json")).unwrap()).unwrap();
+    assert!(csv.contains("e-17"), "tiny values in e-notation");
+    for cell in csv.lines().skip(1).flat_map(|l| l.split(',').skip(2)) {
+        assert!(!cell.starts_with("0.00000") && !cell.starts_with("-0.00000"), "{cell}");
+    }
+    // Every number reads back to the JSON's double: candidate IV, command 7, v2.
+    let row = csv.lines().find(|l| l.starts_with("IV,7,")).unwrap();
+    let v2: f64 = row.split(',').nth(4).unwrap().parse().unwrap();
+    assert_eq!(v2, json["candidates"][3]["commands"][7]["roller_speeds"][1].as_f64().unwrap());
 }

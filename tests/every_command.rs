@@ -19,7 +19,22 @@ fn every_command_on_every_shipped_problem_exits_cleanly() {
     let mut wrong = Vec::new();
     wrong.extend(misbehaves(&["paper"]));
     wrong.extend(misbehaves(&["paper", "--json"]));
-    for path in common::shipped_problems() {
+    // Results of `optimize --json` (one search and a sweep) are inputs too.
+    let dir = tempfile::tempdir().unwrap();
+    let mut files = common::shipped_problems();
+    for (name, extra) in [("result.json", vec![]), ("sweep.json", vec!["--sweep", "holding.min=20:30:10"])] {
+        let holder = common::problem("design-paper-holder.yaml");
+        let out = Command::cargo_bin("spheredrive")
+            .unwrap()
+            .args(["optimize", &holder, "--json"])
+            .args(extra)
+            .output()
+            .unwrap();
+        let path = dir.path().join(name);
+        std::fs::write(&path, out.stdout).unwrap();
+        files.push(path);
+    }
+    for path in files {
         let f = path.to_str().unwrap();
         for args in [
             vec!["check", f],

@@ -166,10 +166,80 @@ fn compare_takes_optimisation_results_and_checks_the_design_constraints() {
     assert_eq!(c[0]["source"], result.to_str().unwrap());
     assert!((c[0]["score"].as_f64().unwrap() - 20f64.to_radians().sin()).abs() < 1e-4, "{}", c[0]);
     assert_eq!(c[0]["feasible"], true);
-    // JSON results alone give no command set.
-    let out = bin().args(["compare", result.to_str().unwrap()]).output().unwrap();
+    // A result alone brings its own command set and model.
+    let alone: Value = serde_json::from_slice(&run_ok(&["compare", result.to_str().unwrap(), "--json"])).unwrap();
+    assert_eq!(alone["model"]["drive"], "exact");
+    assert_eq!(alone["commands"], 360);
+    // Design-only files have nothing to compare.
+    let out = bin().args(["compare", &problem("design-paper-holder.yaml")]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("needs at least one problem file"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no layouts to compare"));
+}
+
+#[test]
+fn compare_ranks_holders_of_any_roller_count_by_the_closed_form() {
+    // Symmetric constraint rollers, ψ = 0, exact drive at 1 m/s over every heading: the peak
+    // slip ratio is sin θ2 whatever the count (docs/models.md, "Design optimisation").
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("counts.yaml");
+    fs::write(
+        &f,
+        "sphere: {radius: 0.1}\nmodel: {drive: exact}\ncommands: {speed: 1, headings: all}\ncandidates:\n  - {name: four at 30, symmetric: {count: 4, elevation: 30}}\n  - {name: three at 10, symmetric: {count: 3, azimuth: 30, elevation: 10}}\n  - {name: five at 20, symmetric: {count: 5, elevation: 20}}\n",
+    )
+    .unwrap();
+    let v: Value = serde_json::from_slice(&run_ok(&["compare", f.to_str().unwrap(), "--json"])).unwrap();
+    let c = v["candidates"].as_array().unwrap();
+    let names: Vec<&str> = c.iter().map(|x| x["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["three at 10", "five at 20", "four at 30"]);
+    for (x, elevation) in c.iter().zip([10f64, 20.0, 30.0]) {
+        assert!((x["score"].as_f64().unwrap() - elevation.to_radians().sin()).abs() < 1e-9, "{x}");
+    }
+    // The report and its CSV hold every candidate with its own contacts.
+    run_ok(&["compare", f.to_str().unwrap(), "--out", dir.path().to_str().unwrap()]);
+    let csv = fs::read_to_string(dir.path().join("commands.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().contains(",v5,") && csv.lines().count() == 1 + 3 * 360);
+    let three = csv.lines().find(|l| l.starts_with("three at 10,")).unwrap();
+    assert_eq!(three.split(',').count(), csv.lines().next().unwrap().split(',').count(), "padded to five contacts");
+    assert_eq!(panels(&svg(dir.path(), "slip-5.svg"))[0], vec!["five at 20".to_string()]);
+    let text = String::from_utf8(run_ok(&["simulate", f.to_str().unwrap()])).unwrap();
+    assert!(text.contains("== four at 30: 4 contacts") && text.contains("== five at 20: 5 contacts"), "{text}");
+}
+
+#[test]
+fn compare_fits_120_columns_and_names_each_violated_constraint_with_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("judged.yaml");
+    fs::write(
+        &f,
+        "sphere: {radius: 0.1}\ncandidates:\n  - {name: a candidate with a very long descriptive name indeed, symmetric: {count: 4, elevation: 10, tilt: 5}}\n  - {name: b, symmetric: {count: 3, elevation: 40}}\ndesign:\n  symmetric: {count: 3, elevation: [20, 60]}\n  constraints: {holding: [20, 60], min_separation: 100}\n",
+    )
+    .unwrap();
+    let text = String::from_utf8(run_ok(&["compare", f.to_str().unwrap()])).unwrap();
+    for line in text.lines() {
+        assert!(line.chars().count() <= 120, "{} columns: {line}", line.chars().count());
+    }
+    assert!(
+        text.contains("violates holding: 4 contact(s) outside [20.00°, 60.00°]; contact 1 at 10.00° is 10.00° outside"),
+        "{text}"
+    );
+    assert!(
+        text.contains("violates min_separation: 4 pair(s) closer than 100.00°; contacts 1 and 2 are 88.27° apart"),
+        "{text}"
+    );
+    let wide = String::from_utf8(run_ok(&["compare", f.to_str().unwrap(), "--wide"])).unwrap();
+    assert!(
+        wide.lines().any(|l| l.chars().count() > 120) && wide.contains("holding by 10.00°; min_separation by 11.73°"),
+        "{wide}"
+    );
+    let v: Value = serde_json::from_slice(&run_ok(&["compare", f.to_str().unwrap(), "--json"])).unwrap();
+    let bad = v["candidates"].as_array().unwrap().iter().find(|c| c["feasible"] == false).unwrap();
+    let units: Vec<(&str, &str)> = bad["violations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| (x["constraint"].as_str().unwrap(), x["unit"].as_str().unwrap()))
+        .collect();
+    assert_eq!(units, [("holding", "degrees"), ("min_separation", "degrees")]);
 }
 
 #[test]
@@ -199,9 +269,62 @@ fn optimize_report_shows_convergence_and_the_trade_off() {
 }
 
 #[test]
-fn a_missing_out_folder_is_an_error_before_any_work() {
-    let out = bin().args(["compare", &problem("paper.yaml"), "--out", "/nonexistent/folder"]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    assert!(out.stdout.is_empty());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("no such folder"));
+fn an_out_folder_is_created_and_each_file_announced() {
+    let dir = tempfile::tempdir().unwrap();
+    let deep = dir.path().join("a/b");
+    let out = bin().args(["compare", &problem("paper.yaml"), "--out"]).arg(&deep).output().unwrap();
+    assert!(out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains(&format!("wrote {}", deep.join("report.html").display())), "{stderr}");
+    assert_eq!(stderr.lines().count(), fs::read_dir(&deep).unwrap().count(), "one line per file: {stderr}");
+    for quiet in [["--quiet"], ["--json"]] {
+        let out = bin().args(["compare", &problem("paper.yaml"), "--out"]).arg(&deep).args(quiet).output().unwrap();
+        assert!(out.status.success() && out.stderr.is_empty(), "{quiet:?}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+}
+
+#[test]
+fn plots_frame_their_data_with_nice_ranges() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    // The dribbler's search starts infeasible: a band, never the 1e6 penalty; x from 0.
+    run_ok(&["optimize", &problem("design-dribbler.yaml"), "--quiet", "--out", d]);
+    let conv = svg(dir.path(), "convergence.svg");
+    assert_eq!(panels(&conv), vec![vec!["no feasible layout yet".to_string(), "best objective".to_string()]]);
+    let (x, y) = ranges(&conv, 0);
+    let best = points(&conv, 0, "best objective");
+    assert!(x[0] == 0.0 && y[1] < 1.0 && y[0] >= 0.0, "x {x:?} y {y:?}");
+    assert!(best.iter().all(|p| p[0] >= x[0] && p[0] <= x[1] && p[1] >= y[0] && p[1] <= y[1]));
+    // The support of the dribbler is a dot without an axis.
+    let layout = svg(dir.path(), "layout-1.svg");
+    let doc = roxmltree::Document::parse(&layout).unwrap();
+    let styles: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.attribute("data-name") == Some("contact 3"))
+        .map(|n| n.attribute("data-style").unwrap())
+        .collect();
+    assert_eq!(styles, ["Markers", "Markers"], "top and side view");
+    // The trade-off's x axis is the swept range.
+    run_ok(&[
+        "optimize",
+        &problem("design-paper-holder.yaml"),
+        "--quiet",
+        "--sweep",
+        "holding.min=20:40:10",
+        "--out",
+        d,
+    ]);
+    let (x, _) = ranges(&svg(dir.path(), "tradeoff.svg"), 0);
+    assert_eq!(x, [20.0, 40.0]);
+}
+
+/// The data ranges (x, y) of panel `k`.
+fn ranges(text: &str, k: usize) -> ([f64; 2], [f64; 2]) {
+    let doc = roxmltree::Document::parse(text).unwrap();
+    let panel = doc.descendants().filter(|n| n.attribute("class") == Some("panel")).nth(k).unwrap();
+    let pair = |a: &str| {
+        let v: Vec<f64> = panel.attribute(a).unwrap().split(' ').map(|x| x.parse().unwrap()).collect();
+        [v[0], v[1]]
+    };
+    (pair("data-x"), pair("data-y"))
 }

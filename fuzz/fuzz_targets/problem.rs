@@ -9,6 +9,10 @@ use spheredrive::{CommandSet, Kinematics, problem};
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else { return };
+    // The same bytes as an optimisation result: a problem or a located error, never a panic.
+    if let Err(e) = problem::parse_result(text) {
+        assert!(e.line >= 1 && e.column >= 1 && !e.message.is_empty());
+    }
     let p = match problem::parse(text) {
         Ok(p) => p,
         Err(e) => {

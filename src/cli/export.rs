@@ -7,13 +7,13 @@ use spheredrive::export::mjcf::{MjcfSettings, Regime, export};
 use spheredrive::{Kinematics, Simulation};
 
 use super::Failure;
-use super::io::{load, write_atomic};
+use super::io::{layouts_of, load, out, write_atomic};
 
 #[derive(Subcommand)]
 pub enum Export {
     /// MuJoCo MJCF: sphere on a ball joint, rollers as pressed, velocity-driven capsules.
     Mjcf {
-        /// Problem file (YAML).
+        /// Problem file (YAML), or an optimisation result (`optimize --json`, JSON).
         file: PathBuf,
         /// Which command drives the rollers (0-based, as in the JSON `commands` list).
         #[arg(long, default_value_t = 0)]
@@ -49,10 +49,7 @@ pub fn run(what: &Export) -> Result<(), Failure> {
     let xml = mjcf(file, *command, *regime, candidate.as_deref(), *speed_scale)?;
     match output {
         Some(path) => write_atomic(path, &xml),
-        None => {
-            print!("{xml}");
-            Ok(())
-        }
+        None => out(&xml),
     }
 }
 
@@ -65,7 +62,7 @@ fn mjcf(
 ) -> Result<String, Failure> {
     let shown = file.display();
     let problem = load(file)?;
-    let layouts = problem.layouts().map_err(|e| Failure::Input(format!("{shown}: {e}")))?;
+    let layouts = layouts_of(&problem, file)?;
     let named = match candidate {
         None => layouts.first(),
         Some(c) => layouts.find(c).ok_or_else(|| {

@@ -56,10 +56,13 @@ pub struct Output {
     /// Machine-readable result on stdout, nothing else there.
     #[arg(long)]
     pub json: bool,
-    /// Folder (must exist) for the report (report.md, report.html, one .svg per plot) and the
-    /// data (JSON, per-command CSV); other files in it are left alone.
+    /// Folder for the report (report.md, report.html, one .svg per plot) and the data (JSON,
+    /// per-command CSV), created when missing; other files in it are left alone.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// No progress spinner, no `wrote FILE` lines.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 #[derive(Subcommand)]
@@ -71,7 +74,7 @@ enum Command {
     },
     /// Forward kinematics of the file's layout(s) over its command set.
     Simulate {
-        /// Problem file (YAML).
+        /// Problem file (YAML), or an optimisation result (`optimize --json`, JSON).
         file: PathBuf,
         #[command(flatten)]
         output: Output,
@@ -81,7 +84,7 @@ enum Command {
     },
     /// Roller speeds for the file's wanted motions (slip-aware inverse kinematics, `exact`).
     Inverse {
-        /// Problem file (YAML).
+        /// Problem file (YAML), or an optimisation result (`optimize --json`, JSON).
         file: PathBuf,
         #[command(flatten)]
         output: Output,
@@ -98,21 +101,21 @@ enum Command {
         /// Seed for the search (overrides design.solver.seed).
         #[arg(long)]
         seed: Option<u64>,
-        /// No progress bar.
-        #[arg(long)]
-        quiet: bool,
         /// Trade-off sweep: re-solve for each value, e.g. `holding.min=10:60:5` (from:to:step).
         #[arg(long, value_name = "NAME=FROM:TO:STEP")]
         sweep: Option<String>,
     },
     /// Candidate layouts side by side over one command set, ranked (problem files and
-    /// `optimize --json` results; the commands and model come from the first problem file).
+    /// `optimize --json` results; the commands and model come from the first file).
     Compare {
         /// Problem files (YAML) and optimisation results (JSON).
         #[arg(required = true)]
         files: Vec<PathBuf>,
         #[command(flatten)]
         output: Output,
+        /// Every column in the text table (it fits 120 columns without).
+        #[arg(long)]
+        wide: bool,
     },
     /// Export a layout for another tool (`export mjcf FILE`: a MuJoCo model).
     Export {
@@ -143,10 +146,10 @@ pub fn run() -> Result<(), Failure> {
         Command::Simulate { file, output, rows } => simulate::run(&file, &output, rows, simulate::Direction::Forward),
         Command::Inverse { file, output, rows } => simulate::run(&file, &output, rows, simulate::Direction::Inverse),
         Command::Check { files } => check::run(&files),
-        Command::Compare { files, output } => compare::run(&files, &output),
+        Command::Compare { files, output, wide } => compare::run(&files, &output, wide),
         Command::Export { what } => export::run(&what),
-        Command::Optimize { file, output, seed, quiet, sweep } => {
-            optimize::run(file.as_deref(), &output, seed, quiet, sweep.as_deref())
+        Command::Optimize { file, output, seed, sweep } => {
+            optimize::run(file.as_deref(), &output, seed, sweep.as_deref())
         }
     }
 }

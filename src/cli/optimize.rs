@@ -6,28 +6,27 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::Serialize;
 use spheredrive::design::search::{DesignResult, optimize};
-use spheredrive::design::{Design, Sweepable};
+use spheredrive::design::{Design, Evaluation, Sweepable};
 use spheredrive::report::figures::Run;
-use spheredrive::report::pages::{self, SearchFigures};
-use spheredrive::report::{self, DesignJson};
+use spheredrive::report::pages::{self, Found, SearchFigures, SweepCurve};
+use spheredrive::report::text::{fixed, parameters};
+use spheredrive::report::{self, DesignJson, ProblemJson, ProblemText, number};
 use spheredrive::{Keyword, Kinematics, Layout, Simulation};
 
-use super::io::{check_out_dir, load, to_json, write_atomic, write_report};
+use super::io::{OutDir, load, out, to_json};
 use super::{Failure, Output};
 
 const NO_FILE: &str = "optimize needs a problem file with a `design:` section, e.g. \
 `spheredrive optimize problems/design-paper-holder.yaml`; the shipped design problems are problems/design-*.yaml";
 
+/// Most values one `--sweep` may take.
+const MAX_SWEEP_POINTS: usize = 10_001;
+
 /// Runs `optimize`; exit code 1 (after the report) when no feasible layout was found.
-pub fn run(
-    file: Option<&Path>,
-    output: &Output,
-    seed: Option<u64>,
-    quiet: bool,
-    sweep: Option<&str>,
-) -> Result<(), Failure> {
+pub fn run(file: Option<&Path>, output: &Output, seed: Option<u64>, sweep: Option<&str>) -> Result<(), Failure> {
     let file = file.ok_or_else(|| Failure::Input(NO_FILE.into()))?;
-    check_out_dir(output.out.as_deref())?;
+    let sweep = sweep.map(parse_sweep).transpose()?;
+    let dir = OutDir::open(output)?;
     let problem = load(file)?;
     let mut design = problem
         .design()
@@ -36,14 +35,29 @@ pub fn run(
     if let Some(seed) = seed {
         design.solver.seed = seed;
     }
-    let show_progress = !quiet && !output.json && std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let run = Search {
+        name: &problem.name,
+        source: file,
+        design: &design,
+        output,
+        dir: dir.as_ref(),
+        show: !output.quiet && !output.json && std::io::IsTerminal::is_terminal(&std::io::stderr()),
+    };
     match sweep {
-        None => single(&problem.name, &design, output, show_progress),
-        Some(spec) => {
-            let (parameter, values) = parse_sweep(spec)?;
-            swept(&problem.name, &design, parameter, &values, output, show_progress)
-        }
+        None => run.single(),
+        Some((parameter, values)) => run.swept(parameter, &values),
     }
+}
+
+/// One `optimize` run: what it searches and where its results go.
+struct Search<'a> {
+    name: &'a str,
+    source: &'a Path,
+    design: &'a Design,
+    output: &'a Output,
+    dir: Option<&'a OutDir>,
+    /// Show the progress spinner.
+    show: bool,
 }
 
 /// A spinner on stderr that appears once a search has run for a second.
@@ -75,49 +89,232 @@ fn search(design: &Design, show: bool) -> Result<(DesignResult, f64), Failure> {
     Ok((result?, start.elapsed().as_secs_f64()))
 }
 
-fn single(name: &str, design: &Design, output: &Output, show: bool) -> Result<(), Failure> {
-    let (result, elapsed) = search(design, show)?;
-    let json = to_json(&report::optimize_json(name, design, &result, elapsed))?;
-    if output.json {
-        println!("{json}");
-    } else {
-        print!("{}", report::optimize_text(name, design, &result, elapsed));
+impl Search<'_> {
+    fn single(&self) -> Result<(), Failure> {
+        let design = self.design;
+        let (result, elapsed) = search(design, self.show)?;
+        let json = to_json(&report::optimize_json(self.name, design, &result, elapsed))?;
+        if self.output.json {
+            out(&format!("{json}\n"))?;
+        } else {
+            out(&report::optimize_text(self.name, design, &result, elapsed))?;
+        }
+        if let Some(dir) = self.dir {
+            dir.write("optimize.json", &json)?;
+            dir.write("best.yaml", &self.best_yaml(design, &result.best)?)?;
+            let named: Vec<(String, &Evaluation)> =
+                result.candidates.iter().enumerate().map(|(k, e)| (format!("#{}", k + 1), e)).collect();
+            let sims = simulate_all(design, &named)?;
+            let found = found(&named, &sims, |_| design);
+            let search = SearchFigures { history: &result.history, sweep: None };
+            self.write_runs(dir, &found, &search)?;
+        }
+        if result.best.feasible() {
+            return Ok(());
+        }
+        let why: Vec<String> = design
+            .violations(&result.best.layout, result.best.summary.as_ref())
+            .iter()
+            .map(|v| v.to_string())
+            .collect();
+        Err(Failure::Other(format!("no feasible layout found; the closest one violates {}", why.join("; "))))
     }
-    if let Some(dir) = &output.out {
-        write_atomic(&dir.join("optimize.json"), &json)?;
-        let named: Vec<(String, Layout)> =
-            result.candidates.iter().enumerate().map(|(k, e)| (format!("#{}", k + 1), e.layout.clone())).collect();
-        let sims = simulate_all(design, &named)?;
-        let runs: Vec<Run> = named.iter().zip(&sims).map(|((n, l), s)| Run { name: n, layout: l, sim: s }).collect();
-        let search = SearchFigures { history: &result.history, sweep: None };
-        write_report(dir, &pages::optimize_document(name, design.objective.name(), &runs, &search))?;
+
+    /// `best.yaml`: the layout as a complete problem file with a comment header.
+    fn best_yaml(&self, design: &Design, best: &Evaluation) -> Result<String, Failure> {
+        let state = if best.feasible() { "feasible" } else { "infeasible: the closest layout found" };
+        let header = [
+            format!("The best layout that `spheredrive optimize` found for {}", self.source.display()),
+            format!(
+                "(seed {}): {} = {}, {state}.",
+                design.solver.seed,
+                design.objective.name(),
+                number(best.objective)
+            ),
+            "Run it with `spheredrive simulate` on this file.".to_string(),
+        ];
+        let text = ProblemText {
+            header: &header,
+            name: self.name,
+            model: &design.model,
+            commands: &design.commands,
+            layout: &best.layout,
+        };
+        report::problem_yaml(&text).map_err(|e| Failure::Other(e.to_string()))
     }
-    if result.best.feasible() {
+
+    /// `commands.csv` and the report of the layouts found.
+    fn write_runs(&self, dir: &OutDir, found: &[Found], search: &SearchFigures) -> Result<(), Failure> {
+        let entries: Vec<(&str, &Simulation)> = found.iter().map(|f| (f.run.name, f.run.sim)).collect();
+        dir.write("commands.csv", &report::commands_csv(&entries))?;
+        dir.write_report(&pages::optimize_document(self.name, self.design.objective.name(), found, search))
+    }
+
+    fn swept(&self, parameter: Sweepable, values: &[f64]) -> Result<(), Failure> {
+        let start = Instant::now();
+        let warnings = inactive(self.design, parameter, values);
+        for w in &warnings {
+            eprintln!("warning: {w}");
+        }
+        let designs: Vec<Design> = values
+            .iter()
+            .map(|&v| {
+                let mut d = self.design.clone();
+                d.set(parameter, v);
+                d
+            })
+            .collect();
+        let mut results = Vec::new();
+        for d in &designs {
+            results.push(search(d, self.show)?.0);
+        }
+        let points = values
+            .iter()
+            .zip(&designs)
+            .zip(&results)
+            .map(|((&value, d), r)| {
+                let best = DesignJson::of(d, &r.best);
+                SweepPoint {
+                    value,
+                    objective: best.objective,
+                    feasible: best.feasible,
+                    evaluations: r.evaluations,
+                    best,
+                }
+            })
+            .collect();
+        let doc = SweepJson {
+            name: self.name,
+            objective: self.design.objective.name(),
+            parameter: parameter.name(),
+            problem: ProblemJson::of(self.design),
+            points,
+            warnings,
+            elapsed_s: start.elapsed().as_secs_f64(),
+        };
+        let json = to_json(&doc)?;
+        if self.output.json {
+            out(&format!("{json}\n"))?;
+        } else {
+            out(&sweep_text(&doc, &designs, &results))?;
+        }
+        if let Some(dir) = self.dir {
+            dir.write("sweep.json", &json)?;
+            for ((v, d), r) in values.iter().zip(&designs).zip(&results) {
+                dir.write(&format!("best-{}.yaml", number(*v)), &self.best_yaml(d, &r.best)?)?;
+            }
+            let named: Vec<(String, &Evaluation)> = results
+                .iter()
+                .zip(values)
+                .map(|(r, v)| (format!("{}={}", parameter.name(), number(*v)), &r.best))
+                .collect();
+            let sims = simulate_all(self.design, &named)?;
+            let found = found(&named, &sims, |k| &designs[k]);
+            let feasible: Vec<[f64; 2]> =
+                doc.points.iter().filter(|p| p.feasible).map(|p| [p.value, p.objective]).collect();
+            let range = [values[0], values[values.len() - 1]];
+            let curve = SweepCurve { setting: parameter.name(), range, points: feasible };
+            let search = SearchFigures { history: &[], sweep: Some(curve) };
+            self.write_runs(dir, &found, &search)?;
+        }
         Ok(())
-    } else {
-        Err(Failure::Other("no feasible layout found; the closest one is reported".into()))
     }
+}
+
+/// The rows of the report: each layout found with its free parameters and violations under
+/// the design it was found for (`design_of(k)`).
+fn found<'a>(
+    named: &'a [(String, &'a Evaluation)],
+    sims: &'a [Simulation],
+    design_of: impl Fn(usize) -> &'a Design,
+) -> Vec<Found<'a>> {
+    named
+        .iter()
+        .zip(sims)
+        .enumerate()
+        .map(|(k, ((n, e), sim))| {
+            let d = design_of(k);
+            Found {
+                run: Run { name: n, layout: &e.layout, sim },
+                parameters: parameters(d, &e.params),
+                violations: d.violations(&e.layout, e.summary.as_ref()),
+            }
+        })
+        .collect()
+}
+
+/// The sweep's text table, with the violated constraints of each infeasible point.
+fn sweep_text(doc: &SweepJson, designs: &[Design], results: &[DesignResult]) -> String {
+    let mut text = format!("== {}: best {} against {}\n", doc.name, doc.objective, doc.parameter);
+    text.push_str(&format!("   {:>16}  {:>10}  feasible  free parameters\n", doc.parameter, doc.objective));
+    for ((p, d), r) in doc.points.iter().zip(designs).zip(results) {
+        let state = if p.feasible { "yes" } else { "no " };
+        let params = parameters(d, &r.best.params);
+        text.push_str(&format!("   {:>16}  {:>10}  {state}       {params}\n", number(p.value), fixed(p.objective, 6)));
+        for v in d.violations(&r.best.layout, r.best.summary.as_ref()) {
+            text.push_str(&format!("   {:>16}  no feasible layout: the closest violates {v}\n", ""));
+        }
+    }
+    text
+}
+
+/// Warnings for swept values that the template's own elevation range makes inactive.
+fn inactive(design: &Design, parameter: Sweepable, values: &[f64]) -> Vec<String> {
+    let (lo, hi) = design.elevation_range();
+    let (lo, hi) = (lo.to_degrees(), hi.to_degrees());
+    let (list, edge, side): (Vec<f64>, f64, &str) = match parameter {
+        Sweepable::HoldingMin => (values.iter().copied().filter(|v| *v < lo - 1e-9).collect(), lo, "below"),
+        Sweepable::HoldingMax => (values.iter().copied().filter(|v| *v > hi + 1e-9).collect(), hi, "above"),
+        _ => return Vec::new(),
+    };
+    if list.is_empty() {
+        return Vec::new();
+    }
+    let shown: Vec<String> = list.iter().map(|v| number(*v)).collect();
+    vec![format!(
+        "--sweep {} = {}: inactive: the template's elevations lie within [{}, {}] degrees, so a value {side} {} gives the answer of {}",
+        parameter.name(),
+        shown.join(", "),
+        number((lo * 1e9).round() / 1e9),
+        number((hi * 1e9).round() / 1e9),
+        number((edge * 1e9).round() / 1e9),
+        number((edge * 1e9).round() / 1e9)
+    )]
 }
 
 /// `NAME=FROM:TO:STEP` → the setting and the values FROM, FROM+STEP, … ≤ TO.
 fn parse_sweep(spec: &str) -> Result<(Sweepable, Vec<f64>), Failure> {
-    let bad = || Failure::Input(format!("--sweep `{spec}`: expected NAME=FROM:TO:STEP, e.g. holding.min=10:60:5"));
-    let (name, range) = spec.split_once('=').ok_or_else(bad)?;
-    let parameter = Sweepable::from_name(name).ok_or_else(|| {
-        Failure::Input(format!("--sweep: `{name}` cannot be swept; allowed: {}", Sweepable::names().join(", ")))
-    })?;
-    let parts: Vec<f64> =
-        range.split(':').map(|p| p.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
-    let [from, to, step] = parts[..] else { return Err(bad()) };
-    if !(from.is_finite() && to.is_finite() && step.is_finite())
-        || step <= 0.0
-        || to < from
-        || (to - from) / step > 10_000.0
-    {
-        return Err(bad());
+    let bad = |what: String| Failure::Input(format!("--sweep `{spec}`: {what}"));
+    let (name, range) =
+        spec.split_once('=').ok_or_else(|| bad("expected NAME=FROM:TO:STEP, e.g. holding.min=10:60:5".into()))?;
+    let parameter = Sweepable::from_name(name)
+        .ok_or_else(|| bad(format!("`{name}` cannot be swept; allowed: {}", Sweepable::names().join(", "))))?;
+    let parts: Vec<&str> = range.split(':').collect();
+    let numbers: Option<Vec<f64>> =
+        parts.iter().map(|p| p.trim().parse::<f64>().ok().filter(|x| x.is_finite())).collect();
+    let (Some([from, to, step]), 3) = (numbers.as_deref().and_then(|n| <[f64; 3]>::try_from(n).ok()), parts.len())
+    else {
+        return Err(bad(format!("FROM:TO:STEP must be three finite numbers, found `{range}`")));
+    };
+    if step <= 0.0 {
+        return Err(bad(format!("STEP must be > 0, found {step}")));
     }
-    let count = ((to - from) / step + 1e-9).floor() as usize + 1;
-    Ok((parameter, (0..count).map(|k| from + step * k as f64).collect()))
+    if from > to {
+        return Err(bad(format!("FROM > TO ({from} > {to}): the values run from FROM up to TO")));
+    }
+    let points = ((to - from) / step + 1e-9).floor() + 1.0;
+    if points > MAX_SWEEP_POINTS as f64 {
+        return Err(bad(format!("STEP too small: {points:.0} points, at most {MAX_SWEEP_POINTS}")));
+    }
+    let (min, max) = match parameter {
+        Sweepable::HoldingMin | Sweepable::HoldingMax => (-90.0, 90.0),
+        Sweepable::MinSeparation => (0.0, 180.0),
+        Sweepable::MinTransmission => (0.0, 10.0),
+    };
+    if from < min || to > max {
+        return Err(bad(format!("{name} must stay within [{min}, {max}], found {from}..{to}")));
+    }
+    Ok((parameter, (0..points as usize).map(|k| from + step * k as f64).collect()))
 }
 
 #[derive(Serialize)]
@@ -134,70 +331,19 @@ struct SweepJson<'a> {
     name: &'a str,
     objective: &'static str,
     parameter: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    problem: Option<ProblemJson>,
     points: Vec<SweepPoint>,
+    warnings: Vec<String>,
     elapsed_s: f64,
 }
 
-fn swept(
-    name: &str,
-    design: &Design,
-    parameter: Sweepable,
-    values: &[f64],
-    output: &Output,
-    show: bool,
-) -> Result<(), Failure> {
-    let start = Instant::now();
-    let mut points = Vec::new();
-    let mut bests = Vec::new();
-    for &value in values {
-        let mut d = design.clone();
-        d.set(parameter, value);
-        let (result, _) = search(&d, show)?;
-        bests.push(result.best.layout.clone());
-        let best = DesignJson::from(&result.best);
-        points.push(SweepPoint {
-            value,
-            objective: best.objective,
-            feasible: best.feasible,
-            evaluations: result.evaluations,
-            best,
-        });
-    }
-    let doc = SweepJson {
-        name,
-        objective: design.objective.name(),
-        parameter: parameter.name(),
-        points,
-        elapsed_s: start.elapsed().as_secs_f64(),
-    };
-    let json = to_json(&doc)?;
-    if output.json {
-        println!("{json}");
-    } else {
-        println!("== {name}: best {} against {}", doc.objective, doc.parameter);
-        println!("   {:>16}  {:>10}  feasible", doc.parameter, doc.objective);
-        for p in &doc.points {
-            println!("   {:>16}  {:>10.6}  {}", p.value, p.objective, if p.feasible { "yes" } else { "no" });
-        }
-    }
-    if let Some(dir) = &output.out {
-        write_atomic(&dir.join("sweep.json"), &json)?;
-        let named: Vec<(String, Layout)> =
-            bests.into_iter().zip(values).map(|(l, v)| (format!("{}={v}", parameter.name()), l)).collect();
-        let sims = simulate_all(design, &named)?;
-        let runs: Vec<Run> = named.iter().zip(&sims).map(|((n, l), s)| Run { name: n, layout: l, sim: s }).collect();
-        let points: Vec<[f64; 2]> = doc.points.iter().filter(|p| p.feasible).map(|p| [p.value, p.objective]).collect();
-        let search = SearchFigures { history: &[], sweep: Some((parameter.name(), points)) };
-        write_report(dir, &pages::optimize_document(name, design.objective.name(), &runs, &search))?;
-    }
-    Ok(())
-}
-
 /// Each layout simulated over the design's command set (for the report's figures).
-fn simulate_all(design: &Design, named: &[(String, Layout)]) -> Result<Vec<Simulation>, Failure> {
+fn simulate_all(design: &Design, named: &[(String, &Evaluation)]) -> Result<Vec<Simulation>, Failure> {
     named
         .iter()
-        .map(|(n, l)| {
+        .map(|(n, e)| {
+            let l: &Layout = &e.layout;
             Simulation::run(&Kinematics::new(l), &design.commands, design.model)
                 .map_err(|e| Failure::Other(format!("{n}: {e}")))
         })

@@ -8,7 +8,7 @@ use spheredrive::report::figures::Run;
 use spheredrive::report::{self, pages};
 use spheredrive::{CommandSet, DrivePolicy, Kinematics, Simulation};
 
-use super::io::{check_out_dir, load, to_json, write_atomic, write_report};
+use super::io::{OutDir, layouts_of, load, out, to_json};
 use super::{Failure, Output, stream};
 
 /// Which way the file's commands are run.
@@ -22,11 +22,10 @@ pub enum Direction {
 
 /// Runs `simulate` or `inverse` on one file.
 pub fn run(file: &Path, output: &Output, rows: usize, direction: Direction) -> Result<(), Failure> {
-    check_out_dir(output.out.as_deref())?;
+    let dir = OutDir::open(output)?;
     let mut problem = load(file)?;
     let shown = file.display();
-    let layouts: Vec<NamedLayout> =
-        problem.layouts().map_err(|e| Failure::Input(format!("{shown}: {e}")))?.iter().cloned().collect();
+    let layouts: Vec<NamedLayout> = layouts_of(&problem, file)?.iter().cloned().collect();
     let stem = match direction {
         Direction::Forward => "simulate",
         Direction::Inverse => {
@@ -42,7 +41,7 @@ pub fn run(file: &Path, output: &Output, rows: usize, direction: Direction) -> R
     let streamed = problem.commands.len() > stream::STREAM_ABOVE;
     let kins: Vec<Kinematics> = layouts.iter().map(|n| Kinematics::new(&n.layout)).collect();
     let sims = if streamed {
-        stream::simulate(&problem, &layouts, &kins, output.json, output.out.as_deref(), stem)
+        stream::simulate(&problem, &layouts, &kins, output.json, dir.as_ref(), stem)
             .map_err(|e| Failure::Other(format!("{shown}: {}", e.message())))?
     } else {
         let run = |(named, kin): (&NamedLayout, &Kinematics)| {
@@ -53,13 +52,17 @@ pub fn run(file: &Path, output: &Output, rows: usize, direction: Direction) -> R
     };
     for ((named, kin), sim) in layouts.iter().zip(&kins).zip(&sims) {
         if !output.json {
-            print!("{}", report::simulation_text(&named.name, &named.layout, kin, sim, rows));
+            let table = match direction {
+                Direction::Forward => report::text::CommandColumns::Motion,
+                Direction::Inverse => report::text::CommandColumns::Speeds,
+            };
+            out(&report::simulation_text(&named.name, &named.layout, kin, sim, rows, table))?;
             if streamed {
-                println!(
-                    "   (table and plots sample 1 in {} of {} commands)",
+                out(&format!(
+                    "   (table and plots sample 1 in {} of {} commands)\n",
                     problem.commands.len().div_ceil(sim.len().max(1)),
                     problem.commands.len()
-                );
+                ))?;
             }
         }
         for w in report::warnings(kin) {
@@ -67,15 +70,15 @@ pub fn run(file: &Path, output: &Output, rows: usize, direction: Direction) -> R
         }
     }
     if !streamed {
-        write_stored(&problem, &layouts, &kins, &sims, output, stem)?;
+        write_stored(&problem, &layouts, &kins, &sims, output, dir.as_ref(), stem)?;
     }
-    if let Some(dir) = &output.out {
+    if let Some(dir) = &dir {
         let runs: Vec<Run> = layouts
             .iter()
             .zip(&sims)
             .map(|(named, sim)| Run { name: &named.name, layout: &named.layout, sim })
             .collect();
-        write_report(dir, &pages::simulation_document(&problem.name, &problem.model, &runs))?;
+        dir.write_report(&pages::simulation_document(&problem.name, &problem.model, &runs))?;
     }
     Ok(())
 }
@@ -87,6 +90,7 @@ fn write_stored(
     kins: &[Kinematics],
     sims: &[Simulation],
     output: &Output,
+    dir: Option<&OutDir>,
     stem: &str,
 ) -> Result<(), Failure> {
     let objects: Vec<_> = layouts
@@ -101,12 +105,12 @@ fn write_stored(
         _ => to_json(&serde_json::json!({ "candidates": objects }))?,
     };
     if output.json {
-        println!("{json}");
+        out(&format!("{json}\n"))?;
     }
-    if let Some(dir) = &output.out {
+    if let Some(dir) = dir {
         let entries: Vec<(&str, &Simulation)> = layouts.iter().zip(sims).map(|(n, s)| (n.name.as_str(), s)).collect();
-        write_atomic(&dir.join(format!("{stem}.json")), &json)?;
-        write_atomic(&dir.join("commands.csv"), &report::commands_csv(&entries))?;
+        dir.write(&format!("{stem}.json"), &json)?;
+        dir.write("commands.csv", &report::commands_csv(&entries))?;
     }
     Ok(())
 }

@@ -2,8 +2,7 @@
 //! written as it is computed, and only a sample of the commands is kept in memory (for the
 //! text table and the plots), so memory stays bounded however many commands there are.
 
-use std::io::{BufWriter, Write};
-use std::path::Path;
+use std::io::{BufWriter, ErrorKind, Write};
 
 use serde::Serialize;
 use spheredrive::problem::{NamedLayout, Problem};
@@ -11,7 +10,7 @@ use spheredrive::report::{self, csv_header, csv_row, outcome_json};
 use spheredrive::{DrivePolicy, Kinematics, Simulation};
 
 use super::Failure;
-use super::io::{AtomicFile, to_json};
+use super::io::{AtomicFile, OutDir, closed_is_fine, to_json};
 
 /// Above this many commands `simulate` streams.
 pub const STREAM_ABOVE: usize = 100_000;
@@ -27,9 +26,15 @@ struct Sinks {
 }
 
 impl Sinks {
+    /// Writes JSON text to stdout and the JSON file; stdout closed by its reader is dropped.
     fn json(&mut self, text: &str) -> std::io::Result<()> {
-        if let Some(w) = &mut self.stdout {
-            w.write_all(text.as_bytes())?;
+        if let Some(w) = &mut self.stdout
+            && let Err(e) = w.write_all(text.as_bytes())
+        {
+            if e.kind() != ErrorKind::BrokenPipe {
+                return Err(e);
+            }
+            self.stdout = None;
         }
         if let Some(f) = &mut self.json {
             f.out.write_all(text.as_bytes())?;
@@ -54,19 +59,21 @@ pub fn simulate(
     layouts: &[NamedLayout],
     kins: &[Kinematics],
     json: bool,
-    out: Option<&Path>,
+    out: Option<&OutDir>,
     stem: &str,
 ) -> Result<Vec<Simulation>, Failure> {
     let io = |e: std::io::Error| Failure::Other(format!("cannot write the output: {e}"));
+    let json_name = format!("{stem}.json");
     let mut sinks = Sinks {
         stdout: json.then(|| BufWriter::new(std::io::stdout())),
-        json: out.map(|d| AtomicFile::create(&d.join(format!("{stem}.json")))).transpose()?,
-        csv: out.map(|d| AtomicFile::create(&d.join("commands.csv"))).transpose()?,
+        json: out.map(|d| d.create(&json_name)).transpose()?,
+        csv: out.map(|d| d.create("commands.csv")).transpose()?,
     };
     let keep = problem.commands.len().div_ceil(KEPT).max(1);
     let exact = problem.model.drive == DrivePolicy::Exact;
+    let n = layouts.iter().map(|l| l.layout.len()).max().unwrap_or(0);
     if let Some(f) = &mut sinks.csv {
-        f.out.write_all(csv_header(layouts.first().map_or(0, |l| l.layout.len())).as_bytes()).map_err(io)?;
+        f.out.write_all(csv_header(n).as_bytes()).map_err(io)?;
     }
     let from_candidates = problem.layouts().is_ok_and(|l| l.from_candidates);
     if from_candidates {
@@ -94,7 +101,7 @@ pub fn simulate(
             let mut write = || -> std::io::Result<()> {
                 sinks.json(&text)?;
                 if let Some(f) = &mut sinks.csv {
-                    f.out.write_all(csv_row(&named.name, k, &c).as_bytes())?;
+                    f.out.write_all(csv_row(&named.name, k, &c, n).as_bytes())?;
                 }
                 Ok(())
             };
@@ -115,9 +122,13 @@ pub fn simulate(
     }
     sinks.json("\n").map_err(io)?;
     if let Some(w) = &mut sinks.stdout {
-        w.flush().map_err(io)?;
+        w.flush().or_else(closed_is_fine)?;
     }
-    sinks.json.take().map(AtomicFile::finish).transpose()?;
-    sinks.csv.take().map(AtomicFile::finish).transpose()?;
+    for (file, name) in [(sinks.json.take(), json_name.as_str()), (sinks.csv.take(), "commands.csv")] {
+        if let (Some(file), Some(dir)) = (file, out) {
+            file.finish()?;
+            dir.wrote(name);
+        }
+    }
     Ok(sims)
 }

@@ -230,7 +230,142 @@ impl Evaluation {
     }
 }
 
+/// One constraint a layout violates, with what was found (docs/models.md, "Design
+/// optimisation"); angles in radians.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Violation {
+    /// `holding`: `outside` contacts lie outside [min, max]; the worst is `contact` (0-based)
+    /// at `elevation`.
+    Holding { contact: usize, elevation: f64, min: f64, max: f64, outside: usize },
+    /// `min_separation`: `pairs` pairs are closer than `min`; the closest is `contacts`, `angle` apart.
+    Separation { contacts: (usize, usize), angle: f64, min: f64, pairs: usize },
+    /// `min_transmission`: the smallest achieved / commanded speed is `achieved` < `min`.
+    Transmission { achieved: f64, min: f64 },
+    /// Wanted motions that the layout cannot produce under `exact` drive.
+    Infeasible { commands: usize },
+    /// The `condition` objective needs K of rank 3.
+    Rank { rank: usize },
+    /// The friction solve failed, so nothing could be checked.
+    Failed,
+}
+
+impl Violation {
+    /// The constraint's name in `design.constraints` (or what else is violated).
+    pub fn constraint(&self) -> &'static str {
+        match self {
+            Violation::Holding { .. } => "holding",
+            Violation::Separation { .. } => "min_separation",
+            Violation::Transmission { .. } => "min_transmission",
+            Violation::Infeasible { .. } => "exact drive",
+            Violation::Rank { .. } => "condition",
+            Violation::Failed => "evaluation",
+        }
+    }
+
+    /// By how much, in [`Violation::unit`]: degrees for angles, the transmission shortfall,
+    /// a count of commands or of missing ranks.
+    pub fn amount(&self) -> f64 {
+        match *self {
+            Violation::Holding { elevation, min, max, .. } => (min - elevation).max(elevation - max).to_degrees(),
+            Violation::Separation { angle, min, .. } => (min - angle).to_degrees(),
+            Violation::Transmission { achieved, min } => min - achieved,
+            Violation::Infeasible { commands } => commands as f64,
+            Violation::Rank { rank } => 3usize.saturating_sub(rank) as f64,
+            Violation::Failed => f64::NAN,
+        }
+    }
+
+    /// The unit of [`Violation::amount`].
+    pub fn unit(&self) -> &'static str {
+        match self {
+            Violation::Holding { .. } | Violation::Separation { .. } => "degrees",
+            Violation::Transmission { .. } => "achieved / commanded speed",
+            Violation::Infeasible { .. } => "commands",
+            Violation::Rank { .. } => "ranks",
+            Violation::Failed => "",
+        }
+    }
+}
+
+impl std::fmt::Display for Violation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let deg = |x: f64| format!("{:.2}°", x.to_degrees() + 0.0);
+        let by = self.amount();
+        match *self {
+            Violation::Holding { contact, elevation, min, max, outside } => write!(
+                f,
+                "holding: {outside} contact(s) outside [{}, {}]; contact {} at {} is {by:.2}° outside",
+                deg(min),
+                deg(max),
+                contact + 1,
+                deg(elevation)
+            ),
+            Violation::Separation { contacts: (i, j), angle, min, pairs } => write!(
+                f,
+                "min_separation: {pairs} pair(s) closer than {}; contacts {} and {} are {} apart, {by:.2}° too close",
+                deg(min),
+                i + 1,
+                j + 1,
+                deg(angle)
+            ),
+            Violation::Transmission { achieved, min } => {
+                write!(f, "min_transmission: transmission {achieved:.4} < {min:.4}, {by:.4} short")
+            }
+            Violation::Infeasible { commands } => {
+                write!(f, "exact drive: {commands} wanted motion(s) cannot be produced by the layout")
+            }
+            Violation::Rank { rank } => write!(f, "condition: K has rank {rank}; the objective needs rank 3"),
+            Violation::Failed => write!(f, "the friction solve failed, so the layout could not be scored"),
+        }
+    }
+}
+
 impl Design {
+    /// Every constraint that a layout with this summary (`None`: its evaluation failed)
+    /// violates, the worst case of each; empty when it is feasible.
+    pub fn violations(&self, layout: &Layout, summary: Option<&Summary>) -> Vec<Violation> {
+        let mut out = Vec::new();
+        let c = &self.constraints;
+        if let Some((min, max)) = c.holding {
+            let off = |e: f64| (min - e).max(e - max);
+            let outside: Vec<(usize, f64)> = layout
+                .rollers
+                .iter()
+                .enumerate()
+                .map(|(i, r)| (i, r.elevation))
+                .filter(|(_, e)| off(*e) > 0.0)
+                .collect();
+            if let Some(&(contact, elevation)) = outside.iter().reduce(|a, b| if off(b.1) > off(a.1) { b } else { a }) {
+                out.push(Violation::Holding { contact, elevation, min, max, outside: outside.len() });
+            }
+        }
+        if let Some(min) = c.min_separation {
+            let n = layout.len();
+            let pairs = (0..n).flat_map(|i| (i + 1..n).map(move |j| (i, j)));
+            let angles: Vec<((usize, usize), f64)> =
+                pairs.zip(layout.separations()).filter(|(_, a)| *a < min).collect();
+            if let Some(&(contacts, angle)) = angles.iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
+                out.push(Violation::Separation { contacts, angle, min, pairs: angles.len() });
+            }
+        }
+        let Some(s) = summary else {
+            out.push(Violation::Failed);
+            return out;
+        };
+        if let (Some(min), Some(achieved)) = (c.min_transmission, s.min_transmission)
+            && achieved < min
+        {
+            out.push(Violation::Transmission { achieved, min });
+        }
+        if s.infeasible_commands > 0 {
+            out.push(Violation::Infeasible { commands: s.infeasible_commands });
+        }
+        if self.objective == Objective::Condition && s.rank < 3 {
+            out.push(Violation::Rank { rank: s.rank });
+        }
+        out
+    }
+
     /// Bounds [lo, hi] of the free parameters, in template order (azimuth, elevation, tilt).
     pub fn bounds(&self) -> Vec<(f64, f64)> {
         let free = |t: &RollerTemplate| {
@@ -242,6 +377,40 @@ impl Design {
         match &self.template {
             Template::Symmetric { first, .. } => free(first).collect(),
             Template::Rollers(list) => list.iter().flat_map(free).collect(),
+        }
+    }
+
+    /// The lowest and the highest elevation (radians) any layout of the template can have,
+    /// over every contact.
+    pub fn elevation_range(&self) -> (f64, f64) {
+        let bounds = |t: &RollerTemplate| match t.elevation {
+            Angle::Fixed(x) => (x, x),
+            Angle::Free(lo, hi) => (lo, hi),
+        };
+        let all: Vec<(f64, f64)> = match &self.template {
+            Template::Symmetric { first, .. } => vec![bounds(first)],
+            Template::Rollers(list) => list.iter().map(bounds).collect(),
+        };
+        all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), b| (lo.min(b.0), hi.max(b.1)))
+    }
+
+    /// The name of each free parameter, in the order of [`Design::bounds`]: `elevation`,
+    /// `tilt` for a symmetric template, `roller 2 tilt` when every contact has its own.
+    pub fn parameter_names(&self) -> Vec<String> {
+        let free = |t: &RollerTemplate| {
+            [("azimuth", t.azimuth), ("elevation", t.elevation), ("tilt", t.tilt)]
+                .into_iter()
+                .filter(|(_, a)| matches!(a, Angle::Free(..)))
+                .map(|(n, _)| n)
+                .collect::<Vec<_>>()
+        };
+        match &self.template {
+            Template::Symmetric { first, .. } => free(first).into_iter().map(String::from).collect(),
+            Template::Rollers(list) => list
+                .iter()
+                .enumerate()
+                .flat_map(|(i, t)| free(t).into_iter().map(move |n| format!("roller {} {n}", i + 1)))
+                .collect(),
         }
     }
 

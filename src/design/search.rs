@@ -132,8 +132,18 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
     for log in logs {
         record(&mut history, &mut count, &log.into_inner().unwrap_or_default(), 1);
     }
-    let converged = runs.iter().filter(|(_, st)| st.contains("converged")).count();
-    status.push(format!("nelder-mead: {} runs, {converged} converged", runs.len()));
+    let converged = runs.iter().filter(|(_, st)| st.starts_with("converged")).count();
+    let stopped = runs.iter().filter(|(_, st)| st.starts_with("stopped")).count();
+    let mut polish =
+        format!("nelder-mead: {} runs, {converged} converged (spread of the simplex's costs below 1e-13)", runs.len());
+    if stopped > 0 {
+        polish.push_str(&format!(", {stopped} stopped at the limit of {} iterations", s.polish_iterations()));
+    }
+    let other = runs.len() - converged - stopped;
+    if other > 0 {
+        polish.push_str(&format!(", {other} failed"));
+    }
+    status.push(polish);
     let mut found: Vec<Evaluation> = runs.iter().map(|(x, _)| design.evaluate(x)).collect();
     found.extend(starts.iter().map(|x| design.evaluate(x)));
     let candidates = distinct_best(found);

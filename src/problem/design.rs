@@ -3,7 +3,7 @@
 use serde_saphyr::Spanned;
 
 use super::schema::{AngleSpec, ConstraintsSpec, DesignSpec, RollerSpec, SolverSpec, SymmetricSpec};
-use super::{MAX_CONTACTS, ProblemError, keyword, kind, located, weight};
+use super::{MAX_CONTACTS, ProblemError, keyword, kind, located, same_point, symmetric_coincident, weight};
 use crate::design::{
     Angle, Constraints, ITERATIONS, Objective, POPULATION, RESTARTS, RollerTemplate, SolverSettings, Template,
 };
@@ -38,10 +38,15 @@ pub fn validate(spec: &Spanned<DesignSpec>) -> Result<DesignParts, ProblemError>
                 return Err(located(list, format!("design.rollers needs 1..={MAX_CONTACTS} contacts")));
             }
             let rollers = list.value.iter().enumerate().map(|(i, r)| roller(r, &format!("design.rollers[{i}]"), true));
-            Template::Rollers(rollers.collect::<Result<_, _>>()?)
+            let rollers: Vec<RollerTemplate> = rollers.collect::<Result<_, _>>()?;
+            always_coincident(list, &rollers)?;
+            Template::Rollers(rollers)
         }
         (None, Some(s)) => {
             let (count, first) = symmetric(s, "design.symmetric", true)?;
+            if matches!(first.elevation, Angle::Fixed(_)) {
+                symmetric_coincident(s, "design.symmetric", count, &first)?;
+            }
             Template::Symmetric { count, first }
         }
     };
@@ -51,6 +56,27 @@ pub fn validate(spec: &Spanned<DesignSpec>) -> Result<DesignParts, ProblemError>
         objective: objective(d.objective.as_ref())?,
         solver: solver(d.solver.as_ref())?,
     })
+}
+
+/// Two template contacts that touch the sphere at one point in every layout of the design:
+/// both with a fixed elevation, and a fixed azimuth or the elevation of a pole.
+fn always_coincident(list: &Spanned<Vec<Spanned<RollerSpec>>>, rollers: &[RollerTemplate]) -> Result<(), ProblemError> {
+    let pole = |x: f64| (x.abs() - std::f64::consts::FRAC_PI_2).abs() < 1e-12;
+    let fixed = |t: &RollerTemplate| match (t.azimuth, t.elevation) {
+        (Angle::Fixed(_), Angle::Fixed(_)) => true,
+        (_, Angle::Fixed(e)) => pole(e),
+        _ => false,
+    };
+    for j in 0..rollers.len() {
+        let at = |i: usize| rollers[i].at_lower_bounds();
+        if let Some(i) = (0..j).find(|&i| fixed(&rollers[i]) && fixed(&rollers[j]) && same_point(&at(i), &at(j))) {
+            let message = format!(
+                "design.rollers[{j}] touches the sphere where design.rollers[{i}] does in every layout of the design: two contacts cannot share a point; move one or give it a range"
+            );
+            return Err(located(&list.value[j], message));
+        }
+    }
+    Ok(())
 }
 
 /// An angle in degrees, or a range if `ranges` (under `design:`); elevations within [-90, 90].

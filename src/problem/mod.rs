@@ -4,18 +4,22 @@
 //! The library reads text, not files: the caller names the source in its messages.
 
 mod design;
+mod result;
 mod schema;
+mod words;
 
 use std::fmt;
 
 use serde_saphyr::Spanned;
 
-use crate::commands::{CommandSet, Motions, WantedMotion};
-use crate::design::Design;
+use crate::commands::{CommandSet, Headings, MotionSpec, Motions};
+use crate::design::{Design, RollerTemplate};
 use crate::geometry::{ContactKind, Layout, Roller, reported_degrees};
 use crate::model::{Creep, DrivePolicy, Model, SlipKind, SlipLaw, SlipModel};
 use crate::names::Keyword;
-use schema::{CommandsSpec, FileSpec, HeadingsSpec, RollerSpec, SpinSpec, SymmetricSpec};
+use schema::{AngleSpec, CommandsSpec, FileSpec, HeadingsSpec, LayoutParts, RollerSpec, SpinSpec, SymmetricSpec};
+
+pub use result::parse_result;
 
 /// Most contacts a layout may have, and most commands a set may have.
 pub const MAX_CONTACTS: usize = 100_000;
@@ -40,6 +44,24 @@ impl fmt::Display for ProblemError {
 }
 
 impl std::error::Error for ProblemError {}
+
+/// Something in a valid problem file that is probably not what its author meant: 1-based
+/// line and column, and what looks wrong.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ProblemWarning {
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// What looks wrong, naming the field.
+    pub message: String,
+}
+
+impl fmt::Display for ProblemWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}: {}", self.line, self.column, self.message)
+    }
+}
 
 /// One layout with the name it is reported under.
 #[derive(Debug, Clone, PartialEq)]
@@ -119,12 +141,14 @@ pub struct Problem {
     pub commands: CommandSet,
     /// The layouts or the design.
     pub subject: Subject,
+    /// What looks like a mistake although the file is valid (angles that look like radians).
+    pub warnings: Vec<ProblemWarning>,
 }
 
 /// A command that needs layouts was given a file with only a `design:`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "the file has only a `design:` and no layout; run `spheredrive optimize FILE --out DIR` to find one, then use that layout"
+    "the file has only a `design:` and no layout; run `spheredrive optimize FILE --out DIR` to find one, then use `DIR/best.yaml`"
 )]
 pub struct NoLayouts;
 
@@ -148,25 +172,35 @@ impl Problem {
 
 /// Parses and validates a problem file's text.
 pub fn parse(text: &str) -> Result<Problem, ProblemError> {
+    validate(deserialize(text)?)
+}
+
+/// The schema's view of a YAML text (JSON is YAML too), or a located error.
+fn deserialize<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, ProblemError> {
     let mut path = String::new();
-    let spec: FileSpec = serde_saphyr::with_deserializer_from_str(text, |de| {
+    serde_saphyr::with_deserializer_from_str(text, |de| {
         serde_path_to_error::deserialize(de).map_err(|e| {
             path = e.path().to_string();
             e.into_inner()
         })
     })
-    .map_err(|e| yaml_error(&e, &path))?;
-    validate(spec)
+    .map_err(|e| yaml_error(&e, &path, text))
 }
 
-/// A YAML/serde error with the field path it happened at.
-fn yaml_error(e: &serde_saphyr::Error, path: &str) -> ProblemError {
+/// A YAML/serde error with the field path it happened at, in the user's words where the
+/// value has the wrong type (`text` is the file, to quote the value found).
+fn yaml_error(e: &serde_saphyr::Error, path: &str, text: &str) -> ProblemError {
     use serde_saphyr::MessageFormatter;
     let (line, column) = e.location().map_or((1, 1), |l| (l.line().max(1) as usize, l.column().max(1) as usize));
     let message = serde_saphyr::UserMessageFormatter.format_message(e.without_snippet()).replace('\n', " ");
     // `Spanned` adds a `value` step to the path; no field of the schema has that name.
     let path = path.replace(".value", "");
     let path: Vec<&str> = path.split('.').filter(|s| *s != "value" && *s != "?" && !s.is_empty()).collect();
+    if words::is_type_error(e)
+        && let Some(message) = words::wrong_type(&path, text, line, column)
+    {
+        return ProblemError { line, column, message };
+    }
     let message = match unknown_field(&message) {
         Some((field, expected)) => {
             let at = path[..path.len().saturating_sub(1)].join(".");
@@ -175,6 +209,7 @@ fn yaml_error(e: &serde_saphyr::Error, path: &str) -> ProblemError {
             format!("unknown field `{field}` in {place}{hint}; allowed: {}", expected.join(", "))
         }
         None if path.is_empty() => message,
+        None if message.starts_with(words::MUST_BE) => format!("`{}` {message}", path.join(".")),
         None => format!("{}: {message}", path.join(".")),
     };
     ProblemError { line, column, message }
@@ -204,7 +239,7 @@ pub(super) fn located<T>(s: &Spanned<T>, message: String) -> ProblemError {
     located_at(s.referenced, message)
 }
 
-fn located_at(l: serde_saphyr::Location, message: String) -> ProblemError {
+pub(super) fn located_at(l: serde_saphyr::Location, message: String) -> ProblemError {
     ProblemError { line: l.line().max(1) as usize, column: l.column().max(1) as usize, message }
 }
 
@@ -217,32 +252,16 @@ fn finite(s: &Spanned<f64>, field: &str) -> Result<f64, ProblemError> {
 }
 
 fn validate(spec: FileSpec) -> Result<Problem, ProblemError> {
-    let radius = finite(&spec.sphere.value.radius, "sphere.radius")?;
-    if radius <= 0.0 {
-        return Err(located(&spec.sphere.value.radius, format!("sphere.radius must be > 0 m, found {radius}")));
-    }
+    let radius = sphere_radius(&spec.sphere)?;
     let model = validate_model(spec.model.as_ref())?;
     let design = spec.design.as_ref().map(design::validate).transpose()?;
     let layouts = match (&spec.layout, &spec.candidates, &design) {
         (None, None, Some(_)) => None,
         _ => Some(validate_layouts(&spec, radius)?),
     };
-    let n = layouts.as_ref().map_or_else(|| design.as_ref().map_or(0, |d| d.contacts()), |l| l.first().layout.len());
-    let commands = match &spec.commands {
-        Some(c) => validate_commands(c, n)?,
-        None => CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360),
-    };
-    if let (CommandSet::Motions(m), Some(c)) = (&commands, &spec.commands)
-        && m.free_spin
-        && !model.slip.has_free_spin_inverse()
-        && let Some(spin) = &c.value.spin
-    {
-        let message = format!(
-            "commands.spin `free` is available under least-squares and coulomb, not {} (its inverse fixes the spin); give a spin in rad/s",
-            model.slip.name()
-        );
-        return Err(located(spin, message));
-    }
+    let mut counts = layouts.as_ref().map_or_else(Vec::new, contact_counts);
+    counts.extend(design.as_ref().map(|d| ("the design template".to_string(), d.contacts())));
+    let commands = validate_commands(spec.commands.as_ref(), &counts, &model)?;
     let design = design.map(|d| Design {
         radius,
         template: d.template,
@@ -262,7 +281,82 @@ fn validate(spec: FileSpec) -> Result<Problem, ProblemError> {
             ));
         }
     };
-    Ok(Problem { name: spec.name.clone().unwrap_or_else(|| "unnamed problem".to_string()), model, commands, subject })
+    let name = spec.name.clone().unwrap_or_else(|| "unnamed problem".to_string());
+    Ok(Problem { name, model, commands, subject, warnings: radian_warnings(&spec) })
+}
+
+pub(super) fn sphere_radius(sphere: &Spanned<schema::SphereSpec>) -> Result<f64, ProblemError> {
+    let radius = finite(&sphere.value.radius, "sphere.radius")?;
+    if radius <= 0.0 {
+        return Err(located(&sphere.value.radius, format!("sphere.radius must be > 0 m, found {radius}")));
+    }
+    Ok(radius)
+}
+
+/// Each layout's contact count, under the name an error gives it.
+fn contact_counts(layouts: &Layouts) -> Vec<(String, usize)> {
+    let name = |k: usize| if layouts.from_candidates { format!("candidates[{k}]") } else { "the layout".into() };
+    layouts.iter().enumerate().map(|(k, l)| (name(k), l.layout.len())).collect()
+}
+
+/// The command set of `commands:` (or the default), checked against the model and against the
+/// contact counts of every layout.
+pub(super) fn validate_commands(
+    spec: Option<&Spanned<CommandsSpec>>,
+    counts: &[(String, usize)],
+    model: &Model,
+) -> Result<CommandSet, ProblemError> {
+    let Some(spec) = spec else { return Ok(CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360)) };
+    let c = &spec.value;
+    if let Some(rows) = &c.roller_speeds {
+        let motion = [c.speed.as_ref().map(|s| s.referenced), c.headings.as_ref().map(|h| h.referenced)];
+        let spin = c.spin.as_ref().map(|s| s.referenced);
+        if let Some(at) = motion.into_iter().chain([spin]).flatten().next() {
+            let message =
+                "commands: give either `roller_speeds:` or wanted motions (`speed`, `spin`, `headings`), not both";
+            return Err(located_at(at, message.into()));
+        }
+        return roller_speeds(rows, counts);
+    }
+    if let Some(spin) = &c.spin
+        && matches!(spin.value, SpinSpec::Free)
+        && !model.slip.has_free_spin_inverse()
+    {
+        let message = format!(
+            "commands.spin `free` is available under least-squares and coulomb, not {} (its inverse fixes the spin); give a spin in rad/s",
+            model.slip.name()
+        );
+        return Err(located(spin, message));
+    }
+    Ok(CommandSet::Motions(Motions::from_spec(motion_spec(c)?)))
+}
+
+fn motion_spec(c: &CommandsSpec) -> Result<MotionSpec, ProblemError> {
+    let speed = match &c.speed {
+        None => 1.0,
+        Some(s) => {
+            let x = finite(s, "commands.speed")?;
+            if x < 0.0 {
+                return Err(located(s, format!("commands.speed must be >= 0 m/s, found {x}")));
+            }
+            x
+        }
+    };
+    let spin = match &c.spin {
+        None => Some(0.0),
+        Some(s) => match s.value {
+            SpinSpec::Value(x) if x.is_finite() => Some(x),
+            SpinSpec::Value(x) => {
+                return Err(located(s, format!("commands.spin must be finite, found {x}")));
+            }
+            SpinSpec::Free => None,
+        },
+    };
+    let headings = match &c.headings {
+        None => Headings::Sweep { from: 0.0, to: 360.0, count: 360 },
+        Some(h) => headings(h)?,
+    };
+    Ok(MotionSpec { speed, spin, headings })
 }
 
 /// A name from a closed set of choices, or a located error listing them (with a guess).
@@ -275,7 +369,7 @@ pub(super) fn keyword<T: Keyword>(s: &Spanned<String>, field: &str) -> Result<T,
     })
 }
 
-fn validate_model(spec: Option<&schema::ModelSpec>) -> Result<Model, ProblemError> {
+pub(super) fn validate_model(spec: Option<&schema::ModelSpec>) -> Result<Model, ProblemError> {
     let mut model = Model::default();
     let Some(spec) = spec else { return Ok(model) };
     if let Some(s) = &spec.slip {
@@ -322,16 +416,6 @@ fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Layouts, ProblemErro
             for (k, c) in list.value.iter().enumerate() {
                 let field = format!("candidates[{k}]");
                 let layout = validate_layout(&c.value.layout(), c, &field, radius)?;
-                if let Some(first) = out.first().filter(|f| f.layout.len() != layout.len()) {
-                    return Err(located(
-                        c,
-                        format!(
-                            "{field} has {} contacts but the first candidate has {}; candidates share one command set, so they need the same count",
-                            layout.len(),
-                            first.layout.len()
-                        ),
-                    ));
-                }
                 let name = c.value.name.clone().unwrap_or_else(|| format!("candidate {}", k + 1));
                 out.push(NamedLayout { name, layout });
             }
@@ -340,9 +424,12 @@ fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Layouts, ProblemErro
     }
 }
 
-type LayoutParts<'a> = (&'a Option<Spanned<Vec<Spanned<RollerSpec>>>>, &'a Option<Spanned<SymmetricSpec>>);
-
-fn validate_layout<T>(parts: &LayoutParts, at: &Spanned<T>, field: &str, radius: f64) -> Result<Layout, ProblemError> {
+pub(super) fn validate_layout<T>(
+    parts: &LayoutParts,
+    at: &Spanned<T>,
+    field: &str,
+    radius: f64,
+) -> Result<Layout, ProblemError> {
     let layout = match parts {
         (Some(_), Some(s)) => {
             return Err(located(s, format!("{field}: give either `rollers:` or `symmetric:`, not both")));
@@ -376,12 +463,34 @@ fn validate_layout<T>(parts: &LayoutParts, at: &Spanned<T>, field: &str, radius:
 
 /// The first pair (i < j) of contacts less than 1e-6 rad apart on the sphere.
 fn coincident(layout: &Layout) -> Option<(usize, usize)> {
-    let normals: Vec<_> = layout.rollers.iter().map(|r| r.frame().normal).collect();
-    (0..normals.len()).find_map(|j| {
-        (0..j)
-            .find(|&i| normals[i].cross(&normals[j]).norm() < 1e-6 && normals[i].dot(&normals[j]) > 0.0)
-            .map(|i| (i, j))
-    })
+    let r = &layout.rollers;
+    (0..r.len()).find_map(|j| (0..j).find(|&i| same_point(&r[i], &r[j])).map(|i| (i, j)))
+}
+
+/// True when two contacts touch the sphere less than 1e-6 rad apart.
+pub(super) fn same_point(a: &Roller, b: &Roller) -> bool {
+    let (p, q) = (a.frame().normal, b.frame().normal);
+    p.cross(&q).norm() < 1e-6 && p.dot(&q) > 0.0
+}
+
+/// The error for a `symmetric:` layout (or template) whose neighbouring contacts, the closest
+/// pair, touch the sphere at one point: all of its contacts share it.
+pub(super) fn symmetric_coincident(
+    spec: &Spanned<SymmetricSpec>,
+    field: &str,
+    count: usize,
+    first: &RollerTemplate,
+) -> Result<(), ProblemError> {
+    let first = first.at_lower_bounds();
+    let step = std::f64::consts::TAU / count as f64;
+    if count < 2 || !same_point(&first, &Roller { azimuth: first.azimuth + step, ..first }) {
+        return Ok(());
+    }
+    let message = format!(
+        "{field}: its {count} contacts touch the sphere at one point (elevation {}°): two contacts cannot share a point; move them off the pole or use count: 1",
+        reported_degrees(first.elevation)
+    );
+    Err(located(&spec.value.elevation, message))
 }
 
 pub(super) fn kind(s: &Option<Spanned<String>>, field: &str) -> Result<ContactKind, ProblemError> {
@@ -404,61 +513,13 @@ fn roller(spec: &Spanned<RollerSpec>, field: &str) -> Result<Roller, ProblemErro
 
 fn symmetric(spec: &Spanned<SymmetricSpec>, field: &str, radius: f64) -> Result<Layout, ProblemError> {
     let (count, first) = design::symmetric(spec, field, false)?;
+    symmetric_coincident(spec, field, count, &first)?;
     Ok(Layout::symmetric(radius, count, first.at_lower_bounds()))
 }
 
-fn validate_commands(spec: &Spanned<CommandsSpec>, rollers: usize) -> Result<CommandSet, ProblemError> {
-    let c = &spec.value;
-    if let Some(rows) = &c.roller_speeds {
-        let motion = [c.speed.as_ref().map(|s| s.referenced), c.headings.as_ref().map(|h| h.referenced)];
-        let spin = c.spin.as_ref().map(|s| s.referenced);
-        if let Some(at) = motion.into_iter().chain([spin]).flatten().next() {
-            let message =
-                "commands: give either `roller_speeds:` or wanted motions (`speed`, `spin`, `headings`), not both";
-            return Err(located_at(at, message.into()));
-        }
-        return roller_speeds(rows, rollers);
-    }
-    let speed = match &c.speed {
-        None => 1.0,
-        Some(s) => {
-            let x = finite(s, "commands.speed")?;
-            if x < 0.0 {
-                return Err(located(s, format!("commands.speed must be >= 0 m/s, found {x}")));
-            }
-            x
-        }
-    };
-    let spin = match &c.spin {
-        None => 0.0,
-        Some(s) => match s.value {
-            SpinSpec::Value(x) if x.is_finite() => x,
-            SpinSpec::Value(x) => {
-                return Err(located(s, format!("commands.spin must be finite, found {x}")));
-            }
-            SpinSpec::Free => 0.0,
-        },
-    };
-    let headings = match &c.headings {
-        None => sweep_headings(0.0, 360.0, 360),
-        Some(h) => headings(h)?,
-    };
-    let free_spin = matches!(c.spin.as_ref().map(|s| &s.value), Some(SpinSpec::Free));
-    let list = headings.into_iter().map(|h| WantedMotion::new(speed, h, spin)).collect();
-    let mut motions = Motions::new(list);
-    motions.free_spin = free_spin;
-    motions.all_headings = matches!(c.headings.as_ref().map(|h| &h.value), Some(HeadingsSpec::All));
-    Ok(CommandSet::Motions(motions))
-}
-
-fn sweep_headings(from: f64, to: f64, count: usize) -> Vec<f64> {
-    let step = (to - from) / count as f64;
-    (0..count).map(|k| from + step * k as f64).collect()
-}
-
-fn headings(h: &Spanned<HeadingsSpec>) -> Result<Vec<f64>, ProblemError> {
+fn headings(h: &Spanned<HeadingsSpec>) -> Result<Headings, ProblemError> {
     match &h.value {
-        HeadingsSpec::All => Ok(sweep_headings(0.0, 360.0, 360)),
+        HeadingsSpec::All => Ok(Headings::All),
         HeadingsSpec::List(list) => {
             if list.is_empty() {
                 return Err(located(h, "commands.headings is an empty list".into()));
@@ -466,7 +527,7 @@ fn headings(h: &Spanned<HeadingsSpec>) -> Result<Vec<f64>, ProblemError> {
             if let Some(x) = list.iter().find(|x| !x.is_finite()) {
                 return Err(located(h, format!("commands.headings must be finite degrees, found {x}")));
             }
-            Ok(list.clone())
+            Ok(Headings::List(list.clone()))
         }
         HeadingsSpec::Sweep(s) => {
             let from = s.from.as_ref().map_or(Ok(0.0), |f| finite(f, "commands.headings.from"))?;
@@ -478,34 +539,82 @@ fn headings(h: &Spanned<HeadingsSpec>) -> Result<Vec<f64>, ProblemError> {
                     format!("commands.headings.count must be within 1..={MAX_COMMANDS}, found {count}"),
                 ));
             }
-            Ok(sweep_headings(from, to, count as usize))
+            Ok(Headings::Sweep { from, to, count: count as usize })
         }
     }
 }
 
-fn roller_speeds(rows: &Spanned<Vec<Spanned<Vec<Spanned<f64>>>>>, rollers: usize) -> Result<CommandSet, ProblemError> {
+/// Explicit roller speeds: every row needs one speed per contact of every layout (`counts`).
+fn roller_speeds(rows: &schema::SpeedRows, counts: &[(String, usize)]) -> Result<CommandSet, ProblemError> {
     if rows.value.is_empty() {
         return Err(located(rows, "commands.roller_speeds has no rows".into()));
     }
     if rows.value.len() > MAX_COMMANDS {
         return Err(located(rows, format!("commands.roller_speeds has more than {MAX_COMMANDS} rows")));
     }
+    let rollers = counts.first().map_or(0, |c| c.1);
     let mut speeds = Vec::with_capacity(rows.value.len() * rollers);
     for (k, row) in rows.value.iter().enumerate() {
-        if row.value.len() != rollers {
-            return Err(located(
-                row,
-                format!(
-                    "commands.roller_speeds[{k}] has {} speeds but the layout has {rollers} contacts",
-                    row.value.len()
-                ),
-            ));
+        if let Some((name, n)) = counts.iter().find(|(_, n)| *n != row.value.len()) {
+            let message = format!(
+                "commands.roller_speeds[{k}] has {} speeds but {name} has {n} contacts; every row needs one speed per contact of every layout",
+                row.value.len()
+            );
+            return Err(located(row, message));
         }
         for (i, v) in row.value.iter().enumerate() {
             speeds.push(finite(v, &format!("commands.roller_speeds[{k}][{i}]"))?);
         }
     }
     Ok(CommandSet::RollerSpeeds { rollers, speeds })
+}
+
+/// Warnings for layouts whose angles look like radians: every angle written lies within
+/// ±2π and some are not whole numbers (one warning per layout, at its first such angle).
+fn radian_warnings(spec: &FileSpec) -> Vec<ProblemWarning> {
+    let mut out = Vec::new();
+    let mut check = |field: String, parts: LayoutParts| {
+        if let Some(w) = looks_like_radians(&field, &parts) {
+            out.push(w);
+        }
+    };
+    if let Some(l) = &spec.layout {
+        check("layout".into(), l.value.layout());
+    }
+    for (k, c) in spec.candidates.iter().flat_map(|c| c.value.iter()).enumerate() {
+        check(format!("candidates[{k}]"), c.value.layout());
+    }
+    if let Some(d) = &spec.design {
+        check("design".into(), d.value.layout());
+    }
+    out
+}
+
+fn looks_like_radians(field: &str, parts: &LayoutParts) -> Option<ProblemWarning> {
+    let mut angles: Vec<&Spanned<AngleSpec>> = Vec::new();
+    for r in parts.0.iter().flat_map(|l| l.value.iter()) {
+        angles.extend([Some(&r.value.azimuth), Some(&r.value.elevation), r.value.tilt.as_ref()].into_iter().flatten());
+    }
+    if let Some(s) = parts.1 {
+        angles
+            .extend([s.value.azimuth.as_ref(), Some(&s.value.elevation), s.value.tilt.as_ref()].into_iter().flatten());
+    }
+    let values = |a: &AngleSpec| match *a {
+        AngleSpec::Fixed(x) => [x, x],
+        AngleSpec::Range(lo, hi) => [lo, hi],
+    };
+    let tau = std::f64::consts::TAU;
+    if !angles.iter().flat_map(|a| values(&a.value)).all(|x| x.abs() <= tau) {
+        return None;
+    }
+    let (at, x) =
+        angles.iter().find_map(|a| values(&a.value).into_iter().find(|x| x.fract() != 0.0).map(|x| (a, x)))?;
+    let message = format!(
+        "{field}: angles are degrees; these look like radians: every angle lies within ±2π and {x} is not a whole number ({x} rad would be {:.4}°)",
+        x.to_degrees()
+    );
+    let w = located(at, message);
+    Some(ProblemWarning { line: w.line, column: w.column, message: w.message })
 }
 
 #[cfg(test)]

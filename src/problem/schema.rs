@@ -216,7 +216,7 @@ impl<'de> Deserialize<'de> for SpinSpec {
             fn visit_str<E: de::Error>(self, s: &str) -> Result<SpinSpec, E> {
                 match s {
                     "free" => Ok(SpinSpec::Free),
-                    _ => Err(E::custom(format!("spin must be a number (rad/s) or `free`, found `{s}`"))),
+                    _ => Err(E::custom(super::words::must_be("spin", s))),
                 }
             }
         }
@@ -235,9 +235,7 @@ impl<'de> Deserialize<'de> for HeadingsSpec {
             fn visit_str<E: de::Error>(self, s: &str) -> Result<HeadingsSpec, E> {
                 match s {
                     "all" => Ok(HeadingsSpec::All),
-                    _ => Err(E::custom(format!(
-                        "headings must be {{from, to, count}}, a list of degrees, or `all`, found `{s}`"
-                    ))),
+                    _ => Err(E::custom(super::words::must_be("headings", s))),
                 }
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<HeadingsSpec, A::Error> {

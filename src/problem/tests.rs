@@ -120,11 +120,84 @@ fn headings_forms() {
     let CommandSet::Motions(m) = &p.commands else { panic!() };
     assert_eq!(m.iter().map(|w| w.heading).collect::<Vec<_>>(), vec![10.0, 12.5, 15.0, 17.5]);
     assert_err(&format!("{base}  headings: {{count: 0}}\n"), 4, 21, "commands.headings.count");
-    assert_err(&format!("{base}  headings: some\n"), 4, 13, "headings");
+    assert_err(&format!("{base}  headings: some\n"), 4, 13, "commands.headings");
 }
 
 #[test]
-fn candidates_need_equal_contact_counts() {
+fn candidates_of_any_contact_count_share_wanted_motions() {
     let text = "sphere: {radius: 1}\ncandidates:\n  - {name: a, symmetric: {count: 3, elevation: 1}}\n  - {name: b, symmetric: {count: 4, elevation: 1}}\n";
-    assert_err(text, 4, 5, "candidates[1]");
+    let p = parse(text).unwrap();
+    let counts: Vec<usize> = p.layouts().unwrap().iter().map(|l| l.layout.len()).collect();
+    assert_eq!(counts, [3, 4]);
+    // Explicit speeds need one per contact of every candidate: row 0 fits a, not b.
+    let speeds = format!("{text}commands: {{roller_speeds: [[1, 2, 3]]}}\n");
+    assert_err(&speeds, 5, 28, "commands.roller_speeds[0] has 3 speeds but candidates[1] has 4 contacts");
+    // Beside a design, the template's count counts too.
+    let beside = "sphere: {radius: 1}\ncommands: {roller_speeds: [[1, 2, 3]]}\nlayout: {symmetric: {count: 3, elevation: 1}}\ndesign: {symmetric: {count: 4, elevation: [1, 20]}}\n";
+    assert_err(beside, 2, 28, "the design template has 4 contacts");
+}
+
+#[test]
+fn contacts_at_one_point_are_refused_in_every_form() {
+    // All contacts of a symmetric layout at the pole.
+    assert_err("sphere: {radius: 1}\nlayout: {symmetric: {count: 3, elevation: 90}}\n", 2, 43, "cannot share a point");
+    // A design whose every layout has them: fixed at the pole, or two fixed rollers at one point.
+    assert_err(
+        "sphere: {radius: 1}\ndesign: {symmetric: {count: 2, elevation: -90, tilt: [0, 10]}}\n",
+        2,
+        43,
+        "one point",
+    );
+    let twins = "sphere: {radius: 1}\ndesign:\n  rollers:\n    - {azimuth: 10, elevation: 20, tilt: [0, 30]}\n    - {azimuth: 10, elevation: 20}\n";
+    assert_err(twins, 5, 7, "design.rollers[1] touches the sphere where design.rollers[0] does");
+    // A range keeps them apart in some layouts: accepted.
+    let free = "sphere: {radius: 1}\ndesign: {symmetric: {count: 3, elevation: [60, 90]}}\n";
+    assert!(parse(free).is_ok());
+    let apart = "sphere: {radius: 1}\ndesign:\n  rollers:\n    - {azimuth: [0, 90], elevation: 20}\n    - {azimuth: 10, elevation: 20}\n";
+    assert!(parse(apart).is_ok());
+}
+
+#[test]
+fn wrong_types_are_named_in_the_users_words() {
+    let layout = "layout: {symmetric: {count: 3, elevation: 20}}\n";
+    let e = err(&format!("sphere: 0.1\n{layout}"));
+    assert_eq!(e.message, "`sphere` must be a map such as `{radius: 0.1}`, found 0.1");
+    let e = err("sphere: {radius: 1}\nlayout: {symmetric: {count: 1e12, elevation: 20}}\n");
+    assert!(e.message.starts_with("`layout.symmetric.count` must be a whole number"), "{e}");
+    assert!(e.message.ends_with("found 1e12"), "{e}");
+    let e = err(&format!("sphere: {{radius: 1}}\ncommands: {{speed: fast}}\n{layout}"));
+    assert_eq!(e.message, "`commands.speed` must be a number in m/s, found `fast`");
+    let e = err(&format!("sphere: {{radius: 1}}\ncommands: {{spin: fast}}\n{layout}"));
+    assert_eq!(e.message, "`commands.spin` must be a number in rad/s or `free`, found `fast`");
+}
+
+#[test]
+fn angles_that_look_like_radians_are_a_warning() {
+    let p = parse("sphere: {radius: 1}\nlayout: {symmetric: {count: 3, elevation: 0.5236}}\n").unwrap();
+    assert_eq!(p.warnings.len(), 1, "{:?}", p.warnings);
+    let w = &p.warnings[0];
+    assert_eq!((w.line, w.column), (2, 43));
+    assert!(w.message.contains("angles are degrees; these look like radians") && w.message.contains("30.0001°"), "{w}");
+    // Whole numbers, or any angle beyond ±2π, read as degrees.
+    for ok in ["{count: 3, elevation: 1}", "{count: 3, elevation: 0.5, azimuth: 30}", "{count: 3, elevation: 0}"] {
+        let p = parse(&format!("sphere: {{radius: 1}}\nlayout: {{symmetric: {ok}}}\n")).unwrap();
+        assert!(p.warnings.is_empty(), "{ok}: {:?}", p.warnings);
+    }
+    let design = parse("sphere: {radius: 1}\ndesign: {symmetric: {count: 3, elevation: [0.3, 1.2]}}\n").unwrap();
+    assert_eq!(design.warnings.len(), 1);
+}
+
+#[test]
+fn commands_keep_the_form_they_were_given_in() {
+    let base = "sphere: {radius: 1}\nlayout: {symmetric: {count: 3, elevation: 1}}\ncommands:\n";
+    let p = parse(&format!("{base}  spin: free\n  headings: [0, 450]\n")).unwrap();
+    let CommandSet::Motions(m) = &p.commands else { panic!() };
+    let spec = m.spec().unwrap();
+    assert_eq!((spec.speed, spec.spin), (1.0, None));
+    assert_eq!(spec.headings, Headings::List(vec![0.0, 450.0]));
+    assert!(m.free_spin && !m.all_headings);
+    let p = parse(&format!("{base}  headings: all\n")).unwrap();
+    let CommandSet::Motions(m) = &p.commands else { panic!() };
+    assert_eq!(m.spec().unwrap().headings, Headings::All);
+    assert!(m.all_headings && m.len() == 360);
 }

@@ -128,13 +128,19 @@ th, td { border: 1px solid #ccc; padding: 3px 8px; text-align: right; }\n\
 th { background: #f2f2f2; }\nfigure { margin: 1.5em 0; overflow-x: auto; }\n\
 figcaption { font-style: italic; color: #555; }\n</style>\n";
 
-/// A table as fixed-width text (terminal output), columns padded to their widest cell.
+/// A table as fixed-width text (terminal output), columns padded to their widest cell: names
+/// (the `candidate` column) flush left, numbers flush right.
 pub fn text_table(head: &[String], rows: &[Vec<String>]) -> String {
     let width =
         |i: usize| rows.iter().map(|r| r[i].chars().count()).chain([head[i].chars().count()]).max().unwrap_or(0);
     let widths: Vec<usize> = (0..head.len()).map(width).collect();
     let line = |cells: &[String]| {
-        let padded: Vec<String> = cells.iter().zip(&widths).map(|(c, w)| format!("{c:>w$}")).collect();
+        let padded: Vec<String> = cells
+            .iter()
+            .zip(&widths)
+            .zip(head)
+            .map(|((c, w), h)| if h == "candidate" { format!("{c:<w$}") } else { format!("{c:>w$}") })
+            .collect();
         format!("{}\n", padded.join("  ").trim_end())
     };
     let mut out = line(head);

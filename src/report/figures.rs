@@ -5,8 +5,9 @@
 
 use nalgebra::Vector3;
 
-use super::svg::{Figure, PALETTE, Panel, Polar, Series, Style};
-use crate::geometry::Layout;
+use super::svg::{Figure, Note, PALETTE, Panel, Polar, Series, Style};
+use crate::design::INFEASIBLE;
+use crate::geometry::{ContactKind, Layout};
 use crate::simulation::Simulation;
 
 /// One candidate's simulation, under its name.
@@ -158,7 +159,8 @@ pub fn peak_polar(runs: &[Run]) -> Polar {
 }
 
 /// A drawing of the layout: top view (x, y) and side view (x, z) of the sphere, each contact
-/// point, and its roller axis η_i as a segment through the contact (length r/2).
+/// point, and its roller axis η_i as a segment through the contact (length r/2); a support
+/// has no axis and is drawn as a dot.
 pub fn layout_figure(name: &str, layout: &Layout) -> Figure {
     let r = layout.radius;
     let frames: Vec<_> = layout.rollers.iter().map(|ro| ro.frame()).collect();
@@ -169,8 +171,10 @@ pub fn layout_figure(name: &str, layout: &Layout) -> Figure {
             let half = f.axis * (0.25 * r);
             let c = color(i);
             let label = format!("contact {}", i + 1);
-            let axis = vec![[q[a] - half[a], q[b] - half[b]], [q[a] + half[a], q[b] + half[b]]];
-            series.push(Series::line(&label, c, axis).styled(Style::Segments));
+            if layout.rollers[i].kind != ContactKind::Support {
+                let axis = vec![[q[a] - half[a], q[b] - half[b]], [q[a] + half[a], q[b] + half[b]]];
+                series.push(Series::line(&label, c, axis).styled(Style::Segments));
+            }
             series.push(Series::line(&label, c, vec![[q[a], q[b]]]).styled(Style::Markers));
         }
         Panel {
@@ -187,21 +191,32 @@ pub fn layout_figure(name: &str, layout: &Layout) -> Figure {
     Figure { title: format!("Layout {name}: contact points and roller axes η_i"), panels }
 }
 
-/// The optimiser's best objective against the number of evaluations.
+/// The optimiser's best objective of a feasible layout against the number of evaluations.
+/// The history's costs of infeasible layouts (penalised by [`INFEASIBLE`]) are not values of
+/// the objective: the evaluations before the first feasible layout are drawn as a band.
 pub fn convergence_figure(history: &[(usize, f64)], objective: &str) -> Figure {
-    let pts = history.iter().map(|&(n, v)| [n as f64, v]).collect();
+    let feasible: Vec<[f64; 2]> =
+        history.iter().filter(|(_, v)| *v < INFEASIBLE).map(|&(n, v)| [n as f64, v]).collect();
+    let last = history.last().map_or(0.0, |&(n, _)| n as f64);
+    let first = feasible.first().map_or(last, |p| p[0]);
+    let mut series = Vec::new();
+    if history.first().is_some_and(|&(_, v)| v >= INFEASIBLE) {
+        let band = vec![[0.0, f64::NAN], [first, f64::NAN]];
+        series.push(Series::line("no feasible layout yet", "#e8a0a0", band).styled(Style::Band));
+    }
+    series.push(Series::line("best objective", color(2), feasible));
     let panel = Panel {
         title: "best so far".into(),
         x_label: "evaluations".into(),
         y_label: objective.into(),
-        series: vec![Series::line("best objective", color(2), pts)],
+        series,
         ..Panel::default()
     };
     Figure { title: "Convergence of the search".into(), panels: vec![panel] }
 }
 
-/// The best objective against a swept setting (`optimize --sweep`).
-pub fn tradeoff_figure(setting: &str, objective: &str, points: &[[f64; 2]]) -> Figure {
+/// The best objective against a swept setting (`optimize --sweep`), over the swept range.
+pub fn tradeoff_figure(setting: &str, objective: &str, range: [f64; 2], points: &[[f64; 2]]) -> Figure {
     let panel = Panel {
         title: format!("best {objective} against {setting}"),
         x_label: setting.into(),
@@ -210,9 +225,113 @@ pub fn tradeoff_figure(setting: &str, objective: &str, points: &[[f64; 2]]) -> F
             Series::line("best layout", color(2), points.to_vec()),
             Series::line("best layout", color(2), points.to_vec()).styled(Style::Markers),
         ],
+        x_range: (range[1] > range[0]).then_some(range),
         ..Panel::default()
     };
     Figure { title: "Trade-off".into(), panels: vec![panel] }
+}
+
+/// Segments of an arrow from `a` to `b` with a head of two strokes (for [`Style::Segments`]).
+fn arrow(a: [f64; 2], b: [f64; 2]) -> Vec<[f64; 2]> {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let len = dx.hypot(dy).max(1e-12);
+    let (ux, uy) = (dx / len, dy / len);
+    let head = |side: f64| [b[0] - 0.09 * ux + side * 0.05 * uy, b[1] - 0.09 * uy - side * 0.05 * ux];
+    vec![a, b, b, head(1.0), b, head(-1.0)]
+}
+
+/// An arc of radius `r` about the origin from angle `from` to `to` (radians).
+fn arc(r: f64, from: f64, to: f64) -> Vec<[f64; 2]> {
+    (0..=32).map(|k| from + (to - from) * k as f64 / 32.0).map(|t| [r * t.cos(), r * t.sin()]).collect()
+}
+
+fn note(at: [f64; 2], text: &str) -> Note {
+    Note { at, text: text.into() }
+}
+
+/// The drawing of docs/conventions.md: one contact at azimuth θ1 = 40°, elevation θ2 = 30°,
+/// tilt ψ = 25° on a unit sphere, in a top view (θ1 from +x counter-clockwise, heading 0 along
+/// +x), a side view in the contact's meridian plane (θ2 above the equator) and the tangent
+/// plane seen from outside (ψ from X_i towards Y_i; e_i = q̂_i × η_i).
+pub fn conventions_figure() -> Figure {
+    let (t1, t2, psi) = (40f64.to_radians(), 30f64.to_radians(), 25f64.to_radians());
+    let axes = |a: [f64; 2], b: [f64; 2]| [arrow([0.0, 0.0], a), arrow([0.0, 0.0], b)].concat();
+    let angle = |name: &str, c: usize, pts: Vec<[f64; 2]>| Series::line(name, color(c), pts);
+    let dot = |p: [f64; 2]| Series::line("contact point q_i", color(1), vec![p]).styled(Style::Markers);
+    let frame = |pts: Vec<[f64; 2]>| Series::line("axes", "#444", pts).styled(Style::Segments);
+    let p = [t2.cos() * t1.cos(), t2.cos() * t1.sin()];
+    let top = Panel {
+        title: "top view (seen from +z)".into(),
+        x_label: "x / r".into(),
+        y_label: "y / r".into(),
+        series: vec![
+            frame(axes([1.3, 0.0], [0.0, 1.3])),
+            Series::line("contact point q_i", color(1), vec![[0.0, 0.0], p]),
+            dot(p),
+            angle("azimuth θ1", 5, arc(0.4, 0.0, t1)),
+        ],
+        equal_aspect: true,
+        circle: Some(1.0),
+        notes: vec![
+            note([1.42, 0.0], "x"),
+            note([0.0, 1.42], "y"),
+            note([0.55 * (t1 / 2.0).cos() + 0.1, 0.55 * (t1 / 2.0).sin()], "θ1"),
+            note([p[0] + 0.12, p[1] + 0.1], "q_i"),
+            note([0.0, -1.22], "heading φ: 0° along +x, 90° along +y"),
+            note([0.0, -1.42], "spin ω_z > 0: counter-clockwise"),
+        ],
+        ..Panel::default()
+    };
+    let q = [t2.cos(), t2.sin()];
+    let side = Panel {
+        title: "side view (meridian plane of q_i)".into(),
+        x_label: "horizontal, towards azimuth θ1 (/ r)".into(),
+        y_label: "z / r (up)".into(),
+        series: vec![
+            frame([arrow([-1.3, 0.0], [1.3, 0.0]), arrow([0.0, -1.3], [0.0, 1.3])].concat()),
+            Series::line("contact point q_i", color(1), vec![[0.0, 0.0], q]),
+            dot(q),
+            angle("elevation θ2", 2, arc(0.4, 0.0, t2)),
+        ],
+        equal_aspect: true,
+        circle: Some(1.0),
+        notes: vec![
+            note([1.0, -0.12], "equator"),
+            note([0.0, 1.42], "z"),
+            note([0.55, 0.14], "θ2"),
+            note([q[0] + 0.12, q[1] + 0.1], "q_i"),
+            note([0.0, -1.42], "θ2 < 0: lower hemisphere"),
+        ],
+        ..Panel::default()
+    };
+    let eta = [psi.cos(), psi.sin()];
+    let e = [-psi.sin(), psi.cos()];
+    let tangent = Panel {
+        title: "tangent plane at q_i (seen from outside)".into(),
+        x_label: "along X_i (east)".into(),
+        y_label: "along Y_i (north)".into(),
+        series: vec![
+            frame(axes([1.3, 0.0], [0.0, 1.3])),
+            Series::line("roller axis η_i", color(0), vec![[-eta[0], -eta[1]], eta]).styled(Style::Segments),
+            Series::line("surface direction e_i", color(4), arrow([0.0, 0.0], [0.9 * e[0], 0.9 * e[1]]))
+                .styled(Style::Segments),
+            angle("tilt ψ", 3, arc(0.4, 0.0, psi)),
+        ],
+        equal_aspect: true,
+        notes: vec![
+            note([1.2, -0.12], "X_i"),
+            note([0.15, 1.35], "Y_i"),
+            note([eta[0] + 0.1, eta[1] + 0.1], "η_i"),
+            note([0.9 * e[0] - 0.3, 0.9 * e[1] + 0.12], "e_i = q̂_i × η_i"),
+            note([0.55, 0.12], "ψ"),
+            note([0.2, -0.75], "X_i × Y_i = q̂_i (out of the page)"),
+        ],
+        ..Panel::default()
+    };
+    Figure {
+        title: "Angles of contact i: azimuth θ1 = 40°, elevation θ2 = 30°, tilt ψ = 25°".into(),
+        panels: vec![top, side, tangent],
+    }
 }
 
 /// Every figure of a simulation report, with its file stem: Figs. 4-9, the polar plot and one

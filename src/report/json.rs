@@ -4,9 +4,10 @@
 use serde::Serialize;
 
 use super::warnings;
+use crate::commands::{CommandSet, Headings};
 use crate::compare::Comparison;
 use crate::design::search::DesignResult;
-use crate::design::{Design, Evaluation, SolverSettings};
+use crate::design::{Design, Evaluation, SolverSettings, Violation};
 use crate::geometry::{Layout, reported_degrees};
 use crate::metrics::Summary;
 use crate::model::{DrivePolicy, Infeasibility, Kinematics, Model};
@@ -61,6 +62,95 @@ pub struct ModelJson {
 impl From<&Model> for ModelJson {
     fn from(m: &Model) -> Self {
         ModelJson { slip: m.slip.name(), drive: m.drive.name(), creep_speed: m.slip.creep_speed() }
+    }
+}
+
+/// `commands` as a problem file gives them (docs/problem-files.md, "`commands:`"), so that a
+/// result names the commands it ran and can be read back as a problem.
+#[derive(Debug, Clone, Serialize)]
+#[serde(untagged)]
+pub enum CommandsJson {
+    /// One speed, a spin or `free`, and the headings as given.
+    Motions {
+        /// |V_d| (m/s).
+        speed: f64,
+        /// ω_z (rad/s) or `"free"`.
+        spin: SpinJson,
+        /// `{from, to, count}`, a list of degrees, or `"all"`.
+        headings: HeadingsJson,
+    },
+    /// Explicit roller speeds, one row per command (m/s).
+    RollerSpeeds {
+        /// The rows.
+        roller_speeds: Vec<Vec<f64>>,
+    },
+}
+
+/// `spin`: a number (rad/s) or `"free"`.
+#[derive(Debug, Clone, Serialize)]
+#[serde(untagged)]
+pub enum SpinJson {
+    /// A fixed spin.
+    Value(f64),
+    /// `"free"`.
+    Free(&'static str),
+}
+
+/// `headings`: a sweep, a list (degrees as given) or `"all"`.
+#[derive(Debug, Clone, Serialize)]
+#[serde(untagged)]
+pub enum HeadingsJson {
+    /// `{from, to, count}`.
+    Sweep { from: f64, to: f64, count: usize },
+    /// The listed headings.
+    List(Vec<f64>),
+    /// `"all"`.
+    All(&'static str),
+}
+
+impl CommandsJson {
+    /// The file form of a command set; `None` for wanted motions that were not given as one
+    /// speed, spin and heading set (built in code from a list).
+    pub fn of(commands: &CommandSet) -> Option<Self> {
+        match commands {
+            CommandSet::RollerSpeeds { rollers, speeds } => Some(CommandsJson::RollerSpeeds {
+                roller_speeds: speeds.chunks((*rollers).max(1)).map(<[f64]>::to_vec).collect(),
+            }),
+            CommandSet::Motions(m) => {
+                let spec = m.spec()?;
+                let spin = spec.spin.map_or(SpinJson::Free("free"), SpinJson::Value);
+                let headings = match spec.headings {
+                    Headings::Sweep { from, to, count } => HeadingsJson::Sweep { from, to, count },
+                    Headings::List(list) => HeadingsJson::List(list),
+                    Headings::All => HeadingsJson::All("all"),
+                };
+                Some(CommandsJson::Motions { speed: spec.speed, spin, headings })
+            }
+        }
+    }
+}
+
+/// `sphere` of a problem file.
+#[derive(Debug, Clone, Serialize)]
+pub struct SphereJson {
+    /// r (m).
+    pub radius: f64,
+}
+
+/// What a search ran under, in the problem file's form (`optimize --json` `problem`): enough
+/// to read the result back as a problem ([`crate::problem::parse_result`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct ProblemJson {
+    pub sphere: SphereJson,
+    pub model: ModelJson,
+    pub commands: CommandsJson,
+}
+
+impl ProblemJson {
+    /// The design's sphere, model and commands; `None` as for [`CommandsJson::of`].
+    pub fn of(design: &Design) -> Option<Self> {
+        let commands = CommandsJson::of(&design.commands)?;
+        Some(ProblemJson { sphere: SphereJson { radius: design.radius }, model: (&design.model).into(), commands })
     }
 }
 
@@ -169,6 +259,26 @@ pub fn simulation_json(
     }
 }
 
+/// One violated constraint as written in JSON (`violations[]`).
+#[derive(Debug, Clone, Serialize)]
+pub struct ViolationJson {
+    /// `holding`, `min_separation`, `min_transmission`, `exact drive`, `condition` or `evaluation`.
+    pub constraint: &'static str,
+    /// By how much, in `unit` (`null` when the evaluation failed).
+    pub amount: Option<f64>,
+    /// `degrees`, `achieved / commanded speed`, `commands` or `ranks`.
+    pub unit: &'static str,
+    /// The same in words, naming the worst contact or pair.
+    pub message: String,
+}
+
+impl From<&Violation> for ViolationJson {
+    fn from(v: &Violation) -> Self {
+        let amount = Some(v.amount()).filter(|x| x.is_finite());
+        ViolationJson { constraint: v.constraint(), amount, unit: v.unit(), message: v.to_string() }
+    }
+}
+
 /// One design as written in JSON (`best`, `candidates[]`).
 #[derive(Debug, Clone, Serialize)]
 pub struct DesignJson {
@@ -177,17 +287,21 @@ pub struct DesignJson {
     pub feasible: bool,
     /// Total constraint violation (degrees; 0 when feasible).
     pub violation: f64,
+    /// Each violated constraint, the worst case of each (empty when feasible).
+    pub violations: Vec<ViolationJson>,
     pub summary: Option<Summary>,
 }
 
-impl From<&Evaluation> for DesignJson {
-    fn from(e: &Evaluation) -> Self {
+impl DesignJson {
+    /// One evaluation of `design` as JSON.
+    pub fn of(design: &Design, e: &Evaluation) -> Self {
         let finite = |x: f64| if x.is_finite() { x } else { f64::MAX };
         DesignJson {
             layout: (&e.layout).into(),
             objective: finite(e.objective),
             feasible: e.feasible(),
             violation: finite(e.violation),
+            violations: design.violations(&e.layout, e.summary.as_ref()).iter().map(ViolationJson::from).collect(),
             summary: e.summary.clone(),
         }
     }
@@ -207,6 +321,9 @@ pub struct OptimizeJson {
     pub name: String,
     pub objective: &'static str,
     pub model: ModelJson,
+    /// The sphere, model and commands searched under, as the problem file gave them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub problem: Option<ProblemJson>,
     pub best: DesignJson,
     pub candidates: Vec<DesignJson>,
     pub evaluations: usize,
@@ -221,8 +338,9 @@ pub fn optimize_json(name: &str, design: &Design, result: &DesignResult, elapsed
         name: name.to_string(),
         objective: design.objective.name(),
         model: (&design.model).into(),
-        best: (&result.best).into(),
-        candidates: result.candidates.iter().map(DesignJson::from).collect(),
+        problem: ProblemJson::of(design),
+        best: DesignJson::of(design, &result.best),
+        candidates: result.candidates.iter().map(|e| DesignJson::of(design, e)).collect(),
         evaluations: result.evaluations,
         elapsed_s,
         feasible: result.best.feasible(),
@@ -242,6 +360,8 @@ pub struct ComparedJson {
     pub feasible: bool,
     /// Total constraint violation (degrees) under the design, `null` without one.
     pub violation: Option<f64>,
+    /// Each violated constraint under the design (empty when feasible or without one).
+    pub violations: Vec<ViolationJson>,
     /// Holding angles (elevations) in degrees, per contact.
     pub holding: Vec<f64>,
     /// Smallest angle between two contacts (degrees), `null` for one contact.
@@ -273,6 +393,7 @@ pub fn comparison_json(cmp: &Comparison, model: &Model) -> ComparisonJson {
             score: finite(e.score),
             feasible: e.feasible(),
             violation: e.violation.map(finite),
+            violations: e.violations.iter().map(ViolationJson::from).collect(),
             holding: e.layout.rollers.iter().map(|r| reported_degrees(r.elevation)).collect(),
             min_separation: e.layout.min_separation().map(reported_degrees),
             layout: (&e.layout).into(),

@@ -9,13 +9,16 @@ pub mod json;
 pub mod pages;
 pub mod svg;
 pub mod text;
+pub mod yaml;
 
-pub use csv::{commands_csv, csv_header, csv_row};
+pub use csv::{commands_csv, csv_header, csv_row, number};
 pub use json::{
-    CommandJson, ComparedJson, ComparisonJson, DesignJson, LayoutJson, ModelJson, OptimizeJson, RollerJson,
-    SimulationJson, SolverJson, command_json, comparison_json, optimize_json, outcome_json, simulation_json,
+    CommandJson, CommandsJson, ComparedJson, ComparisonJson, DesignJson, LayoutJson, ModelJson, OptimizeJson,
+    ProblemJson, RollerJson, SimulationJson, SolverJson, command_json, comparison_json, optimize_json, outcome_json,
+    simulation_json,
 };
 pub use text::{optimize_text, paper_text, simulation_text};
+pub use yaml::{ProblemText, UnwritableCommands, problem_yaml};
 
 use crate::model::Kinematics;
 

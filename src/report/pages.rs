@@ -1,9 +1,11 @@
 //! The `--out DIR` reports of `simulate`, `paper`, `compare` and `optimize` as documents:
 //! a summary table per candidate and the figures of [`super::figures`].
 
-use super::document::{Block, Document};
+use super::document::{Block, Document, text_table};
 use super::figures::{self, Run};
+use super::text::fixed;
 use crate::compare::Comparison;
+use crate::design::Violation;
 use crate::geometry::{Layout, reported_degrees};
 use crate::metrics::Summary;
 use crate::model::Model;
@@ -11,7 +13,7 @@ use crate::names::Keyword;
 use crate::paper::PatternResult;
 
 /// Columns of the candidate table (compare and simulate reports).
-pub const CANDIDATE_COLUMNS: [&str; 15] = [
+pub const CANDIDATE_COLUMNS: [&str; 17] = [
     "rank",
     "candidate",
     "peak slip (m/s)",
@@ -23,6 +25,8 @@ pub const CANDIDATE_COLUMNS: [&str; 15] = [
     "speed (m/s)",
     "transmission",
     "holding angles (°)",
+    "azimuths (°)",
+    "tilts (°)",
     "min separation (°)",
     "rank K",
     "condition",
@@ -30,39 +34,62 @@ pub const CANDIDATE_COLUMNS: [&str; 15] = [
 ];
 
 fn opt(x: Option<f64>, digits: usize) -> String {
-    x.filter(|v| v.is_finite()).map_or("—".into(), |v| format!("{v:.digits$}"))
+    x.filter(|v| v.is_finite()).map_or("—".into(), |v| fixed(v, digits))
 }
 
-/// One row of the candidate table; `rank` and `violation` as known.
+/// One angle per contact (degrees, one decimal).
+fn angles(layout: &Layout, angle: fn(&crate::geometry::Roller) -> f64) -> String {
+    let list: Vec<String> = layout.rollers.iter().map(|r| fixed(reported_degrees(angle(r)), 1)).collect();
+    list.join(", ")
+}
+
+/// A violation in a few words with its unit: `holding by 10.00°`.
+pub fn violation_short(v: &Violation) -> String {
+    let a = v.amount();
+    let amount = match v.unit() {
+        "degrees" => format!("{}°", fixed(a, 2)),
+        "commands" | "ranks" => format!("{a} {}", v.unit()),
+        "" => return v.constraint().to_string(),
+        _ => fixed(a, 4),
+    };
+    format!("{} by {amount}", v.constraint())
+}
+
+/// The constraint status: `—` without a design, `met`, or each violation with its unit.
+fn constraint_cell(violations: Option<&[Violation]>) -> String {
+    match violations {
+        None => "—".to_string(),
+        Some([]) => "met".to_string(),
+        Some(list) => list.iter().map(violation_short).collect::<Vec<_>>().join("; "),
+    }
+}
+
+/// One row of the candidate table; `rank` and the design's `violations` as known.
 pub fn candidate_row(
     rank: Option<usize>,
     name: &str,
     layout: &Layout,
     s: &Summary,
-    violation: Option<f64>,
+    violations: Option<&[Violation]>,
 ) -> Vec<String> {
-    let holding: Vec<String> = layout.rollers.iter().map(|r| format!("{:.1}", reported_degrees(r.elevation))).collect();
-    let constraints = match violation {
-        None => "—".to_string(),
-        Some(v) if v <= 0.0 => "met".to_string(),
-        Some(v) => format!("violated by {v:.3}"),
-    };
     vec![
         rank.map_or("—".into(), |r| r.to_string()),
         name.to_string(),
-        format!("{:.4}", s.peak_slip),
-        format!("{:.4}", s.mean_slip),
-        format!("{:.4}", s.rms_slip),
+        fixed(s.peak_slip, 4),
+        fixed(s.mean_slip, 4),
+        fixed(s.rms_slip, 4),
         opt(s.peak_slip_ratio, 4),
         opt(s.mean_slip_ratio, 4),
         opt(s.rms_slip_ratio, 4),
-        format!("{:.4}..{:.4}", s.min_speed, s.max_speed),
+        format!("{}..{}", fixed(s.min_speed, 4), fixed(s.max_speed, 4)),
         format!("{}..{}", opt(s.min_transmission, 4), opt(s.max_transmission, 4)),
-        holding.join(", "),
+        angles(layout, |r| r.elevation),
+        angles(layout, |r| r.azimuth),
+        angles(layout, |r| r.tilt),
         opt(layout.min_separation().map(reported_degrees), 1),
         s.rank.to_string(),
         opt(s.condition, 3),
-        constraints,
+        constraint_cell(violations),
     ]
 }
 
@@ -162,38 +189,168 @@ pub fn comparison_rows(cmp: &Comparison) -> Vec<Vec<String>> {
     cmp.entries
         .iter()
         .enumerate()
-        .map(|(k, e)| candidate_row(Some(k + 1), &e.name, &e.layout, &e.sim.summary, e.violation))
+        .map(|(k, e)| {
+            let violations = e.violation.map(|_| e.violations.as_slice());
+            candidate_row(Some(k + 1), &e.name, &e.layout, &e.sim.summary, violations)
+        })
         .collect()
+}
+
+/// Widest line of the narrow `compare` text table.
+pub const NARROW: usize = 120;
+
+/// The `compare` text table: every column with `wide`, else the columns that fit
+/// [`NARROW`] characters (candidate names shortened if need be), then the units and each
+/// violated constraint in words.
+pub fn comparison_table(cmp: &Comparison, wide: bool) -> String {
+    let (head, rows) = if wide {
+        (CANDIDATE_COLUMNS.iter().map(|s| s.to_string()).collect(), comparison_rows(cmp))
+    } else {
+        narrow_rows(cmp)
+    };
+    let mut out = text_table(&head, &rows);
+    if !wide {
+        out.push_str(&format!(
+            "(slip and speed in m/s; holding and tilt in degrees, min..max over the contacts;\n {} is the score ranked by, lower is better; --wide or --json for every column)\n",
+            cmp.ranked_by
+        ));
+    }
+    let violated: Vec<_> = cmp.entries.iter().filter(|e| !e.violations.is_empty()).collect();
+    if !violated.is_empty() {
+        out.push_str("constraints violated:\n");
+    }
+    for e in violated {
+        out.push_str(&format!("  {}:\n", shortened(&e.name, NARROW - 3)));
+        e.violations.iter().for_each(|v| out.push_str(&format!("    violates {v}\n")));
+    }
+    out
+}
+
+/// `name` cut to `width` characters, ending in `…` when cut.
+fn shortened(name: &str, width: usize) -> String {
+    if name.chars().count() <= width { name.into() } else { name.chars().take(width - 1).collect::<String>() + "…" }
+}
+
+/// min..max of one angle over the contacts, or one value when they agree (degrees).
+fn span(layout: &Layout, angle: fn(&crate::geometry::Roller) -> f64) -> String {
+    let values: Vec<f64> = layout.rollers.iter().map(|r| reported_degrees(angle(r))).collect();
+    let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if hi - lo < 0.05 { fixed(lo, 1) } else { format!("{}..{}", fixed(lo, 1), fixed(hi, 1)) }
+}
+
+fn narrow_rows(cmp: &Comparison) -> (Vec<String>, Vec<Vec<String>>) {
+    let head: Vec<String> = [
+        "rank",
+        "candidate",
+        "N",
+        cmp.ranked_by,
+        "peak slip",
+        "rms slip",
+        "min speed",
+        "holding",
+        "tilt",
+        "constraints",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let mut rows: Vec<Vec<String>> = cmp
+        .entries
+        .iter()
+        .enumerate()
+        .map(|(k, e)| {
+            let s = &e.sim.summary;
+            let constraints = match (e.violation, e.violations.len()) {
+                (None, _) => "—".to_string(),
+                (Some(_), 0) => "met".to_string(),
+                (Some(_), n) => format!("{n} violated"),
+            };
+            vec![
+                (k + 1).to_string(),
+                e.name.clone(),
+                e.layout.len().to_string(),
+                opt(Some(e.score), 4),
+                fixed(s.peak_slip, 4),
+                fixed(s.rms_slip, 4),
+                fixed(s.min_speed, 4),
+                span(&e.layout, |r| r.elevation),
+                span(&e.layout, |r| r.tilt),
+                constraints,
+            ]
+        })
+        .collect();
+    let width = |rows: &[Vec<String>], i: usize| {
+        rows.iter().map(|r| r[i].chars().count()).chain([head[i].chars().count()]).max().unwrap_or(0)
+    };
+    let total = (0..head.len()).map(|i| width(&rows, i)).sum::<usize>() + 2 * (head.len() - 1);
+    if total > NARROW {
+        let keep = width(&rows, 1).saturating_sub(total - NARROW).max(8);
+        rows.iter_mut().for_each(|r| r[1] = shortened(&r[1], keep));
+    }
+    (head, rows)
 }
 
 /// What an `optimize --out` report shows besides the best layout's simulation.
 #[derive(Debug, Clone, Default)]
 pub struct SearchFigures<'a> {
-    /// Best objective against evaluations.
+    /// (evaluations so far, best cost so far) at each improvement, costs of infeasible
+    /// layouts included (they are drawn as a band, not as values).
     pub history: &'a [(usize, f64)],
-    /// With `--sweep`: the swept setting and (value, best objective) points.
-    pub sweep: Option<(&'a str, Vec<[f64; 2]>)>,
+    /// With `--sweep`: the trade-off curve.
+    pub sweep: Option<SweepCurve<'a>>,
+}
+
+/// The trade-off of `optimize --sweep`.
+#[derive(Debug, Clone)]
+pub struct SweepCurve<'a> {
+    /// The swept setting (`holding.min`, …).
+    pub setting: &'a str,
+    /// The swept range [from, to].
+    pub range: [f64; 2],
+    /// (value, best objective) of the feasible points.
+    pub points: Vec<[f64; 2]>,
+}
+
+/// One row of the `optimize` table: a layout found, its free parameters in words and what it
+/// violates.
+#[derive(Debug, Clone)]
+pub struct Found<'a> {
+    /// Its name, layout and simulation.
+    pub run: Run<'a>,
+    /// `elevation 20.00°, tilt 0.00°`.
+    pub parameters: String,
+    /// The design's violated constraints (empty when feasible).
+    pub violations: Vec<Violation>,
 }
 
 /// The `optimize --out` report: the best layouts, convergence, trade-off, and the best
 /// layout's figures.
-pub fn optimize_document(title: &str, objective: &str, runs: &[Run], search: &SearchFigures) -> Document {
+pub fn optimize_document(title: &str, objective: &str, found: &[Found], search: &SearchFigures) -> Document {
     let mut doc = Document::new(title);
     doc.push(Block::Text(format!("Objective {objective}. The best layout first, then the runners-up.")));
-    let rows = runs
+    let mut head: Vec<String> = CANDIDATE_COLUMNS.iter().map(|s| s.to_string()).collect();
+    head.insert(2, "free parameters".into());
+    let rows = found
         .iter()
         .enumerate()
-        .map(|(k, r)| candidate_row(Some(k + 1), r.name, r.layout, &r.sim.summary, None))
+        .map(|(k, f)| {
+            let mut row = candidate_row(Some(k + 1), f.run.name, f.run.layout, &f.run.sim.summary, Some(&f.violations));
+            row.insert(2, f.parameters.clone());
+            row
+        })
         .collect();
-    doc.push(Block::Table { head: CANDIDATE_COLUMNS.iter().map(|s| s.to_string()).collect(), rows });
+    doc.push(Block::Table { head, rows });
     if !search.history.is_empty() {
         let fig = figures::convergence_figure(search.history, objective);
-        doc.figure("convergence", "Best objective found against the number of evaluations", fig.to_svg());
+        let caption = "Best objective of a feasible layout against the number of evaluations (before the first feasible layout: the shaded band)";
+        doc.figure("convergence", caption, fig.to_svg());
     }
-    if let Some((setting, points)) = &search.sweep {
-        let fig = figures::tradeoff_figure(setting, objective, points);
+    if let Some(SweepCurve { setting, range, points }) = &search.sweep {
+        let fig = figures::tradeoff_figure(setting, objective, *range, points);
         doc.figure("tradeoff", &format!("Best objective against {setting} (trade-off)"), fig.to_svg());
     }
-    push_figures(&mut doc, &runs[..runs.len().min(1)]);
+    let runs: Vec<Run> = found.iter().take(1).map(|f| f.run).collect();
+    push_figures(&mut doc, &runs);
     doc
 }

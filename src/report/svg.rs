@@ -21,6 +21,9 @@ pub enum Style {
     Markers,
     /// A segment between each consecutive pair of points (0-1, 2-3, …).
     Segments,
+    /// A shaded band over the full height between the x values of each pair of points (their
+    /// y values are ignored; give NaN so that they do not widen the y range).
+    Band,
 }
 
 /// One named data series.
@@ -48,6 +51,15 @@ impl Series {
     }
 }
 
+/// A text label at a point of the data (drawings: the names of angles and vectors).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Note {
+    /// Where, in data units (the text's middle).
+    pub at: [f64; 2],
+    /// The text.
+    pub text: String,
+}
+
 /// One set of axes.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Panel {
@@ -65,6 +77,8 @@ pub struct Panel {
     pub circle: Option<f64>,
     /// Fixed x range, instead of the data's.
     pub x_range: Option<[f64; 2]>,
+    /// Text labels drawn over the data.
+    pub notes: Vec<Note>,
 }
 
 /// A figure: a title, panels side by side and one legend.
@@ -241,8 +255,9 @@ fn draw_panel(out: &mut String, panel: &Panel, left: f64, top: f64) {
     let (bw, bh) = (PANEL_W - MARGIN_L - MARGIN_R, PANEL_H - MARGIN_T - MARGIN_B);
     let pts = || panel.series.iter().flat_map(|s| &s.points);
     let circle = panel.circle.unwrap_or(0.0);
-    let mut xr = panel.x_range.unwrap_or_else(|| range(pts().map(|p| p[0]).chain([-circle, circle])));
-    let mut yr = range(pts().map(|p| p[1]).chain([-circle, circle]));
+    let noted = |axis: usize| panel.notes.iter().map(move |n| n.at[axis]);
+    let mut xr = panel.x_range.unwrap_or_else(|| range(pts().map(|p| p[0]).chain([-circle, circle]).chain(noted(0))));
+    let mut yr = range(pts().map(|p| p[1]).chain([-circle, circle]).chain(noted(1)));
     if panel.equal_aspect {
         // Same data units per pixel on both axes: widen the tighter one about its centre.
         let scale = ((xr[1] - xr[0]) / bw).max((yr[1] - yr[0]) / bh);
@@ -252,9 +267,7 @@ fn draw_panel(out: &mut String, panel: &Panel, left: f64, top: f64) {
         };
         (xr, yr) = (widen(xr, bw), widen(yr, bh));
     }
-    if !panel.equal_aspect && yr[0] < 0.0 && pts().all(|p| !p[1].is_finite() || p[1] >= 0.0) {
-        yr[0] = 0.0; // non-negative data (slip speeds, costs) start at 0
-    }
+    let non_negative = |axis: usize| pts().all(|p| !p[axis].is_finite() || p[axis] >= 0.0);
     // Headings get ticks every 60°.
     let xt = if panel.x_range == Some([0.0, 360.0]) {
         (0..=6).map(|k| 60.0 * k as f64).collect()
@@ -263,11 +276,18 @@ fn draw_panel(out: &mut String, panel: &Panel, left: f64, top: f64) {
     };
     let yt = nice_ticks(yr[0], yr[1]);
     if !panel.equal_aspect {
-        // Snap the axes to the outer ticks, so the ticks frame the data.
+        // Snap the axes to the outer ticks, so the ticks frame the data; non-negative data
+        // (evaluation counts, slip speeds, costs) start at 0.
         if panel.x_range.is_none() {
             xr = [xt[0].min(xr[0]), xt[xt.len() - 1].max(xr[1])];
+            if non_negative(0) {
+                xr[0] = xr[0].max(0.0);
+            }
         }
         yr = [yt[0].min(yr[0]), yt[yt.len() - 1].max(yr[1])];
+        if non_negative(1) {
+            yr[0] = yr[0].max(0.0);
+        }
     }
     let map =
         |p: &[f64; 2]| [bx + (p[0] - xr[0]) / (xr[1] - xr[0]) * bw, by + bh - (p[1] - yr[0]) / (yr[1] - yr[0]) * bh];
@@ -330,7 +350,21 @@ fn draw_panel(out: &mut String, panel: &Panel, left: f64, top: f64) {
         let _ =
             writeln!(out, r##"<circle cx="{:.2}" cy="{:.2}" r="{pr:.2}" fill="#f4f4f4" stroke="#888"/>"##, c[0], c[1]);
     }
-    for s in &panel.series {
+    for s in panel.series.iter().filter(|s| s.style == Style::Band) {
+        let _ = writeln!(out, r#"<g class="series" data-name="{}" data-style="Band">"#, esc(&s.name));
+        for pair in s.points.chunks_exact(2) {
+            let (x0, x1) = (map(&[pair[0][0], yr[0]])[0], map(&[pair[1][0], yr[0]])[0]);
+            let _ = writeln!(
+                out,
+                r#"<rect x="{:.2}" y="{by:.2}" width="{:.2}" height="{bh:.2}" fill="{}" opacity="0.35"/>"#,
+                x0.min(x1),
+                (x1 - x0).abs(),
+                s.color
+            );
+        }
+        out.push_str("</g>\n");
+    }
+    for s in panel.series.iter().filter(|s| s.style != Style::Band) {
         // Split lines at non-finite points; keep every finite point.
         let mut runs: Vec<Vec<[f64; 2]>> = vec![Vec::new()];
         for p in &s.points {
@@ -341,6 +375,16 @@ fn draw_panel(out: &mut String, panel: &Panel, left: f64, top: f64) {
             }
         }
         draw_series(out, s, &runs);
+    }
+    for n in &panel.notes {
+        let p = map(&n.at);
+        let _ = writeln!(
+            out,
+            r#"<text x="{:.2}" y="{:.2}" font-size="12" text-anchor="middle">{}</text>"#,
+            p[0],
+            p[1] + 4.0,
+            esc(&n.text)
+        );
     }
     out.push_str("</g>\n");
 }
@@ -363,6 +407,7 @@ fn draw_series(out: &mut String, s: &Series, runs: &[Vec<[f64; 2]>]) {
                     let _ = writeln!(out, r#"<circle cx="{:.2}" cy="{:.2}" r="3.2" fill="{}"/>"#, p[0], p[1], s.color);
                 }
             }
+            Style::Band => {}
             Style::Segments => {
                 for pair in run.chunks_exact(2) {
                     let _ = writeln!(

@@ -14,7 +14,25 @@ use crate::paper::PatternResult;
 use crate::simulation::Simulation;
 
 fn fmt_opt(x: Option<f64>, digits: usize) -> String {
-    x.map_or_else(|| "-".to_string(), |v| format!("{v:.digits$}"))
+    x.map_or_else(|| "-".to_string(), |v| fixed(v, digits))
+}
+
+/// `v` with `digits` decimals, without a sign when it prints as zero (never `-0.0000`).
+pub fn fixed(v: f64, digits: usize) -> String {
+    let s = format!("{v:.digits$}");
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => s,
+    }
+}
+
+/// Which columns the per-command table of [`simulation_text`] shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CommandColumns {
+    /// `simulate`: achieved direction, ω, ‖V‖ and the slip speeds.
+    Motion,
+    /// `inverse`: the roller speeds, ‖V‖, feasibility and the reason when infeasible.
+    Speeds,
 }
 
 /// One line per contact: kind, angles in degrees, weight.
@@ -22,12 +40,12 @@ fn contact_lines(layout: &Layout) -> String {
     let mut out = String::new();
     for (i, r) in layout.rollers.iter().enumerate() {
         // Values that print as 0.000 print without a sign.
-        let shown = |x: f64| if x.abs() < 5e-4 { 0.0 } else { x };
-        let (a, e, t) = (shown(r.azimuth.to_degrees()), shown(r.elevation.to_degrees()), shown(r.tilt.to_degrees()));
+        let deg = |x: f64| fixed(x.to_degrees(), 3);
+        let (a, e, t) = (deg(r.azimuth), deg(r.elevation), deg(r.tilt));
         let kind = r.kind.name();
         writeln!(
             out,
-            "   contact {}: {kind:<7} azimuth {a:8.3}°  elevation {e:7.3}°  tilt {t:8.3}°  weight {}",
+            "   contact {}: {kind:<7} azimuth {a:>8}°  elevation {e:>7}°  tilt {t:>8}°  weight {}",
             i + 1,
             r.weight
         )
@@ -38,7 +56,14 @@ fn contact_lines(layout: &Layout) -> String {
 
 /// A human-readable summary and command table of one simulation. At most `rows` commands
 /// are listed (evenly spaced); `--json` or `--out` give all of them.
-pub fn simulation_text(name: &str, layout: &Layout, kin: &Kinematics, sim: &Simulation, rows: usize) -> String {
+pub fn simulation_text(
+    name: &str,
+    layout: &Layout,
+    kin: &Kinematics,
+    sim: &Simulation,
+    rows: usize,
+    columns: CommandColumns,
+) -> String {
     let mut out = String::new();
     let s = &sim.summary;
     writeln!(out, "== {name}: {} contacts, r = {} m", layout.len(), layout.radius).unwrap();
@@ -91,43 +116,90 @@ pub fn simulation_text(name: &str, layout: &Layout, kin: &Kinematics, sim: &Simu
     for w in warnings(kin) {
         writeln!(out, "   warning: {w}").unwrap();
     }
-    out.push_str(&command_table(sim, rows));
+    out.push_str(&command_table(sim, rows, columns));
     out
 }
 
-fn command_table(sim: &Simulation, rows: usize) -> String {
+/// Most contacts the per-command table has a column for.
+const TABLE_CONTACTS: usize = 6;
+
+fn command_table(sim: &Simulation, rows: usize, columns: CommandColumns) -> String {
     let mut out = String::new();
     if sim.is_empty() || rows == 0 {
         return out;
     }
-    let n = sim.roller_speeds(0).len();
-    write!(out, "   {:>8} {:>9}", "heading", "dir").unwrap();
-    write!(out, " {:>9} {:>9} {:>9} {:>8}", "ω_x", "ω_y", "ω_z", "‖V‖").unwrap();
-    for i in 1..=n.min(6) {
-        write!(out, " {:>9}", format!("‖ζ{i}‖")).unwrap();
+    let n = sim.roller_speeds(0).len().min(TABLE_CONTACTS);
+    let more = if sim.roller_speeds(0).len() > n {
+        format!(", contacts 1-{n} of {}", sim.roller_speeds(0).len())
+    } else {
+        String::new()
+    };
+    let what = match columns {
+        CommandColumns::Motion => {
+            "heading φ and achieved direction in °, ω in rad/s, travel speed ‖V‖ and slip speeds ‖ζ_i‖ in m/s"
+        }
+        CommandColumns::Speeds => {
+            "heading φ in °, roller speeds v_i and travel speed ‖V‖ in m/s, whether the wanted motion is produced"
+        }
+    };
+    writeln!(out, "   per command ({what}{more}):").unwrap();
+    let head =
+        |out: &mut String, cell: fn(usize) -> String| (1..=n).for_each(|i| write!(out, " {:>9}", cell(i)).unwrap());
+    match columns {
+        CommandColumns::Motion => {
+            write!(out, "   {:>8} {:>9} {:>9} {:>9} {:>9} {:>8}", "heading", "dir", "ω_x", "ω_y", "ω_z", "‖V‖")
+                .unwrap();
+            head(&mut out, |i| format!("‖ζ{i}‖"));
+        }
+        CommandColumns::Speeds => {
+            write!(out, "   {:>8}", "heading").unwrap();
+            head(&mut out, |i| format!("v{i}"));
+            write!(out, " {:>8}  produced", "‖V‖").unwrap();
+        }
     }
     out.push('\n');
     let step = sim.len().div_ceil(rows).max(1);
     for k in (0..sim.len()).step_by(step) {
-        let c = command_json(sim, k, true);
-        write!(out, "   {:>8} {:>9}", fmt_opt(c.heading, 2), fmt_opt(c.direction, 3)).unwrap();
-        write!(out, " {:>9.4} {:>9.4} {:>9.4} {:>8.4}", c.omega[0], c.omega[1], c.omega[2], c.speed).unwrap();
-        let sticks = c.sticking.clone().unwrap_or_default();
-        for (i, sp) in c.slip_speed.iter().enumerate().take(6) {
-            let mark = if sticks.get(i) == Some(&true) { "*" } else { " " };
-            write!(out, " {sp:>8.4}{mark}").unwrap();
-        }
-        if c.feasible == Some(false) {
-            out.push_str("  infeasible");
-        }
-        out.push('\n');
+        out.push_str(&command_row(&command_json(sim, k, true), n, columns));
     }
-    if sim.sticking(0).is_some() {
+    if columns == CommandColumns::Motion && sim.sticking(0).is_some() {
         out.push_str("   (* the contact sticks)\n");
     }
     if step > 1 {
         writeln!(out, "   (1 in {step} of {} commands shown; --json or --out DIR for all)", sim.len()).unwrap();
     }
+    out
+}
+
+fn command_row(c: &super::json::CommandJson, n: usize, columns: CommandColumns) -> String {
+    let mut out = String::new();
+    let num = |x: f64| fixed(x, 4);
+    match columns {
+        CommandColumns::Motion => {
+            write!(out, "   {:>8} {:>9}", fmt_opt(c.heading, 2), fmt_opt(c.direction, 3)).unwrap();
+            let [x, y, z] = c.omega;
+            write!(out, " {:>9} {:>9} {:>9} {:>8}", num(x), num(y), num(z), num(c.speed)).unwrap();
+            let sticks = c.sticking.clone().unwrap_or_default();
+            for (i, sp) in c.slip_speed.iter().enumerate().take(n) {
+                let mark = if sticks.get(i) == Some(&true) { "*" } else { " " };
+                write!(out, " {:>8}{mark}", num(*sp)).unwrap();
+            }
+            if c.feasible == Some(false) {
+                out.push_str("  infeasible");
+            }
+        }
+        CommandColumns::Speeds => {
+            write!(out, "   {:>8}", fmt_opt(c.heading, 2)).unwrap();
+            c.roller_speeds.iter().take(n).for_each(|v| write!(out, " {:>9}", num(*v)).unwrap());
+            let produced = match (c.feasible, &c.reason) {
+                (Some(false), Some(reason)) => format!("no: {reason}"),
+                (Some(false), None) => "no".into(),
+                _ => "yes".into(),
+            };
+            write!(out, " {:>8}  {produced}", num(c.speed)).unwrap();
+        }
+    }
+    out.push('\n');
     out
 }
 
@@ -189,16 +261,23 @@ pub fn optimize_text(name: &str, design: &Design, result: &DesignResult, elapsed
         )
         .unwrap();
     }
-    if !b.feasible() {
-        writeln!(out, "   constraint violation {:.4}", b.violation).unwrap();
+    for v in design.violations(&b.layout, b.summary.as_ref()) {
+        writeln!(out, "   violated: {v}").unwrap();
     }
     if result.candidates.len() > 1 {
-        writeln!(out, "   other distinct candidates:").unwrap();
+        writeln!(out, "   other distinct candidates ({}; lower is better):", design.objective.name()).unwrap();
         for c in &result.candidates[1..] {
-            let angles: Vec<String> = c.params.iter().map(|x| format!("{:.2}°", x.to_degrees())).collect();
             let state = if c.feasible() { "" } else { " (infeasible)" };
-            writeln!(out, "     {:.6}{state}  [{}]", c.objective, angles.join(", ")).unwrap();
+            writeln!(out, "     {:.6}{state}  {}", c.objective, parameters(design, &c.params)).unwrap();
         }
     }
     out
+}
+
+/// The free parameters by name: `elevation 35.54°, tilt 37.53°`.
+pub fn parameters(design: &Design, params: &[f64]) -> String {
+    let names = design.parameter_names();
+    let named = names.iter().zip(params).map(|(n, x)| format!("{n} {}°", fixed(x.to_degrees(), 2)));
+    let list: Vec<String> = named.collect();
+    if list.is_empty() { "no free parameter".into() } else { list.join(", ") }
 }

@@ -39,3 +39,51 @@ pub fn shipped_problems() -> Vec<std::path::PathBuf> {
     files.sort();
     files
 }
+
+/// Every map of a problem file with the keys the parser accepts in it, found by asking the
+/// parser: a map holding an unknown key is refused with the list of keys allowed there.
+/// Paths name lists with `[]` (`layout.rollers[]`); the top level is `""`.
+pub fn accepted_keys() -> Vec<(String, Vec<String>)> {
+    let mut out = Vec::new();
+    probe("", &|m: &str| m.to_string(), &mut out);
+    out
+}
+
+const PROBE: &str = "zz_probe";
+
+/// The keys allowed in the map where `wrap` puts its argument, if it is a map of the schema.
+fn allowed(doc: &str) -> Option<Vec<String>> {
+    let e = spheredrive::problem::parse(doc).err()?;
+    if !e.message.contains(&format!("unknown field `{PROBE}`")) {
+        return None;
+    }
+    let list = e.message.split("; allowed: ").nth(1)?;
+    Some(list.split(", ").map(String::from).collect())
+}
+
+fn probe(path: &str, wrap: &dyn Fn(&str) -> String, out: &mut Vec<(String, Vec<String>)>) {
+    let Some(keys) = allowed(&wrap(&format!("{{{PROBE}: 1}}"))) else { return };
+    out.push((path.to_string(), keys.clone()));
+    for k in keys {
+        let child = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+        let as_map = |m: &str| wrap(&format!("{{{k}: {m}}}"));
+        let as_list = |m: &str| wrap(&format!("{{{k}: [{m}]}}"));
+        if allowed(&as_map(&format!("{{{PROBE}: 1}}"))).is_some() {
+            probe(&child, &as_map, out);
+        } else if allowed(&as_list(&format!("{{{PROBE}: 1}}"))).is_some() {
+            probe(&format!("{child}[]"), &as_list, out);
+        }
+    }
+}
+
+/// A problem file with `value` at the key path of [`accepted_keys`] (lists as one element).
+pub fn with_value_at(path: &str, value: &str) -> String {
+    let mut doc = value.to_string();
+    for part in path.rsplit('.') {
+        doc = match part.strip_suffix("[]") {
+            Some(list) => format!("{{{list}: [{doc}]}}"),
+            None => format!("{{{part}: {doc}}}"),
+        };
+    }
+    doc
+}
