@@ -13,7 +13,6 @@ use super::{Failure, Output};
 /// Runs `compare`; the command set, model and design come from the first problem file (YAML),
 /// or from the first result when there is none.
 pub fn run(files: &[PathBuf], output: &Output, wide: bool) -> Result<(), Failure> {
-    let dir = OutDir::open(output)?;
     let mut base: Option<(Problem, bool)> = None;
     let mut candidates: Vec<Candidate> = Vec::new();
     let mut names = HashSet::new();
@@ -37,8 +36,9 @@ pub fn run(files: &[PathBuf], output: &Output, wide: bool) -> Result<(), Failure
     let Some((base, _)) = base else { return Err(Failure::Input("compare needs at least one file".into())) };
     if candidates.is_empty() {
         let shown: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+        let file = if let [one] = files { one.display().to_string() } else { "FILE".into() };
         return Err(Failure::Input(format!(
-            "{}: no layouts to compare: the files have only a `design:`; run `spheredrive optimize FILE --out DIR` and compare `DIR/best.yaml`",
+            "{}: no layouts to compare: the files have only a `design:`; run `spheredrive optimize {file} --out DIR` and compare `DIR/best.yaml`",
             shown.join(", ")
         )));
     }
@@ -50,6 +50,7 @@ pub fn run(files: &[PathBuf], output: &Output, wide: bool) -> Result<(), Failure
             layout.len()
         )));
     }
+    let dir = OutDir::open(output)?;
     let cmp =
         compare(candidates, &base.commands, base.model, base.design()).map_err(|e| Failure::Other(e.to_string()))?;
     let json = to_json(&report::comparison_json(&cmp, &base.model))?;

@@ -26,12 +26,12 @@ const MAX_SWEEP_POINTS: usize = 10_001;
 pub fn run(file: Option<&Path>, output: &Output, seed: Option<u64>, sweep: Option<&str>) -> Result<(), Failure> {
     let file = file.ok_or_else(|| Failure::Input(NO_FILE.into()))?;
     let sweep = sweep.map(parse_sweep).transpose()?;
-    let dir = OutDir::open(output)?;
     let problem = load(file)?;
     let mut design = problem
         .design()
         .cloned()
         .ok_or_else(|| Failure::Input(format!("{}: no `design:` section; {NO_FILE}", file.display())))?;
+    let dir = OutDir::open(output)?;
     if let Some(seed) = seed {
         design.solver.seed = seed;
     }

@@ -22,7 +22,6 @@ pub enum Direction {
 
 /// Runs `simulate` or `inverse` on one file.
 pub fn run(file: &Path, output: &Output, rows: usize, direction: Direction) -> Result<(), Failure> {
-    let dir = OutDir::open(output)?;
     let mut problem = load(file)?;
     let shown = file.display();
     let layouts: Vec<NamedLayout> = layouts_of(&problem, file)?.iter().cloned().collect();
@@ -38,6 +37,7 @@ pub fn run(file: &Path, output: &Output, rows: usize, direction: Direction) -> R
             "inverse"
         }
     };
+    let dir = OutDir::open(output)?;
     let streamed = problem.commands.len() > stream::STREAM_ABOVE;
     let kins: Vec<Kinematics> = layouts.iter().map(|n| Kinematics::new(&n.layout)).collect();
     let sims = if streamed {

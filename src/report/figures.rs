@@ -334,15 +334,17 @@ pub fn conventions_figure() -> Figure {
     }
 }
 
-/// Every figure of a simulation report, with its file stem: Figs. 4-9, the polar plot and one
-/// drawing per layout.
+/// Every figure of a simulation report, with its file stem: Figs. 4-9 (no slip trajectory
+/// for a contact that is a support in every run), the polar plot and one drawing per layout.
 pub fn simulation_figures(runs: &[Run]) -> Vec<(String, String)> {
     let mut out = vec![
         ("omega".to_string(), omega_figure(runs).to_svg()),
         ("velocity".to_string(), velocity_figure(runs).to_svg()),
     ];
     let contacts = runs.iter().map(|r| r.layout.len()).max().unwrap_or(0).min(MAX_CONTACT_FIGURES);
-    for i in 0..contacts {
+    // A contact that is a support in every run never slips: its trajectory is one point.
+    let slips = |i: usize| runs.iter().any(|r| r.layout.rollers.get(i).is_some_and(|c| c.kind != ContactKind::Support));
+    for i in (0..contacts).filter(|&i| slips(i)) {
         out.push((format!("slip-{}", i + 1), slip_figure(runs, i).to_svg()));
     }
     out.push(("slip-speed".to_string(), slip_speed_figure(runs, MAX_CONTACT_FIGURES).to_svg()));

@@ -8,6 +8,8 @@
 
 use std::fmt::Write as _;
 
+use super::csv::number;
+
 /// Series colours in order; the paper's Patterns I-IV are green, red, blue, violet (§3).
 pub const PALETTE: [&str; 10] =
     ["#2ca02c", "#d62728", "#1f77b4", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"];
@@ -103,8 +105,8 @@ impl Figure {
     /// The figure as a standalone SVG document.
     pub fn to_svg(&self) -> String {
         let names = legend_names(self.panels.iter().flat_map(|p| &p.series));
-        let legend_h = LEGEND_ROW * names.len().div_ceil(4) as f64 + 8.0;
         let width = PANEL_W * self.panels.len().max(1) as f64;
+        let legend_h = LEGEND_ROW * names.len().div_ceil(legend_columns(&names, width)) as f64 + 8.0;
         let height = TITLE_H + PANEL_H + legend_h;
         let mut out = header(width, height, &self.title);
         for (k, panel) in self.panels.iter().enumerate() {
@@ -131,19 +133,19 @@ impl Polar {
     /// The chart as a standalone SVG document.
     pub fn to_svg(&self) -> String {
         let names = legend_names(&self.series);
-        let legend_h = LEGEND_ROW * names.len().div_ceil(4) as f64 + 8.0;
         let (size, rad) = (460.0, 180.0);
+        let legend_h = LEGEND_ROW * names.len().div_ceil(legend_columns(&names, size)) as f64 + 8.0;
         let (cx, cy) = (size / 2.0, TITLE_H + 20.0 + rad);
         let height = TITLE_H + 2.0 * rad + 72.0 + legend_h;
         let mut out = header(size, height, &self.title);
         let r_max =
             self.series.iter().flat_map(|s| &s.points).map(|p| p[1]).filter(|v| v.is_finite()).fold(0.0, f64::max);
-        let ticks = nice_ticks(0.0, if r_max > 0.0 { r_max } else { 1.0 });
+        let ticks = nice_ticks(0.0, if r_max > ROUND_OFF { r_max } else { 1.0 });
         let top = *ticks.last().unwrap_or(&1.0);
         let _ = writeln!(
             out,
             r#"<g class="panel" data-polar="1" data-r="0 {}" data-center="{cx:.2} {cy:.2}" data-radius="{rad:.2}">"#,
-            num(top)
+            number(top)
         );
         for t in ticks.iter().filter(|t| **t > 0.0) {
             let pr = rad * t / top;
@@ -216,11 +218,19 @@ fn legend_names<'a>(series: impl IntoIterator<Item = &'a Series>) -> Vec<(String
     names
 }
 
+/// Legend entries per row: at most four, fewer when the longest name would not fit (about
+/// 7 px per character at 12 px, after a 28 px sample line).
+fn legend_columns(names: &[(String, String)], width: f64) -> usize {
+    let longest = names.iter().map(|(n, _)| n.chars().count()).max().unwrap_or(0) as f64;
+    ((width - 10.0) / (longest * 7.0 + 40.0)).floor().clamp(1.0, 4.0) as usize
+}
+
 fn draw_legend(out: &mut String, names: &[(String, String)], top: f64, width: f64) {
     out.push_str("<g class=\"legend\">\n");
-    let col = width / 4.0;
+    let cols = legend_columns(names, width);
+    let col = width / cols as f64;
     for (k, (name, color)) in names.iter().enumerate() {
-        let (x, y) = (10.0 + col * (k % 4) as f64, top + LEGEND_ROW * (k / 4) as f64 + 12.0);
+        let (x, y) = (10.0 + col * (k % cols) as f64, top + LEGEND_ROW * (k / cols) as f64 + 12.0);
         let _ = writeln!(
             out,
             r#"<line x1="{x:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{color}" stroke-width="3"/><text x="{:.1}" y="{:.1}" font-size="12">{}</text>"#,
@@ -235,11 +245,15 @@ fn draw_legend(out: &mut String, names: &[(String, String)], top: f64, width: f6
     out.push_str("</g>\n");
 }
 
-/// Data range of one axis with 5 % padding; a flat or empty range gets a unit width.
+/// Data of magnitude below this are round-off (a slip of 1e-16 m/s where there is none): an
+/// axis over such data spans [-1, 1] about zero rather than magnifying the noise.
+pub const ROUND_OFF: f64 = 1e-12;
+
+/// Data range of one axis with 5 % padding; a flat, empty or round-off range gets a unit width.
 fn range(values: impl Iterator<Item = f64>) -> [f64; 2] {
     let (lo, hi) =
         values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
-    if lo > hi {
+    if lo > hi || lo.abs().max(hi.abs()) < ROUND_OFF {
         return [-1.0, 1.0];
     }
     let span = hi - lo;
@@ -294,10 +308,10 @@ fn draw_panel(out: &mut String, panel: &Panel, left: f64, top: f64) {
     let _ = writeln!(
         out,
         r#"<g class="panel" data-x="{} {}" data-y="{} {}" data-box="{bx:.2} {by:.2} {bw:.2} {bh:.2}">"#,
-        num(xr[0]),
-        num(xr[1]),
-        num(yr[0]),
-        num(yr[1])
+        number(xr[0]),
+        number(xr[1]),
+        number(yr[0]),
+        number(yr[1])
     );
     let _ = writeln!(
         out,

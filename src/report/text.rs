@@ -199,8 +199,7 @@ fn command_row(c: &super::json::CommandJson, n: usize, columns: CommandColumns) 
             write!(out, " {:>8}  {produced}", num(c.speed)).unwrap();
         }
     }
-    out.push('\n');
-    out
+    format!("{}\n", out.trim_end())
 }
 
 /// The paper's slip table (paper §3) as text.
