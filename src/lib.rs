@@ -13,9 +13,11 @@
 //! 5. [`metrics`]: summaries, the column-wise lanes, metrics over every heading at once.
 //! 6. [`simulation`]: a command set run on a layout under a model, with its summary.
 //! 7. [`design`]: parameter space, constraints, objective and the argmin search.
-//! 8. [`problem`]: YAML text → a validated problem (layouts or a design), located errors.
+//! 8. [`problem`]: YAML text (a problem file, or an optimisation result in JSON) → a
+//!    validated problem (layouts or a design), located errors and warnings.
 //! 9. [`paper`], [`compare`]: the paper's simulation and candidate rankings.
-//! 10. [`report`], [`export`]: JSON, CSV, text, report pages, SVG figures; MuJoCo MJCF.
+//! 10. [`report`], [`export`]: JSON, CSV, text, report pages, SVG figures, layouts written back
+//!     as problem files; MuJoCo MJCF.
 //!
 //! Data flows the other way: a problem file becomes layouts and commands, the model solves
 //! each command, the metrics sum the outcomes, and the reports write them. The library never

@@ -249,16 +249,51 @@ pub enum Violation {
     Failed,
 }
 
+keywords! {
+    /// What a [`Violation`] violates: a key of `design.constraints`, or what else a design
+    /// must meet (JSON `violations[].constraint`).
+    pub enum Constraint {
+        /// `holding`: every elevation within [min, max].
+        Holding => "holding",
+        /// `min_separation`: contact points at least this far apart.
+        MinSeparation => "min_separation",
+        /// `min_transmission`: achieved / commanded speed at least this.
+        MinTransmission => "min_transmission",
+        /// Every wanted motion produced under `exact` drive (`summary.infeasible_commands` = 0).
+        InfeasibleCommands => "infeasible_commands",
+        /// K of rank 3 under the `condition` objective.
+        Rank => "rank",
+        /// The friction solve succeeded.
+        Evaluation => "evaluation",
+    }
+}
+
+keywords! {
+    /// The unit of [`Violation::amount`] (JSON `violations[].unit`).
+    pub enum ViolationUnit {
+        /// Angles.
+        Degrees => "degrees",
+        /// A transmission shortfall.
+        Transmission => "achieved / commanded speed",
+        /// A number of commands.
+        Commands => "commands",
+        /// A number of missing ranks of K.
+        Ranks => "ranks",
+        /// No amount (the evaluation failed).
+        Unitless => "none",
+    }
+}
+
 impl Violation {
-    /// The constraint's name in `design.constraints` (or what else is violated).
-    pub fn constraint(&self) -> &'static str {
+    /// What is violated.
+    pub fn constraint(&self) -> Constraint {
         match self {
-            Violation::Holding { .. } => "holding",
-            Violation::Separation { .. } => "min_separation",
-            Violation::Transmission { .. } => "min_transmission",
-            Violation::Infeasible { .. } => "exact drive",
-            Violation::Rank { .. } => "condition",
-            Violation::Failed => "evaluation",
+            Violation::Holding { .. } => Constraint::Holding,
+            Violation::Separation { .. } => Constraint::MinSeparation,
+            Violation::Transmission { .. } => Constraint::MinTransmission,
+            Violation::Infeasible { .. } => Constraint::InfeasibleCommands,
+            Violation::Rank { .. } => Constraint::Rank,
+            Violation::Failed => Constraint::Evaluation,
         }
     }
 
@@ -276,13 +311,13 @@ impl Violation {
     }
 
     /// The unit of [`Violation::amount`].
-    pub fn unit(&self) -> &'static str {
+    pub fn unit(&self) -> ViolationUnit {
         match self {
-            Violation::Holding { .. } | Violation::Separation { .. } => "degrees",
-            Violation::Transmission { .. } => "achieved / commanded speed",
-            Violation::Infeasible { .. } => "commands",
-            Violation::Rank { .. } => "ranks",
-            Violation::Failed => "",
+            Violation::Holding { .. } | Violation::Separation { .. } => ViolationUnit::Degrees,
+            Violation::Transmission { .. } => ViolationUnit::Transmission,
+            Violation::Infeasible { .. } => ViolationUnit::Commands,
+            Violation::Rank { .. } => ViolationUnit::Ranks,
+            Violation::Failed => ViolationUnit::Unitless,
         }
     }
 }
@@ -312,9 +347,12 @@ impl std::fmt::Display for Violation {
                 write!(f, "min_transmission: transmission {achieved:.4} < {min:.4}, {by:.4} short")
             }
             Violation::Infeasible { commands } => {
-                write!(f, "exact drive: {commands} wanted motion(s) cannot be produced by the layout")
+                write!(
+                    f,
+                    "infeasible_commands: {commands} wanted motion(s) cannot be produced by the layout (exact drive)"
+                )
             }
-            Violation::Rank { rank } => write!(f, "condition: K has rank {rank}; the objective needs rank 3"),
+            Violation::Rank { rank } => write!(f, "rank: K has rank {rank}; the condition objective needs rank 3"),
             Violation::Failed => write!(f, "the friction solve failed, so the layout could not be scored"),
         }
     }

@@ -262,11 +262,11 @@ pub fn simulation_json(
 /// One violated constraint as written in JSON (`violations[]`).
 #[derive(Debug, Clone, Serialize)]
 pub struct ViolationJson {
-    /// `holding`, `min_separation`, `min_transmission`, `exact drive`, `condition` or `evaluation`.
+    /// The [`crate::design::Constraint`] name: `holding`, `min_separation`, …
     pub constraint: &'static str,
     /// By how much, in `unit` (`null` when the evaluation failed).
     pub amount: Option<f64>,
-    /// `degrees`, `achieved / commanded speed`, `commands` or `ranks`.
+    /// The [`crate::design::ViolationUnit`] name: `degrees`, `achieved / commanded speed`, …
     pub unit: &'static str,
     /// The same in words, naming the worst contact or pair.
     pub message: String,
@@ -275,7 +275,7 @@ pub struct ViolationJson {
 impl From<&Violation> for ViolationJson {
     fn from(v: &Violation) -> Self {
         let amount = Some(v.amount()).filter(|x| x.is_finite());
-        ViolationJson { constraint: v.constraint(), amount, unit: v.unit(), message: v.to_string() }
+        ViolationJson { constraint: v.constraint().name(), amount, unit: v.unit().name(), message: v.to_string() }
     }
 }
 

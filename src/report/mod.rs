@@ -21,6 +21,7 @@ pub use text::{optimize_text, paper_text, simulation_text};
 pub use yaml::{ProblemText, UnwritableCommands, problem_yaml};
 
 use crate::model::Kinematics;
+use text::fixed;
 
 /// What a user should know about a layout before trusting its numbers.
 pub fn warnings(kin: &Kinematics) -> Vec<String> {
@@ -29,7 +30,8 @@ pub fn warnings(kin: &Kinematics) -> Vec<String> {
         0 => Vec::new(),
         3 => vec!["no contact exerts friction: ω is undetermined in every direction; ω = 0 is reported".into()],
         _ => {
-            let list: Vec<String> = dirs.iter().map(|d| format!("[{:.4}, {:.4}, {:.4}]", d.x, d.y, d.z)).collect();
+            let list: Vec<String> =
+                dirs.iter().map(|d| format!("[{}, {}, {}]", fixed(d.x, 4), fixed(d.y, 4), fixed(d.z, 4))).collect();
             vec![format!(
                 "the contacts exert no torque along {}: ω is undetermined there; the minimum-norm ω is reported",
                 list.join(" and ")

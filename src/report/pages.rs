@@ -5,7 +5,7 @@ use super::document::{Block, Document, text_table};
 use super::figures::{self, Run};
 use super::text::fixed;
 use crate::compare::Comparison;
-use crate::design::Violation;
+use crate::design::{Violation, ViolationUnit};
 use crate::geometry::{Layout, reported_degrees};
 use crate::metrics::Summary;
 use crate::model::Model;
@@ -47,12 +47,12 @@ fn angles(layout: &Layout, angle: fn(&crate::geometry::Roller) -> f64) -> String
 pub fn violation_short(v: &Violation) -> String {
     let a = v.amount();
     let amount = match v.unit() {
-        "degrees" => format!("{}°", fixed(a, 2)),
-        "commands" | "ranks" => format!("{a} {}", v.unit()),
-        "" => return v.constraint().to_string(),
-        _ => fixed(a, 4),
+        ViolationUnit::Degrees => format!("{}°", fixed(a, 2)),
+        ViolationUnit::Commands | ViolationUnit::Ranks => format!("{a} {}", v.unit().name()),
+        ViolationUnit::Unitless => return format!("{} failed", v.constraint().name()),
+        ViolationUnit::Transmission => fixed(a, 4),
     };
-    format!("{} by {amount}", v.constraint())
+    format!("{} by {amount}", v.constraint().name())
 }
 
 /// The constraint status: `—` without a design, `met`, or each violation with its unit.
