@@ -53,9 +53,9 @@ pub fn parse_result(text: &str) -> Result<Problem, ProblemError> {
     let start = serde_saphyr::Location::UNKNOWN;
     let Some(embedded) = &spec.problem else {
         let message = if spec.best.is_none() && spec.points.is_none() {
-            "not an optimisation result: expected `best` (optimize --json) or `points` (optimize --sweep --json)"
+            "not an optimisation result: expected `best` (optimize --json) or `points` (optimize --sweep --json); a problem file is YAML (.yaml)"
         } else {
-            "the result has no `problem` field (sphere, model, commands), which `spheredrive optimize` writes since it embeds them; run it again"
+            "the result has no `problem` field (the sphere, model and commands it was searched under), so it cannot be run; results of older versions lack it: run `spheredrive optimize` again"
         };
         return Err(located_at(start, message.into()));
     };
