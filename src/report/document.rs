@@ -123,7 +123,7 @@ impl Document {
 }
 
 const STYLE: &str = "<style>\nbody { font-family: sans-serif; max-width: 1100px; margin: 2em auto; color: #222; }\n\
-table { border-collapse: collapse; margin: 1em 0; font-size: 13px; }\n\
+table { border-collapse: collapse; margin: 1em 0; font-size: 13px; display: block; overflow-x: auto; }\n\
 th, td { border: 1px solid #ccc; padding: 3px 8px; text-align: right; }\n\
 th { background: #f2f2f2; }\nfigure { margin: 1.5em 0; overflow-x: auto; }\n\
 figcaption { font-style: italic; color: #555; }\n</style>\n";

@@ -50,16 +50,20 @@ fn trajectory(sim: &Simulation, vector: impl Fn(usize) -> Vector3<f64>) -> Vec<V
     pts
 }
 
-/// Three projections (xy, yz, zx) of one vector's trajectory per run.
+/// Three projections (xy, yz, zx) of one vector's trajectory per run, for the runs that
+/// `shown` keeps; each run keeps its colour (its place in `runs`).
 fn projections(
     title: &str,
     symbol: &str,
     unit: &str,
     runs: &[Run],
+    shown: impl Fn(&Run) -> bool,
     vector: impl Fn(&Simulation, usize) -> Vector3<f64>,
 ) -> Figure {
     let axes = [(0, 1, "x", "y"), (1, 2, "y", "z"), (2, 0, "z", "x")];
-    let trajectories: Vec<Vec<Vector3<f64>>> = runs.iter().map(|r| trajectory(r.sim, |k| vector(r.sim, k))).collect();
+    let runs: Vec<(usize, &Run)> = runs.iter().enumerate().filter(|(_, r)| shown(r)).collect();
+    let trajectories: Vec<Vec<Vector3<f64>>> =
+        runs.iter().map(|(_, r)| trajectory(r.sim, |k| vector(r.sim, k))).collect();
     let panels = axes
         .iter()
         .map(|&(a, b, na, nb)| Panel {
@@ -69,8 +73,7 @@ fn projections(
             series: runs
                 .iter()
                 .zip(&trajectories)
-                .enumerate()
-                .map(|(k, (r, t))| Series::line(r.name, color(k), t.iter().map(|v| [v[a], v[b]]).collect()))
+                .map(|((k, r), t)| Series::line(r.name, color(*k), t.iter().map(|v| [v[a], v[b]]).collect()))
                 .collect(),
             equal_aspect: true,
             ..Panel::default()
@@ -81,7 +84,7 @@ fn projections(
 
 /// Paper Fig. 4: the trajectory of the endpoint of ω, in three projections.
 pub fn omega_figure(runs: &[Run]) -> Figure {
-    projections("Trajectory of the end point of ω", "ω", "rad/s", runs, |s, k| s.omega(k))
+    projections("Trajectory of the end point of ω", "ω", "rad/s", runs, |_| true, |s, k| s.omega(k))
 }
 
 /// Paper Fig. 5: the trajectory of the endpoint of the travel velocity V.
@@ -110,9 +113,8 @@ pub fn velocity_figure(runs: &[Run]) -> Figure {
 
 /// Paper Figs. 6-8: the trajectory of the slip vector ζ_i of contact `i` (0-based).
 pub fn slip_figure(runs: &[Run], i: usize) -> Figure {
-    let with: Vec<Run> = runs.iter().copied().filter(|r| i < r.layout.len()).collect();
     let title = format!("Trajectory of the slip vector ζ{} (contact {})", i + 1, i + 1);
-    projections(&title, &format!("ζ{}", i + 1), "m/s", &with, |s, k| s.slips(k)[i])
+    projections(&title, &format!("ζ{}", i + 1), "m/s", runs, |r| i < r.layout.len(), |s, k| s.slips(k)[i])
 }
 
 /// Paper Fig. 9: slip speed ‖ζ_i‖ against heading, one panel per contact (at most `max`).
