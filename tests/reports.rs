@@ -201,6 +201,14 @@ fn compare_ranks_holders_of_any_roller_count_by_the_closed_form() {
     let three = csv.lines().find(|l| l.starts_with("three at 10,")).unwrap();
     assert_eq!(three.split(',').count(), csv.lines().next().unwrap().split(',').count(), "padded to five contacts");
     assert_eq!(panels(&svg(dir.path(), "slip-5.svg"))[0], vec!["five at 20".to_string()]);
+    // A candidate keeps its colour in a figure that leaves the others out.
+    let stroke = |file: &str| {
+        let text = svg(dir.path(), file);
+        let doc = roxmltree::Document::parse(&text).unwrap();
+        let series = doc.descendants().find(|n| n.attribute("data-name") == Some("five at 20")).unwrap();
+        series.descendants().find_map(|n| n.attribute("stroke")).unwrap().to_string()
+    };
+    assert_eq!(stroke("slip-5.svg"), stroke("omega.svg"));
     let text = String::from_utf8(run_ok(&["simulate", f.to_str().unwrap()])).unwrap();
     assert!(text.contains("== four at 30: 4 contacts") && text.contains("== five at 20: 5 contacts"), "{text}");
 }
