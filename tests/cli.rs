@@ -399,17 +399,14 @@ fn best_yaml_reproduces_the_best_summary_and_results_are_problems() {
     );
     assert!(yaml.contains("kind: support"), "{yaml}");
     // Simulating best.yaml, or the result itself, gives the search's summary.
-    let want = &result["best"]["summary"];
-    for file in [out_dir.join("best.yaml"), out_dir.join("optimize.json")] {
-        let sim = json_of(&["simulate", file.to_str().unwrap(), "--json"]);
-        for (key, w) in want.as_object().unwrap() {
-            let got = &sim["summary"][key];
-            match (w.as_f64(), got.as_f64()) {
-                (Some(a), Some(b)) => assert!((a - b).abs() <= 1e-9 * a.abs().max(1.0), "{key}: {a} vs {b}"),
-                _ => assert_eq!(w, got, "{key}"),
-            }
-        }
-    }
+    assert_reproduced(&result, &out_dir);
+    // Also where the heading error is 0 (exact drive): it is not lost to round-off.
+    let holder = dir.path().join("holder");
+    let out = bin().args(["optimize", &problem("design-paper-holder.yaml"), "--quiet", "--out"]).arg(&holder).output();
+    assert!(out.unwrap().status.success());
+    let result: Value = serde_json::from_str(&fs::read_to_string(holder.join("optimize.json")).unwrap()).unwrap();
+    assert!(result["best"]["summary"]["max_heading_error"].as_f64().unwrap() < 1e-9, "{}", result["best"]["summary"]);
+    assert_reproduced(&result, &holder);
     // inverse, export and compare take the result too.
     let result_file = out_dir.join("optimize.json");
     let f = result_file.to_str().unwrap();
@@ -419,6 +416,23 @@ fn best_yaml_reproduces_the_best_summary_and_results_are_problems() {
     assert!(xml.status.success() && String::from_utf8_lossy(&xml.stdout).contains("<mujoco"));
     let cmp = json_of(&["compare", f, "--json"]);
     assert_eq!(cmp["commands"], 72);
+}
+
+/// `simulate` of `DIR/best.yaml` and of `DIR/optimize.json` gives `best.summary` to 1e-9.
+fn assert_reproduced(result: &Value, dir: &std::path::Path) {
+    let want = &result["best"]["summary"];
+    for file in [dir.join("best.yaml"), dir.join("optimize.json")] {
+        let sim = json_of(&["simulate", file.to_str().unwrap(), "--json"]);
+        for (key, w) in want.as_object().unwrap() {
+            let got = &sim["summary"][key];
+            match (w.as_f64(), got.as_f64()) {
+                (Some(a), Some(b)) => {
+                    assert!((a - b).abs() <= 1e-9 * a.abs().max(1.0), "{}: {key}: {a} vs {b}", file.display())
+                }
+                _ => assert_eq!(w, got, "{key}"),
+            }
+        }
+    }
 }
 
 #[test]

@@ -162,7 +162,7 @@ fn travel_sums_avx2(m: &Matrix3<f64>, r: f64, batch: &MotionBatch) -> TravelSums
     travel_sums_generic(m, r, batch)
 }
 
-/// Lane-wise extremes: speed, transmission, heading cosine.
+/// Lane-wise extremes: speed, transmission, heading cosine and sine.
 #[derive(Clone, Copy)]
 struct TravelLanes {
     speed_min: [f64; LANES],
@@ -170,6 +170,7 @@ struct TravelLanes {
     t_min: [f64; LANES],
     t_max: [f64; LANES],
     cos_min: [f64; LANES],
+    sin_max: [f64; LANES],
 }
 
 /// One block of commands: V = r (ω_y, −ω_x) with ω = M (a, b, c), then the extremes.
@@ -188,9 +189,12 @@ fn travel_block(acc: &mut TravelLanes, m: &[f64; 6], r: f64, cols: [&[f64; LANES
         speed[l] = (vx[l] * vx[l] + vy[l] * vy[l]).sqrt();
     }
     let mut cos = [0.0; LANES];
+    let mut sin = [0.0; LANES];
     for l in 0..LANES {
         let c = (vx[l] * dx[l] + vy[l] * dy[l]) / speed[l];
+        let s = (vx[l] * dy[l] - vy[l] * dx[l]).abs() / speed[l];
         cos[l] = if speed[l] > 0.0 { c } else { -1.0 };
+        sin[l] = if speed[l] > 0.0 { s } else { 0.0 };
     }
     for l in 0..LANES {
         let moving = inv[l] > 0.0;
@@ -198,11 +202,13 @@ fn travel_block(acc: &mut TravelLanes, m: &[f64; 6], r: f64, cols: [&[f64; LANES
         let lo = if moving { tr } else { inf };
         let hi = if moving { tr } else { ninf };
         let c_lo = if moving { cos[l] } else { inf };
+        let s_hi = if moving { sin[l] } else { 0.0 };
         acc.speed_min[l] = if speed[l] < acc.speed_min[l] { speed[l] } else { acc.speed_min[l] };
         acc.speed_max[l] = if speed[l] > acc.speed_max[l] { speed[l] } else { acc.speed_max[l] };
         acc.t_min[l] = if lo < acc.t_min[l] { lo } else { acc.t_min[l] };
         acc.t_max[l] = if hi > acc.t_max[l] { hi } else { acc.t_max[l] };
         acc.cos_min[l] = if c_lo < acc.cos_min[l] { c_lo } else { acc.cos_min[l] };
+        acc.sin_max[l] = if s_hi > acc.sin_max[l] { s_hi } else { acc.sin_max[l] };
     }
 }
 
@@ -215,6 +221,7 @@ fn travel_sums_generic(m: &Matrix3<f64>, r: f64, batch: &MotionBatch) -> TravelS
         t_min: [inf; LANES],
         t_max: [ninf; LANES],
         cos_min: [inf; LANES],
+        sin_max: [0.0; LANES],
     };
     let mm = [m[(0, 0)], m[(0, 1)], m[(0, 2)], m[(1, 0)], m[(1, 1)], m[(1, 2)]];
     let columns = [&batch.a, &batch.b, &batch.spin, &batch.inverse_speed, &batch.dir_x, &batch.dir_y];
@@ -238,5 +245,6 @@ fn travel_sums_generic(m: &Matrix3<f64>, r: f64, batch: &MotionBatch) -> TravelS
         min_transmission: low(acc.t_min),
         max_transmission: high(acc.t_max),
         min_heading_cos: low(acc.cos_min),
+        max_heading_sin: high(acc.sin_max),
     }
 }

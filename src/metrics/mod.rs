@@ -68,6 +68,9 @@ pub struct TravelSums {
     pub max_transmission: f64,
     /// Smallest cos(angle between V and V_d).
     pub min_heading_cos: f64,
+    /// Largest |sin(angle between V and V_d)|: the angle from it is accurate near 0, where
+    /// acos of a cosine near 1 is not (see [`TravelSums::max_heading_error`]).
+    pub max_heading_sin: f64,
 }
 
 impl Default for TravelSums {
@@ -81,6 +84,7 @@ impl Default for TravelSums {
             min_transmission: inf,
             max_transmission: ninf,
             min_heading_cos: inf,
+            max_heading_sin: 0.0,
         }
     }
 }
@@ -101,7 +105,18 @@ impl TravelSums {
         self.min_transmission = self.min_transmission.min(t);
         self.max_transmission = self.max_transmission.max(t);
         let cos = if speed > 0.0 { velocity.dot(&w.direction) / speed } else { -1.0 };
+        let sin =
+            if speed > 0.0 { (velocity.x * w.direction.y - velocity.y * w.direction.x).abs() / speed } else { 0.0 };
         self.min_heading_cos = self.min_heading_cos.min(cos);
+        self.max_heading_sin = self.max_heading_sin.max(sin);
+    }
+
+    /// The largest angle between V and V_d (radians): from the largest sine while every angle
+    /// is below 45° (accurate to round-off near 0, where acos of a cosine near 1 loses half
+    /// the digits: 1e-8 rad for an exact 0), from the smallest cosine otherwise.
+    pub fn max_heading_error(&self) -> f64 {
+        let cos = self.min_heading_cos.clamp(-1.0, 1.0);
+        if cos > std::f64::consts::FRAC_1_SQRT_2 { self.max_heading_sin.clamp(0.0, 1.0).asin() } else { cos.acos() }
     }
 
     /// Adds another set of extremes.
@@ -113,6 +128,7 @@ impl TravelSums {
         self.min_transmission = self.min_transmission.min(o.min_transmission);
         self.max_transmission = self.max_transmission.max(o.max_transmission);
         self.min_heading_cos = self.min_heading_cos.min(o.min_heading_cos);
+        self.max_heading_sin = self.max_heading_sin.max(o.max_heading_sin);
     }
 }
 
@@ -208,7 +224,7 @@ impl Summary {
             max_speed: seen(t.max_speed),
             min_transmission: motion(t.min_transmission),
             max_transmission: motion(t.max_transmission),
-            max_heading_error: motion(t.min_heading_cos.clamp(-1.0, 1.0).acos().to_degrees()),
+            max_heading_error: motion(t.max_heading_error().to_degrees()),
             rank,
             condition,
             no_slip_dimension: no_slip_dimension(kin),
@@ -246,5 +262,23 @@ impl SlipExtrema {
             headings.iter().zip(&values).filter(|(_, v)| (**v - target).abs() <= tol).map(|(h, _)| *h).collect()
         };
         SlipExtrema { min_slip: min, min_at: at(min), max_slip: max, max_at: at(max) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_heading_error_is_exact_near_zero_and_at_large_angles() {
+        // V turned by a from the wanted heading 30°: the largest heading error is a, to round-off,
+        // for a = 1e-10 rad (acos of its cosine, 1 − 5e-21, would give 0) and for a = 120°.
+        for a in [1e-10, 0.3, 120f64.to_radians()] {
+            let wanted = WantedMotion::new(1.0, 30.0, 0.0);
+            let turned = (30f64.to_radians() + a).sin_cos();
+            let mut t = TravelSums::default();
+            t.add(Vector2::new(turned.1, turned.0) * 0.5, Some(&wanted));
+            assert!((t.max_heading_error() - a).abs() <= 1e-15 * a.max(1.0), "{a}: {}", t.max_heading_error());
+        }
     }
 }
