@@ -4,7 +4,7 @@
 //! infeasible candidates rank last; otherwise the peak slip ratio.
 
 use crate::commands::CommandSet;
-use crate::design::{Design, Objective};
+use crate::design::{Design, Objective, Violation};
 use crate::geometry::Layout;
 use crate::model::{Kinematics, Model};
 use crate::names::{Keyword, keywords};
@@ -27,6 +27,8 @@ pub struct Entry {
     pub violation: Option<f64>,
     /// Under `design.robust`: the robust objective over the tolerance box.
     pub robust: Option<f64>,
+    /// Each violated constraint under the design problem (empty when feasible or without one).
+    pub violations: Vec<Violation>,
 }
 
 impl Entry {
@@ -97,7 +99,7 @@ pub fn compare_by(
         let kin = Kinematics::new(&layout);
         let sim = Simulation::run(&kin, commands, model)
             .map_err(|failure| CompareError { candidate: name.clone(), failure })?;
-        let (score, violation, robust) = match design {
+        let (score, violation, robust, violations) = match design {
             Some(d) => {
                 let nominal = d.score(layout.clone(), Some(sim.summary.clone()));
                 let over_box = robust.then(|| d.robust_score(nominal.clone()));
@@ -106,11 +108,12 @@ pub fn compare_by(
                     (Ranking::Robust, Some(e)) => e,
                     _ => nominal,
                 };
-                (e.robust_objective.unwrap_or(e.objective), Some(e.violation), robust_objective)
+                let violations = d.violations(&layout, Some(&sim.summary));
+                (e.robust_objective.unwrap_or(e.objective), Some(e.violation), robust_objective, violations)
             }
-            None => (Objective::PeakSlip.of(&sim.summary), None, None),
+            None => (Objective::PeakSlip.of(&sim.summary), None, None, Vec::new()),
         };
-        entries.push(Entry { name, source, layout, sim, score, violation, robust });
+        entries.push(Entry { name, source, layout, sim, score, violation, robust, violations });
     }
     entries.sort_by(|a, b| b.feasible().cmp(&a.feasible()).then(a.score.total_cmp(&b.score)));
     let ranked_by = match (design, by) {

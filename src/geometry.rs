@@ -142,6 +142,18 @@ impl Layout {
         Layout { radius: self.radius, rollers }
     }
 
+    /// The same layout with every angle as files and JSON report it ([`reported_degrees`],
+    /// 1e-9°): a layout written out and read back is this one, bit for bit.
+    pub fn as_reported(&self) -> Self {
+        let round = |x: f64| reported_degrees(x).to_radians();
+        let rollers = self
+            .rollers
+            .iter()
+            .map(|r| Roller { azimuth: round(r.azimuth), elevation: round(r.elevation), tilt: round(r.tilt), ..*r })
+            .collect();
+        Layout { radius: self.radius, rollers }
+    }
+
     /// Smallest great-circle angle (radians) between two contact points, `None` for N < 2.
     pub fn min_separation(&self) -> Option<f64> {
         self.separations().reduce(f64::min)

@@ -16,9 +16,11 @@
 //!    deviation samples, statistics, the worst case and the sensitivities of a layout.
 //! 8. [`design`]: parameter space, constraints, objective and the argmin search; robust
 //!    design over a tolerance box.
-//! 9. [`problem`]: YAML text → a validated problem (layouts or a design), located errors.
+//! 9. [`problem`]: YAML text (a problem file, or an optimisation result in JSON) → a
+//!    validated problem (layouts or a design), located errors and warnings.
 //! 10. [`paper`], [`compare`]: the paper's simulation and candidate rankings.
-//! 11. [`report`], [`export`]: JSON, CSV, text, report pages, SVG figures; MuJoCo MJCF.
+//! 11. [`report`], [`export`]: JSON, CSV, text, report pages, SVG figures, layouts written
+//!     back as problem files; MuJoCo MJCF.
 //!
 //! Data flows the other way: a problem file becomes layouts and commands, the model solves
 //! each command, the metrics sum the outcomes, and the reports write them. The library never

@@ -9,27 +9,26 @@ use spheredrive::problem::NamedLayout;
 use spheredrive::report::tolerance::{self, Analysed};
 use spheredrive::tolerance::{Analysis, Settings, Tolerances, analyze};
 
-use super::io::{check_out_dir, load, to_json, write_atomic, write_report};
+use super::io::{OutDir, layouts_of, load, out, to_json};
 use super::{Failure, Output};
 
 const NO_TOLERANCES: &str = "no `tolerances:` section and no contact with its own `tolerances:`; add one, e.g. \
 `tolerances: {elevation: 1, tilt: 2, weight: 0.2}` (± degrees, ± relative)";
 
 /// Runs `tolerance` on one file.
-pub fn run(file: &Path, output: &Output, samples: usize, seed: u64, quiet: bool) -> Result<(), Failure> {
-    check_out_dir(output.out.as_deref())?;
+pub fn run(file: &Path, output: &Output, samples: usize, seed: u64) -> Result<(), Failure> {
     let problem = load(file)?;
     let settings =
         Settings::new(samples, seed, problem.model).map_err(|e| Failure::Input(format!("--samples: {e}")))?;
     let shown = file.display();
-    let layouts: Vec<NamedLayout> =
-        problem.layouts().map_err(|e| Failure::Input(format!("{shown}: {e}")))?.iter().cloned().collect();
+    let layouts: Vec<NamedLayout> = layouts_of(&problem, file)?.iter().cloned().collect();
     if layouts.iter().all(|l| l.tolerances.is_none()) {
         return Err(Failure::Input(format!("{shown}: {NO_TOLERANCES}")));
     }
     let boxes: Vec<Tolerances> =
         layouts.iter().map(|l| l.tolerances.clone().unwrap_or_else(|| Tolerances::zero(l.layout.len()))).collect();
-    let show = !quiet && !output.json && std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let dir = OutDir::open(output)?;
+    let show = !output.quiet && !output.json && std::io::IsTerminal::is_terminal(&std::io::stderr());
     let start = Instant::now();
     let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
     if show {
@@ -64,14 +63,14 @@ pub fn run(file: &Path, output: &Output, samples: usize, seed: u64, quiet: bool)
     let doc = tolerance::tolerance_json(&problem.name, &problem.model, samples, seed, &analysed, elapsed);
     let json = to_json(&doc)?;
     if output.json {
-        println!("{json}");
+        out(&format!("{json}\n"))?;
     } else {
-        print!("{}", tolerance::tolerance_text_report(&problem.name, &problem.model, &analysed, elapsed));
+        out(&tolerance::tolerance_text_report(&problem.name, &problem.model, &analysed, elapsed))?;
     }
-    if let Some(dir) = &output.out {
-        write_atomic(&dir.join("tolerance.json"), &json)?;
+    if let Some(dir) = &dir {
+        dir.write("tolerance.json", &json)?;
         let title = format!("Tolerance analysis: {}", problem.name);
-        write_report(dir, &tolerance::tolerance_document(&title, &problem.model, samples, seed, &analysed))?;
+        dir.write_report(&tolerance::tolerance_document(&title, &problem.model, samples, seed, &analysed))?;
     }
     Ok(())
 }

@@ -10,15 +10,19 @@ pub mod pages;
 pub mod svg;
 pub mod text;
 pub mod tolerance;
+pub mod yaml;
 
-pub use csv::{commands_csv, csv_header, csv_row};
+pub use csv::{commands_csv, csv_header, csv_row, number};
 pub use json::{
-    CommandJson, ComparedJson, ComparisonJson, DesignJson, LayoutJson, ModelJson, OptimizeJson, RollerJson,
-    SimulationJson, SolverJson, command_json, comparison_json, optimize_json, outcome_json, simulation_json,
+    CommandJson, CommandsJson, ComparedJson, ComparisonJson, DesignJson, LayoutJson, ModelJson, OptimizeJson,
+    ProblemJson, RollerJson, SimulationJson, SolverJson, command_json, comparison_json, optimize_json, outcome_json,
+    simulation_json,
 };
 pub use text::{optimize_text, paper_text, simulation_text};
+pub use yaml::{ProblemText, UnwritableCommands, problem_yaml};
 
 use crate::model::Kinematics;
+use text::fixed;
 
 /// What a user should know about a layout before trusting its numbers.
 pub fn warnings(kin: &Kinematics) -> Vec<String> {
@@ -27,7 +31,8 @@ pub fn warnings(kin: &Kinematics) -> Vec<String> {
         0 => Vec::new(),
         3 => vec!["no contact exerts friction: ω is undetermined in every direction; ω = 0 is reported".into()],
         _ => {
-            let list: Vec<String> = dirs.iter().map(|d| format!("[{:.4}, {:.4}, {:.4}]", d.x, d.y, d.z)).collect();
+            let list: Vec<String> =
+                dirs.iter().map(|d| format!("[{}, {}, {}]", fixed(d.x, 4), fixed(d.y, 4), fixed(d.z, 4))).collect();
             vec![format!(
                 "the contacts exert no torque along {}: ω is undetermined there; the minimum-norm ω is reported",
                 list.join(" and ")

@@ -8,6 +8,8 @@
 
 use std::fmt::Write as _;
 
+use super::csv::number;
+
 /// Series colours in order; the paper's Patterns I-IV are green, red, blue, violet (§3).
 pub const PALETTE: [&str; 10] =
     ["#2ca02c", "#d62728", "#1f77b4", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"];
@@ -23,6 +25,9 @@ pub enum Style {
     Segments,
     /// As `Segments`, drawn as thick bars (bar charts).
     Bars,
+    /// A shaded band over the full height between the x values of each pair of points (their
+    /// y values are ignored; give NaN so that they do not widen the y range).
+    Band,
 }
 
 /// One named data series.
@@ -50,6 +55,15 @@ impl Series {
     }
 }
 
+/// A text label at a point of the data (drawings: the names of angles and vectors).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Note {
+    /// Where, in data units (the text's middle).
+    pub at: [f64; 2],
+    /// The text.
+    pub text: String,
+}
+
 /// One set of axes.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Panel {
@@ -69,6 +83,8 @@ pub struct Panel {
     pub x_range: Option<[f64; 2]>,
     /// Named y ticks (value, label), instead of numbered ones (categories of a bar chart).
     pub y_ticks: Option<Vec<(f64, String)>>,
+    /// Text labels drawn over the data.
+    pub notes: Vec<Note>,
 }
 
 /// A figure: a title, panels side by side and one legend.
@@ -93,8 +109,8 @@ impl Figure {
     /// The figure as a standalone SVG document.
     pub fn to_svg(&self) -> String {
         let names = legend_names(self.panels.iter().flat_map(|p| &p.series));
-        let legend_h = LEGEND_ROW * names.len().div_ceil(4) as f64 + 8.0;
         let width = PANEL_W * self.panels.len().max(1) as f64;
+        let legend_h = LEGEND_ROW * names.len().div_ceil(legend_columns(&names, width)) as f64 + 8.0;
         let height = TITLE_H + PANEL_H + legend_h;
         let mut out = header(width, height, &self.title);
         for (k, panel) in self.panels.iter().enumerate() {
@@ -121,19 +137,19 @@ impl Polar {
     /// The chart as a standalone SVG document.
     pub fn to_svg(&self) -> String {
         let names = legend_names(&self.series);
-        let legend_h = LEGEND_ROW * names.len().div_ceil(4) as f64 + 8.0;
         let (size, rad) = (460.0, 180.0);
+        let legend_h = LEGEND_ROW * names.len().div_ceil(legend_columns(&names, size)) as f64 + 8.0;
         let (cx, cy) = (size / 2.0, TITLE_H + 20.0 + rad);
         let height = TITLE_H + 2.0 * rad + 72.0 + legend_h;
         let mut out = header(size, height, &self.title);
         let r_max =
             self.series.iter().flat_map(|s| &s.points).map(|p| p[1]).filter(|v| v.is_finite()).fold(0.0, f64::max);
-        let ticks = nice_ticks(0.0, if r_max > 0.0 { r_max } else { 1.0 });
+        let ticks = nice_ticks(0.0, if r_max > ROUND_OFF { r_max } else { 1.0 });
         let top = *ticks.last().unwrap_or(&1.0);
         let _ = writeln!(
             out,
             r#"<g class="panel" data-polar="1" data-r="0 {}" data-center="{cx:.2} {cy:.2}" data-radius="{rad:.2}">"#,
-            num(top)
+            number(top)
         );
         for t in ticks.iter().filter(|t| **t > 0.0) {
             let pr = rad * t / top;
@@ -206,11 +222,19 @@ fn legend_names<'a>(series: impl IntoIterator<Item = &'a Series>) -> Vec<(String
     names
 }
 
+/// Legend entries per row: at most four, fewer when the longest name would not fit (about
+/// 7 px per character at 12 px, after a 28 px sample line).
+fn legend_columns(names: &[(String, String)], width: f64) -> usize {
+    let longest = names.iter().map(|(n, _)| n.chars().count()).max().unwrap_or(0) as f64;
+    ((width - 10.0) / (longest * 7.0 + 40.0)).floor().clamp(1.0, 4.0) as usize
+}
+
 fn draw_legend(out: &mut String, names: &[(String, String)], top: f64, width: f64) {
     out.push_str("<g class=\"legend\">\n");
-    let col = width / 4.0;
+    let cols = legend_columns(names, width);
+    let col = width / cols as f64;
     for (k, (name, color)) in names.iter().enumerate() {
-        let (x, y) = (10.0 + col * (k % 4) as f64, top + LEGEND_ROW * (k / 4) as f64 + 12.0);
+        let (x, y) = (10.0 + col * (k % cols) as f64, top + LEGEND_ROW * (k / cols) as f64 + 12.0);
         let _ = writeln!(
             out,
             r#"<line x1="{x:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{color}" stroke-width="3"/><text x="{:.1}" y="{:.1}" font-size="12">{}</text>"#,
@@ -225,11 +249,15 @@ fn draw_legend(out: &mut String, names: &[(String, String)], top: f64, width: f6
     out.push_str("</g>\n");
 }
 
-/// Data range of one axis with 5 % padding; a flat or empty range gets a unit width.
+/// Data of magnitude below this are round-off (a slip of 1e-16 m/s where there is none): an
+/// axis over such data spans [-1, 1] about zero rather than magnifying the noise.
+pub const ROUND_OFF: f64 = 1e-12;
+
+/// Data range of one axis with 5 % padding; a flat, empty or round-off range gets a unit width.
 fn range(values: impl Iterator<Item = f64>) -> [f64; 2] {
     let (lo, hi) =
         values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
-    if lo > hi {
+    if lo > hi || lo.abs().max(hi.abs()) < ROUND_OFF {
         return [-1.0, 1.0];
     }
     let span = hi - lo;
@@ -245,8 +273,9 @@ fn draw_panel(out: &mut String, panel: &Panel, left: f64, top: f64) {
     let (bw, bh) = (PANEL_W - MARGIN_L - MARGIN_R, PANEL_H - MARGIN_T - MARGIN_B);
     let pts = || panel.series.iter().flat_map(|s| &s.points);
     let circle = panel.circle.unwrap_or(0.0);
-    let mut xr = panel.x_range.unwrap_or_else(|| range(pts().map(|p| p[0]).chain([-circle, circle])));
-    let mut yr = range(pts().map(|p| p[1]).chain([-circle, circle]));
+    let noted = |axis: usize| panel.notes.iter().map(move |n| n.at[axis]);
+    let mut xr = panel.x_range.unwrap_or_else(|| range(pts().map(|p| p[0]).chain([-circle, circle]).chain(noted(0))));
+    let mut yr = range(pts().map(|p| p[1]).chain([-circle, circle]).chain(noted(1)));
     if panel.equal_aspect {
         // Same data units per pixel on both axes: widen the tighter one about its centre.
         let scale = ((xr[1] - xr[0]) / bw).max((yr[1] - yr[0]) / bh);
@@ -256,9 +285,7 @@ fn draw_panel(out: &mut String, panel: &Panel, left: f64, top: f64) {
         };
         (xr, yr) = (widen(xr, bw), widen(yr, bh));
     }
-    if !panel.equal_aspect && yr[0] < 0.0 && pts().all(|p| !p[1].is_finite() || p[1] >= 0.0) {
-        yr[0] = 0.0; // non-negative data (slip speeds, costs) start at 0
-    }
+    let non_negative = |axis: usize| pts().all(|p| !p[axis].is_finite() || p[axis] >= 0.0);
     // Headings get ticks every 60°.
     let xt = if panel.x_range == Some([0.0, 360.0]) {
         (0..=6).map(|k| 60.0 * k as f64).collect()
@@ -267,21 +294,28 @@ fn draw_panel(out: &mut String, panel: &Panel, left: f64, top: f64) {
     };
     let yt = nice_ticks(yr[0], yr[1]);
     if !panel.equal_aspect {
-        // Snap the axes to the outer ticks, so the ticks frame the data.
+        // Snap the axes to the outer ticks, so the ticks frame the data; non-negative data
+        // (evaluation counts, slip speeds, costs) start at 0.
         if panel.x_range.is_none() {
             xr = [xt[0].min(xr[0]), xt[xt.len() - 1].max(xr[1])];
+            if non_negative(0) {
+                xr[0] = xr[0].max(0.0);
+            }
         }
         yr = [yt[0].min(yr[0]), yt[yt.len() - 1].max(yr[1])];
+        if non_negative(1) {
+            yr[0] = yr[0].max(0.0);
+        }
     }
     let map =
         |p: &[f64; 2]| [bx + (p[0] - xr[0]) / (xr[1] - xr[0]) * bw, by + bh - (p[1] - yr[0]) / (yr[1] - yr[0]) * bh];
     let _ = writeln!(
         out,
         r#"<g class="panel" data-x="{} {}" data-y="{} {}" data-box="{bx:.2} {by:.2} {bw:.2} {bh:.2}">"#,
-        num(xr[0]),
-        num(xr[1]),
-        num(yr[0]),
-        num(yr[1])
+        number(xr[0]),
+        number(xr[1]),
+        number(yr[0]),
+        number(yr[1])
     );
     let _ = writeln!(
         out,
@@ -338,7 +372,21 @@ fn draw_panel(out: &mut String, panel: &Panel, left: f64, top: f64) {
         let _ =
             writeln!(out, r##"<circle cx="{:.2}" cy="{:.2}" r="{pr:.2}" fill="#f4f4f4" stroke="#888"/>"##, c[0], c[1]);
     }
-    for s in &panel.series {
+    for s in panel.series.iter().filter(|s| s.style == Style::Band) {
+        let _ = writeln!(out, r#"<g class="series" data-name="{}" data-style="Band">"#, esc(&s.name));
+        for pair in s.points.chunks_exact(2) {
+            let (x0, x1) = (map(&[pair[0][0], yr[0]])[0], map(&[pair[1][0], yr[0]])[0]);
+            let _ = writeln!(
+                out,
+                r#"<rect x="{:.2}" y="{by:.2}" width="{:.2}" height="{bh:.2}" fill="{}" opacity="0.35"/>"#,
+                x0.min(x1),
+                (x1 - x0).abs(),
+                s.color
+            );
+        }
+        out.push_str("</g>\n");
+    }
+    for s in panel.series.iter().filter(|s| s.style != Style::Band) {
         // Split lines at non-finite points; keep every finite point.
         let mut runs: Vec<Vec<[f64; 2]>> = vec![Vec::new()];
         for p in &s.points {
@@ -349,6 +397,16 @@ fn draw_panel(out: &mut String, panel: &Panel, left: f64, top: f64) {
             }
         }
         draw_series(out, s, &runs);
+    }
+    for n in &panel.notes {
+        let p = map(&n.at);
+        let _ = writeln!(
+            out,
+            r#"<text x="{:.2}" y="{:.2}" font-size="12" text-anchor="middle">{}</text>"#,
+            p[0],
+            p[1] + 4.0,
+            esc(&n.text)
+        );
     }
     out.push_str("</g>\n");
 }
@@ -371,6 +429,7 @@ fn draw_series(out: &mut String, s: &Series, runs: &[Vec<[f64; 2]>]) {
                     let _ = writeln!(out, r#"<circle cx="{:.2}" cy="{:.2}" r="3.2" fill="{}"/>"#, p[0], p[1], s.color);
                 }
             }
+            Style::Band => {}
             Style::Segments | Style::Bars => {
                 let width = if s.style == Style::Bars { 10.0 } else { 2.4 };
                 for pair in run.chunks_exact(2) {
