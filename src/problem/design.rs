@@ -30,12 +30,16 @@ pub fn validate(spec: &Spanned<DesignSpec>) -> Result<DesignParts, ProblemError>
     let d = &spec.value;
     let template = match d.layout() {
         (Some(_), Some(s)) => {
-            return Err(located(s, "design: give either `rollers:` or `symmetric:`, not both".into()));
+            return Err(located(s, "design", "design: give either `rollers:` or `symmetric:`, not both".into()));
         }
-        (None, None) => return Err(located(spec, "design needs `rollers:` or `symmetric:`".into())),
+        (None, None) => return Err(located(spec, "design", "design needs `rollers:` or `symmetric:`".into())),
         (Some(list), None) => {
             if list.value.is_empty() || list.value.len() > MAX_CONTACTS {
-                return Err(located(list, format!("design.rollers needs 1..={MAX_CONTACTS} contacts")));
+                return Err(located(
+                    list,
+                    "design.rollers",
+                    format!("design.rollers needs 1..={MAX_CONTACTS} contacts"),
+                ));
             }
             let rollers = list.value.iter().enumerate().map(|(i, r)| roller(r, &format!("design.rollers[{i}]"), true));
             Template::Rollers(rollers.collect::<Result<_, _>>()?)
@@ -56,14 +60,14 @@ pub fn validate(spec: &Spanned<DesignSpec>) -> Result<DesignParts, ProblemError>
 /// An angle in degrees, or a range if `ranges` (under `design:`); elevations within [-90, 90].
 fn angle(s: &Spanned<AngleSpec>, field: &str, elevation: bool, ranges: bool) -> Result<Angle, ProblemError> {
     if !ranges && matches!(s.value, AngleSpec::Range(..)) {
-        return Err(located(s, format!("{field}: a range [lo, hi] is only allowed under `design:`")));
+        return Err(located(s, field, format!("{field}: a range [lo, hi] is only allowed under `design:`")));
     }
     let check = |x: f64| -> Result<f64, ProblemError> {
         if !x.is_finite() {
-            return Err(located(s, format!("{field} must be finite degrees, found {x}")));
+            return Err(located(s, field, format!("{field} must be finite degrees, found {x}")));
         }
         if elevation && !(-90.0..=90.0).contains(&x) {
-            return Err(located(s, format!("{field} must be within [-90, 90] degrees, found {x}")));
+            return Err(located(s, field, format!("{field} must be within [-90, 90] degrees, found {x}")));
         }
         Ok(x.to_radians())
     };
@@ -73,7 +77,7 @@ fn angle(s: &Spanned<AngleSpec>, field: &str, elevation: bool, ranges: bool) -> 
             let (lo, hi) = (check(lo)?, check(hi)?);
             if lo > hi {
                 let (a, b) = (lo.to_degrees(), hi.to_degrees());
-                return Err(located(s, format!("{field}: range [{a}, {b}] has lo > hi")));
+                return Err(located(s, field, format!("{field}: range [{a}, {b}] has lo > hi")));
             }
             Ok(if lo == hi { Angle::Fixed(lo) } else { Angle::Free(lo, hi) })
         }
@@ -105,7 +109,11 @@ pub(super) fn symmetric(
     let s = &spec.value;
     let count = s.count.value;
     if count < 1 || count as usize > MAX_CONTACTS {
-        return Err(located(&s.count, format!("{field}.count must be within 1..={MAX_CONTACTS}, found {count}")));
+        return Err(located(
+            &s.count,
+            &format!("{field}.count"),
+            format!("{field}.count must be within 1..={MAX_CONTACTS}, found {count}"),
+        ));
     }
     let first = RollerTemplate {
         azimuth: optional(&s.azimuth, &format!("{field}.azimuth"), ranges)?,
@@ -125,14 +133,18 @@ fn constraints(spec: Option<&ConstraintsSpec>) -> Result<Constraints, ProblemErr
             Angle::Free(lo, hi) => Some((lo, hi)),
             Angle::Fixed(x) if matches!(h.value, AngleSpec::Range(..)) => Some((x, x)),
             Angle::Fixed(_) => {
-                return Err(located(h, "design.constraints.holding must be a range [min, max] in degrees".into()));
+                return Err(located(
+                    h,
+                    "design.constraints.holding",
+                    "design.constraints.holding must be a range [min, max] in degrees".into(),
+                ));
             }
         },
     };
     let nonnegative = |s: &Option<Spanned<f64>>, field: &str, max: f64| -> Result<Option<f64>, ProblemError> {
         let Some(x) = s else { return Ok(None) };
         if !x.value.is_finite() || x.value < 0.0 || x.value > max {
-            return Err(located(x, format!("{field} must be within [0, {max}], found {}", x.value)));
+            return Err(located(x, field, format!("{field} must be within [0, {max}], found {}", x.value)));
         }
         Ok(Some(x.value))
     };
@@ -157,7 +169,11 @@ fn solver(spec: Option<&SolverSpec>) -> Result<SolverSettings, ProblemError> {
     let count = |x: &Option<Spanned<i64>>, field: &str, min: i64, max: i64| -> Result<Option<i64>, ProblemError> {
         let Some(v) = x else { return Ok(None) };
         if v.value < min || v.value > max {
-            return Err(located(v, format!("design.solver.{field} must be within {min}..={max}, found {}", v.value)));
+            return Err(located(
+                v,
+                &format!("design.solver.{field}"),
+                format!("design.solver.{field} must be within {min}..={max}, found {}", v.value),
+            ));
         }
         Ok(Some(v.value))
     };

@@ -22,13 +22,17 @@ pub const MAX_CONTACTS: usize = 100_000;
 /// Most commands in one command set.
 pub const MAX_COMMANDS: usize = 10_000_000;
 
-/// A bad problem file: 1-based line and column, and what is wrong with which field.
+/// A bad problem file: 1-based line and column, the field, and what is wrong with it.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ProblemError {
     /// 1-based line.
     pub line: usize,
     /// 1-based column.
     pub column: usize,
+    /// The dotted path of the field the message is about, as the message names it, e.g.
+    /// `layout.rollers[0].elevation` (for an unknown key, the key as written); empty when
+    /// the error is about no one field (malformed YAML, an empty file).
+    pub field: String,
     /// What is wrong, naming the field.
     pub message: String,
 }
@@ -159,6 +163,18 @@ pub fn parse(text: &str) -> Result<Problem, ProblemError> {
     validate(spec)
 }
 
+/// Parses and validates a problem file's bytes: [`parse`] once they are known to be UTF-8
+/// text; otherwise an error at the first byte that is not.
+pub fn parse_bytes(bytes: &[u8]) -> Result<Problem, ProblemError> {
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        let before = &bytes[..e.valid_up_to()];
+        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+        let column = before.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+        ProblemError { line, column, field: String::new(), message: "the file is not UTF-8 text".into() }
+    })?;
+    parse(text)
+}
+
 /// A YAML/serde error with the field path it happened at.
 fn yaml_error(e: &serde_saphyr::Error, path: &str) -> ProblemError {
     use serde_saphyr::MessageFormatter;
@@ -167,17 +183,23 @@ fn yaml_error(e: &serde_saphyr::Error, path: &str) -> ProblemError {
     // `Spanned` adds a `value` step to the path; no field of the schema has that name.
     let path = path.replace(".value", "");
     let path: Vec<&str> = path.split('.').filter(|s| *s != "value" && *s != "?" && !s.is_empty()).collect();
+    let mut field = path.join(".");
     let message = match unknown_field(&message) {
-        Some((field, expected)) => {
+        Some((key, expected)) => {
             let at = path[..path.len().saturating_sub(1)].join(".");
-            let hint = did_you_mean(field, &expected).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
+            let hint = did_you_mean(key, &expected).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
             let place = if at.is_empty() { "top level".to_string() } else { format!("`{at}`") };
-            format!("unknown field `{field}` in {place}{hint}; allowed: {}", expected.join(", "))
+            field = if at.is_empty() { key.to_string() } else { format!("{at}.{key}") };
+            format!("unknown field `{key}` in {place}{hint}; allowed: {}", expected.join(", "))
         }
         None if path.is_empty() => message,
         None => format!("{}: {message}", path.join(".")),
     };
-    ProblemError { line, column, message }
+    // "missing field `x`" is about the field that is not there.
+    if let Some(missing) = message.split_once("missing field `").and_then(|(_, rest)| rest.split_once('`')) {
+        field = if field.is_empty() { missing.0.to_string() } else { format!("{field}.{}", missing.0) };
+    }
+    ProblemError { line, column, field, message }
 }
 
 /// Splits serde's "unknown field `x`, expected one of a, b" into the field and the choices.
@@ -200,26 +222,32 @@ fn did_you_mean<'a>(field: &str, expected: &'a [String]) -> Option<&'a str> {
         .map(|(_, e)| e.as_str())
 }
 
-pub(super) fn located<T>(s: &Spanned<T>, message: String) -> ProblemError {
-    located_at(s.referenced, message)
+/// An error at the value `s` of `field` (its dotted path).
+pub(super) fn located<T>(s: &Spanned<T>, field: &str, message: String) -> ProblemError {
+    located_at(s.referenced, field, message)
 }
 
-fn located_at(l: serde_saphyr::Location, message: String) -> ProblemError {
-    ProblemError { line: l.line().max(1) as usize, column: l.column().max(1) as usize, message }
+fn located_at(l: serde_saphyr::Location, field: &str, message: String) -> ProblemError {
+    let (line, column) = (l.line().max(1) as usize, l.column().max(1) as usize);
+    ProblemError { line, column, field: field.to_string(), message }
 }
 
 fn finite(s: &Spanned<f64>, field: &str) -> Result<f64, ProblemError> {
     if s.value.is_finite() {
         Ok(s.value)
     } else {
-        Err(located(s, format!("{field} must be a finite number, found {}", s.value)))
+        Err(located(s, field, format!("{field} must be a finite number, found {}", s.value)))
     }
 }
 
 fn validate(spec: FileSpec) -> Result<Problem, ProblemError> {
     let radius = finite(&spec.sphere.value.radius, "sphere.radius")?;
     if radius <= 0.0 {
-        return Err(located(&spec.sphere.value.radius, format!("sphere.radius must be > 0 m, found {radius}")));
+        return Err(located(
+            &spec.sphere.value.radius,
+            "sphere.radius",
+            format!("sphere.radius must be > 0 m, found {radius}"),
+        ));
     }
     let model = validate_model(spec.model.as_ref())?;
     let design = spec.design.as_ref().map(design::validate).transpose()?;
@@ -241,7 +269,7 @@ fn validate(spec: FileSpec) -> Result<Problem, ProblemError> {
             "commands.spin `free` is available under least-squares and coulomb, not {} (its inverse fixes the spin); give a spin in rad/s",
             model.slip.name()
         );
-        return Err(located(spin, message));
+        return Err(located(spin, "commands.spin", message));
     }
     let design = design.map(|d| Design {
         radius,
@@ -258,6 +286,7 @@ fn validate(spec: FileSpec) -> Result<Problem, ProblemError> {
         (None, None) => {
             return Err(located(
                 &spec.sphere,
+                "layout",
                 "the file needs a `layout:`, a `candidates:` list or a `design:`".into(),
             ));
         }
@@ -271,7 +300,7 @@ pub(super) fn keyword<T: Keyword>(s: &Spanned<String>, field: &str) -> Result<T,
         let names = T::names();
         let owned: Vec<String> = names.iter().map(|n| n.to_string()).collect();
         let hint = did_you_mean(&s.value, &owned).map(|n| format!(" (did you mean `{n}`?)")).unwrap_or_default();
-        located(s, format!("{field} `{}` is unknown{hint}; allowed: {}", s.value, names.join(", ")))
+        located(s, field, format!("{field} `{}` is unknown{hint}; allowed: {}", s.value, names.join(", ")))
     })
 }
 
@@ -285,11 +314,12 @@ fn validate_model(spec: Option<&schema::ModelSpec>) -> Result<Model, ProblemErro
             SlipKind::Creep => {
                 let Some(c) = &spec.creep_speed else {
                     let message = "model.slip `creep` needs model.creep_speed (m/s, > 0), e.g. creep_speed: 0.01";
-                    return Err(located(s, message.into()));
+                    return Err(located(s, "model.creep_speed", message.into()));
                 };
                 let speed = finite(c, "model.creep_speed")?;
-                let creep = Creep::new(speed)
-                    .map_err(|_| located(c, format!("model.creep_speed must be > 0 (m/s), found {speed}")))?;
+                let creep = Creep::new(speed).map_err(|_| {
+                    located(c, "model.creep_speed", format!("model.creep_speed must be > 0 (m/s), found {speed}"))
+                })?;
                 SlipModel::Creep(creep)
             }
         };
@@ -298,7 +328,7 @@ fn validate_model(spec: Option<&schema::ModelSpec>) -> Result<Model, ProblemErro
         model.drive = keyword::<DrivePolicy>(d, "model.drive")?;
     }
     if let (Some(s), None) = (&spec.creep_speed, model.slip.creep_speed()) {
-        return Err(located(s, "model.creep_speed only applies to model.slip: creep".into()));
+        return Err(located(s, "model.creep_speed", "model.creep_speed only applies to model.slip: creep".into()));
     }
     Ok(model)
 }
@@ -306,17 +336,19 @@ fn validate_model(spec: Option<&schema::ModelSpec>) -> Result<Model, ProblemErro
 fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Layouts, ProblemError> {
     let name = spec.name.clone().unwrap_or_else(|| "layout".to_string());
     match (&spec.layout, &spec.candidates) {
-        (Some(_), Some(c)) => Err(located(c, "give either `layout:` or `candidates:`, not both".into())),
-        (None, None) => {
-            Err(located(&spec.sphere, "the file needs a `layout:`, a `candidates:` list or a `design:`".into()))
-        }
+        (Some(_), Some(c)) => Err(located(c, "candidates", "give either `layout:` or `candidates:`, not both".into())),
+        (None, None) => Err(located(
+            &spec.sphere,
+            "layout",
+            "the file needs a `layout:`, a `candidates:` list or a `design:`".into(),
+        )),
         (Some(l), None) => {
             let layout = validate_layout(&l.value.layout(), l, "layout", radius)?;
             Ok(Layouts::single(NamedLayout { name, layout }))
         }
         (None, Some(list)) => {
             if list.value.is_empty() {
-                return Err(located(list, "candidates must list at least one layout".into()));
+                return Err(located(list, "candidates", "candidates must list at least one layout".into()));
             }
             let mut out: Vec<NamedLayout> = Vec::new();
             for (k, c) in list.value.iter().enumerate() {
@@ -325,6 +357,7 @@ fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Layouts, ProblemErro
                 if let Some(first) = out.first().filter(|f| f.layout.len() != layout.len()) {
                     return Err(located(
                         c,
+                        &field,
                         format!(
                             "{field} has {} contacts but the first candidate has {}; candidates share one command set, so they need the same count",
                             layout.len(),
@@ -335,7 +368,8 @@ fn validate_layouts(spec: &FileSpec, radius: f64) -> Result<Layouts, ProblemErro
                 let name = c.value.name.clone().unwrap_or_else(|| format!("candidate {}", k + 1));
                 out.push(NamedLayout { name, layout });
             }
-            Layouts::candidates(out).ok_or_else(|| located(list, "candidates must list at least one layout".into()))
+            Layouts::candidates(out)
+                .ok_or_else(|| located(list, "candidates", "candidates must list at least one layout".into()))
         }
     }
 }
@@ -345,17 +379,25 @@ type LayoutParts<'a> = (&'a Option<Spanned<Vec<Spanned<RollerSpec>>>>, &'a Optio
 fn validate_layout<T>(parts: &LayoutParts, at: &Spanned<T>, field: &str, radius: f64) -> Result<Layout, ProblemError> {
     let layout = match parts {
         (Some(_), Some(s)) => {
-            return Err(located(s, format!("{field}: give either `rollers:` or `symmetric:`, not both")));
+            return Err(located(s, field, format!("{field}: give either `rollers:` or `symmetric:`, not both")));
         }
         (None, None) => {
-            return Err(located(at, format!("{field} needs `rollers:` or `symmetric:`")));
+            return Err(located(at, field, format!("{field} needs `rollers:` or `symmetric:`")));
         }
         (Some(rollers), None) => {
             if rollers.value.is_empty() {
-                return Err(located(rollers, format!("{field}.rollers is empty; a layout needs at least one contact")));
+                return Err(located(
+                    rollers,
+                    &format!("{field}.rollers"),
+                    format!("{field}.rollers is empty; a layout needs at least one contact"),
+                ));
             }
             if rollers.value.len() > MAX_CONTACTS {
-                return Err(located(rollers, format!("{field}.rollers has more than {MAX_CONTACTS} contacts")));
+                return Err(located(
+                    rollers,
+                    &format!("{field}.rollers"),
+                    format!("{field}.rollers has more than {MAX_CONTACTS} contacts"),
+                ));
             }
             let list = rollers.value.iter().enumerate().map(|(i, r)| roller(r, &format!("{field}.rollers[{i}]")));
             let layout = Layout::new(radius, list.collect::<Result<_, _>>()?);
@@ -365,7 +407,7 @@ fn validate_layout<T>(parts: &LayoutParts, at: &Spanned<T>, field: &str, radius:
                 let message = format!(
                     "{field}.rollers[{j}] touches the sphere where {field}.rollers[{i}] does (azimuth {az}°, elevation {el}°): two contacts cannot share a point; remove the duplicate or move one"
                 );
-                return Err(located(&rollers.value[j], message));
+                return Err(located(&rollers.value[j], &format!("{field}.rollers[{j}]"), message));
             }
             layout
         }
@@ -392,7 +434,11 @@ pub(super) fn weight(s: &Option<Spanned<f64>>, field: &str) -> Result<f64, Probl
     let Some(w) = s else { return Ok(1.0) };
     let x = finite(w, &format!("{field}.weight"))?;
     if x < 0.0 {
-        return Err(located(w, format!("{field}.weight must be >= 0 (μN in newtons), found {x}")));
+        return Err(located(
+            w,
+            &format!("{field}.weight"),
+            format!("{field}.weight must be >= 0 (μN in newtons), found {x}"),
+        ));
     }
     Ok(x)
 }
@@ -410,12 +456,15 @@ fn symmetric(spec: &Spanned<SymmetricSpec>, field: &str, radius: f64) -> Result<
 fn validate_commands(spec: &Spanned<CommandsSpec>, rollers: usize) -> Result<CommandSet, ProblemError> {
     let c = &spec.value;
     if let Some(rows) = &c.roller_speeds {
-        let motion = [c.speed.as_ref().map(|s| s.referenced), c.headings.as_ref().map(|h| h.referenced)];
-        let spin = c.spin.as_ref().map(|s| s.referenced);
-        if let Some(at) = motion.into_iter().chain([spin]).flatten().next() {
+        let motion = [
+            c.speed.as_ref().map(|s| (s.referenced, "commands.speed")),
+            c.headings.as_ref().map(|h| (h.referenced, "commands.headings")),
+        ];
+        let spin = c.spin.as_ref().map(|s| (s.referenced, "commands.spin"));
+        if let Some((at, field)) = motion.into_iter().chain([spin]).flatten().next() {
             let message =
                 "commands: give either `roller_speeds:` or wanted motions (`speed`, `spin`, `headings`), not both";
-            return Err(located_at(at, message.into()));
+            return Err(located_at(at, field, message.into()));
         }
         return roller_speeds(rows, rollers);
     }
@@ -424,7 +473,7 @@ fn validate_commands(spec: &Spanned<CommandsSpec>, rollers: usize) -> Result<Com
         Some(s) => {
             let x = finite(s, "commands.speed")?;
             if x < 0.0 {
-                return Err(located(s, format!("commands.speed must be >= 0 m/s, found {x}")));
+                return Err(located(s, "commands.speed", format!("commands.speed must be >= 0 m/s, found {x}")));
             }
             x
         }
@@ -434,7 +483,7 @@ fn validate_commands(spec: &Spanned<CommandsSpec>, rollers: usize) -> Result<Com
         Some(s) => match s.value {
             SpinSpec::Value(x) if x.is_finite() => x,
             SpinSpec::Value(x) => {
-                return Err(located(s, format!("commands.spin must be finite, found {x}")));
+                return Err(located(s, "commands.spin", format!("commands.spin must be finite, found {x}")));
             }
             SpinSpec::Free => 0.0,
         },
@@ -461,10 +510,14 @@ fn headings(h: &Spanned<HeadingsSpec>) -> Result<Vec<f64>, ProblemError> {
         HeadingsSpec::All => Ok(sweep_headings(0.0, 360.0, 360)),
         HeadingsSpec::List(list) => {
             if list.is_empty() {
-                return Err(located(h, "commands.headings is an empty list".into()));
+                return Err(located(h, "commands.headings", "commands.headings is an empty list".into()));
             }
             if let Some(x) = list.iter().find(|x| !x.is_finite()) {
-                return Err(located(h, format!("commands.headings must be finite degrees, found {x}")));
+                return Err(located(
+                    h,
+                    "commands.headings",
+                    format!("commands.headings must be finite degrees, found {x}"),
+                ));
             }
             Ok(list.clone())
         }
@@ -475,6 +528,7 @@ fn headings(h: &Spanned<HeadingsSpec>) -> Result<Vec<f64>, ProblemError> {
             if count < 1 || count as usize > MAX_COMMANDS {
                 return Err(located(
                     &s.count,
+                    "commands.headings.count",
                     format!("commands.headings.count must be within 1..={MAX_COMMANDS}, found {count}"),
                 ));
             }
@@ -485,16 +539,21 @@ fn headings(h: &Spanned<HeadingsSpec>) -> Result<Vec<f64>, ProblemError> {
 
 fn roller_speeds(rows: &Spanned<Vec<Spanned<Vec<Spanned<f64>>>>>, rollers: usize) -> Result<CommandSet, ProblemError> {
     if rows.value.is_empty() {
-        return Err(located(rows, "commands.roller_speeds has no rows".into()));
+        return Err(located(rows, "commands.roller_speeds", "commands.roller_speeds has no rows".into()));
     }
     if rows.value.len() > MAX_COMMANDS {
-        return Err(located(rows, format!("commands.roller_speeds has more than {MAX_COMMANDS} rows")));
+        return Err(located(
+            rows,
+            "commands.roller_speeds",
+            format!("commands.roller_speeds has more than {MAX_COMMANDS} rows"),
+        ));
     }
     let mut speeds = Vec::with_capacity(rows.value.len() * rollers);
     for (k, row) in rows.value.iter().enumerate() {
         if row.value.len() != rollers {
             return Err(located(
                 row,
+                &format!("commands.roller_speeds[{k}]"),
                 format!(
                     "commands.roller_speeds[{k}] has {} speeds but the layout has {rollers} contacts",
                     row.value.len()

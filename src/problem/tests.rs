@@ -128,3 +128,46 @@ fn candidates_need_equal_contact_counts() {
     let text = "sphere: {radius: 1}\ncandidates:\n  - {name: a, symmetric: {count: 3, elevation: 1}}\n  - {name: b, symmetric: {count: 4, elevation: 1}}\n";
     assert_err(text, 4, 5, "candidates[1]");
 }
+
+#[test]
+fn errors_carry_the_dotted_field_path() {
+    let s = "sphere: {radius: 0.1}\n";
+    let ok = "layout: {symmetric: {count: 3, elevation: 20}}\n";
+    let cases = [
+        (format!("sphere: {{radius: fast}}\n{ok}"), "sphere.radius"),
+        (format!("sphere: {{radius: 0}}\n{ok}"), "sphere.radius"),
+        (format!("{s}layout: {{rollers: [{{azimuth: 0, elevation: -95}}]}}\n"), "layout.rollers[0].elevation"),
+        (format!("{s}layout: {{rollers: [{{azimuth: 0, elevaton: 10}}]}}\n"), "layout.rollers[0].elevaton"),
+        (format!("{s}layout: {{symetric: {{count: 3, elevation: 20}}}}\n"), "layout.symetric"),
+        (format!("{s}layout: {{symmetric: {{count: 3}}}}\n"), "layout.symmetric.elevation"),
+        (format!("{s}layout: {{symmetric: {{count: 0, elevation: 20}}}}\n"), "layout.symmetric.count"),
+        (format!("{s}layout: {{symmetric: {{count: 3, elevation: 2, kind: wheel}}}}\n"), "layout.symmetric.kind"),
+        (format!("{s}commands: {{roller_speeds: [[1, 2]]}}\n{ok}"), "commands.roller_speeds[0]"),
+        (format!("{s}commands: {{headings: {{count: 0}}}}\n{ok}"), "commands.headings.count"),
+        (format!("{s}model: {{slip: viscous}}\n{ok}"), "model.slip"),
+        (format!("{s}design: {{symmetric: {{count: 3, elevation: [60, 20]}}}}\n"), "design.symmetric.elevation"),
+        (
+            format!("{s}design: {{symmetric: {{count: 3, elevation: 20}}, solver: {{seed: -1}}}}\n"),
+            "design.solver.seed",
+        ),
+        (
+            format!(
+                "{s}candidates:\n  - {{symmetric: {{count: 3, elevation: 1}}}}\n  - {{symmetric: {{count: 4, elevation: 1}}}}\n"
+            ),
+            "candidates[1]",
+        ),
+    ];
+    for (text, field) in cases {
+        assert_eq!(err(&text).field, field, "{text}");
+    }
+    // Malformed YAML names the field it broke off in; an empty file names none.
+    assert_eq!(err("sphere: {radius: 0.1\n").field, "sphere");
+    assert_eq!(err("").field, "");
+}
+
+#[test]
+fn bytes_that_are_not_utf8_are_located() {
+    let e = parse_bytes(b"name: t\nsphere: {radius: 0.\xff1}\n").expect_err("not UTF-8");
+    assert_eq!((e.line, e.column, e.message.as_str()), (2, 20, "the file is not UTF-8 text"));
+    assert_eq!(parse_bytes(GOOD.as_bytes()), parse(GOOD));
+}
