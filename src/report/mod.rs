@@ -7,6 +7,7 @@ pub mod document;
 pub mod figures;
 pub mod json;
 pub mod pages;
+pub mod simulate;
 pub mod svg;
 pub mod text;
 
@@ -15,6 +16,7 @@ pub use json::{
     CommandJson, ComparedJson, ComparisonJson, DesignJson, LayoutJson, ModelJson, OptimizeJson, RollerJson,
     SimulationJson, SolverJson, command_json, comparison_json, optimize_json, outcome_json, simulation_json,
 };
+pub use simulate::{RunError, SimulateDocument, inverse_document, simulate_document, simulation_document};
 pub use text::{optimize_text, paper_text, simulation_text};
 
 use crate::model::Kinematics;

@@ -100,6 +100,30 @@ impl Kinematics {
         self.columns.iter().zip(speeds).fold(Vector3::zeros(), |acc, (k, v)| acc + k * *v)
     }
 
+    /// ω = K v and the slips Π_i ζ_i, ζ_i = ω × q_i − v_i e_i, of many rows of roller speeds
+    /// at once, in flat row-major buffers: `speeds` holds rows of N speeds, `omega` receives
+    /// 3 numbers per row and `slips` 3N (contact by contact). Panics when the lengths disagree.
+    pub fn forward_rows(&self, speeds: &[f64], omega: &mut [f64], slips: &mut [f64]) {
+        let n = self.contacts.len();
+        let rows = if n == 0 { omega.len() / 3 } else { speeds.len() / n };
+        assert!(
+            speeds.len() == rows * n && omega.len() == rows * 3 && slips.len() == rows * n * 3,
+            "forward_rows: {} speeds, {} omega and {} slip numbers for {n} contacts",
+            speeds.len(),
+            omega.len(),
+            slips.len()
+        );
+        for (k, w_out) in omega.chunks_exact_mut(3).enumerate() {
+            let v = &speeds[k * n..(k + 1) * n];
+            let w = self.omega(v);
+            w_out.copy_from_slice(w.as_slice());
+            let s_out = &mut slips[k * 3 * n..(k + 1) * 3 * n];
+            for ((c, &vi), s) in self.contacts.iter().zip(v).zip(s_out.chunks_exact_mut(3)) {
+                s.copy_from_slice(c.slip(&w, vi).as_slice());
+            }
+        }
+    }
+
     /// Unit directions along which ω is not fixed by the contacts (empty when G is regular).
     pub fn undetermined_directions(&self) -> &[Vector3<f64>] {
         &self.undetermined
@@ -281,6 +305,30 @@ mod tests {
             let want = [(p + 240f64.to_radians()).sin(), (p + 120f64.to_radians()).sin(), p.sin()];
             for (a, b) in v.iter().zip(want) {
                 assert!((a - b).abs() < 1e-12, "{phi}: {v:?} vs {want:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn forward_rows_is_omega_and_slip_row_by_row() {
+        let layout = Layout::new(
+            0.1,
+            vec![
+                Roller::new(0.1, 0.4, 0.2),
+                Roller::new(2.0, 0.3, -0.1).with_kind(ContactKind::Omni),
+                Roller::new(4.0, 0.5, 0.0).with_kind(ContactKind::Support),
+            ],
+        );
+        let kin = Kinematics::new(&layout);
+        let speeds = [0.3, -0.2, 0.0, 1.0, 0.5, 0.7];
+        let (mut omega, mut slips) = (vec![0.0; 6], vec![0.0; 18]);
+        kin.forward_rows(&speeds, &mut omega, &mut slips);
+        for k in 0..2 {
+            let v = &speeds[3 * k..3 * k + 3];
+            let w = kin.omega(v);
+            assert_eq!(&omega[3 * k..3 * k + 3], w.as_slice());
+            for (i, c) in kin.contacts().iter().enumerate() {
+                assert_eq!(&slips[9 * k + 3 * i..9 * k + 3 * i + 3], c.slip(&w, v[i]).as_slice());
             }
         }
     }
