@@ -10,6 +10,7 @@
 mod linear;
 
 use nalgebra::{Matrix3, Vector3};
+use rayon::prelude::*;
 
 pub use linear::{FEASIBILITY_TOL, LinearResponse};
 
@@ -102,10 +103,13 @@ impl Kinematics {
 
     /// ω = K v and the slips Π_i ζ_i, ζ_i = ω × q_i − v_i e_i, of many rows of roller speeds
     /// at once, in flat row-major buffers: `speeds` holds rows of N speeds, `omega` receives
-    /// 3 numbers per row and `slips` 3N (contact by contact). Panics when the lengths disagree.
+    /// 3 numbers per row and `slips` 3N (contact by contact). Blocks of rows run in parallel
+    /// (rayon); each row's numbers do not depend on the others or on the thread. Panics when
+    /// the lengths disagree.
     pub fn forward_rows(&self, speeds: &[f64], omega: &mut [f64], slips: &mut [f64]) {
+        const BLOCK: usize = 4096;
         let n = self.contacts.len();
-        let rows = if n == 0 { omega.len() / 3 } else { speeds.len() / n };
+        let rows = omega.len() / 3;
         assert!(
             speeds.len() == rows * n && omega.len() == rows * 3 && slips.len() == rows * n * 3,
             "forward_rows: {} speeds, {} omega and {} slip numbers for {n} contacts",
@@ -113,11 +117,24 @@ impl Kinematics {
             omega.len(),
             slips.len()
         );
-        for (k, w_out) in omega.chunks_exact_mut(3).enumerate() {
-            let v = &speeds[k * n..(k + 1) * n];
+        if n == 0 {
+            omega.fill(0.0);
+            return;
+        }
+        omega
+            .par_chunks_mut(3 * BLOCK)
+            .zip(slips.par_chunks_mut(3 * n * BLOCK))
+            .zip(speeds.par_chunks(n * BLOCK))
+            .for_each(|((w, s), v)| self.forward_block(v, w, s));
+    }
+
+    fn forward_block(&self, speeds: &[f64], omega: &mut [f64], slips: &mut [f64]) {
+        let n = self.contacts.len();
+        for ((v, w_out), s_out) in
+            speeds.chunks_exact(n).zip(omega.chunks_exact_mut(3)).zip(slips.chunks_exact_mut(3 * n))
+        {
             let w = self.omega(v);
             w_out.copy_from_slice(w.as_slice());
-            let s_out = &mut slips[k * 3 * n..(k + 1) * 3 * n];
             for ((c, &vi), s) in self.contacts.iter().zip(v).zip(s_out.chunks_exact_mut(3)) {
                 s.copy_from_slice(c.slip(&w, vi).as_slice());
             }
@@ -320,10 +337,12 @@ mod tests {
             ],
         );
         let kin = Kinematics::new(&layout);
-        let speeds = [0.3, -0.2, 0.0, 1.0, 0.5, 0.7];
-        let (mut omega, mut slips) = (vec![0.0; 6], vec![0.0; 18]);
+        // More rows than a parallel block, and a last block that is not full.
+        let rows = 2 * 4096 + 3;
+        let speeds: Vec<f64> = (0..3 * rows).map(|k| (k as f64 * 0.7).sin()).collect();
+        let (mut omega, mut slips) = (vec![0.0; 3 * rows], vec![0.0; 9 * rows]);
         kin.forward_rows(&speeds, &mut omega, &mut slips);
-        for k in 0..2 {
+        for k in 0..rows {
             let v = &speeds[3 * k..3 * k + 3];
             let w = kin.omega(v);
             assert_eq!(&omega[3 * k..3 * k + 3], w.as_slice());
