@@ -1,6 +1,7 @@
 //! Forward kinematics of many rows of roller speeds at once (`Kinematics::forward_rows`, what
 //! the Python binding's `Kinematics.forward` calls): 10⁶ rows, 3 rollers, ω and every slip,
-//! output buffers allocated in each iteration as the binding allocates its arrays.
+//! output buffers allocated in each iteration as the binding allocates its arrays, and into
+//! buffers reused between iterations (the binding's `out=`).
 //! `python/bench/forward.py` compares the binding and a NumPy implementation with this.
 
 use std::hint::black_box;
@@ -22,6 +23,10 @@ fn forward_rows(c: &mut Criterion) {
             kin.forward_rows(black_box(&speeds), &mut omega, &mut slips);
             black_box((omega, slips))
         })
+    });
+    let (mut omega, mut slips) = (vec![0.0; rows * 3], vec![0.0; rows * 9]);
+    group.bench_function("1e6 rows x 3 rollers: omega + slips into reused buffers", |b| {
+        b.iter(|| kin.forward_rows(black_box(&speeds), &mut omega, &mut slips))
     });
     group.finish();
 }

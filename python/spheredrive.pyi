@@ -137,10 +137,14 @@ class Kinematics:
     def undetermined_directions(self) -> FloatArray:
         """Unit directions of ω that no contact's friction determines, (k, 3), k = 0 for a
         regular layout; ω = K v is the minimum-norm solution along them."""
-    def forward(self, v: ArrayLike) -> Tuple[FloatArray, FloatArray]:
+    def forward(
+        self, v: ArrayLike, out: Optional[Tuple[FloatArray, FloatArray]] = None
+    ) -> Tuple[FloatArray, FloatArray]:
         """Forward kinematics for roller speeds ``v`` (m/s), shape (N,) or (n, N): returns
         ``(omega, slip)`` with ω = K v, shape (3,) or (n, 3), and the slips Π_i ζ_i,
-        ζ_i = ω × r q̂_i − v_i e_i, shape (N, 3) or (n, N, 3)."""
+        ζ_i = ω × r q̂_i − v_i e_i, shape (N, 3) or (n, N, 3). ``out=(omega, slip)``: two
+        C-contiguous float64 arrays of those shapes to write into (and return) instead of
+        allocating new ones, e.g. in a control loop."""
     def exact_speeds(self, omega: ArrayLike) -> FloatArray:
         """The slip-aware inverse under least squares: v_i = −r⟨η_i, (I + D⁺E) ω_d⟩, the speeds
         with K v = ω_d and the least Σ c_i ‖Π_i ζ_i‖² (for ω_d in the range of K).

@@ -13,7 +13,7 @@ use std::time::Instant;
 
 use nalgebra::Vector3;
 use numpy::ndarray::{Array1, Array2, Array3};
-use numpy::{AllowTypeChange, IntoPyArray, PyArrayLikeDyn, PyUntypedArrayMethods};
+use numpy::{AllowTypeChange, IntoPyArray, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::IntoPyObjectExt;
 use pyo3::exceptions::{PyIndexError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -622,16 +622,41 @@ impl Kinematics {
     /// Forward kinematics under least squares for roller speeds ``v`` (m/s): one row of shape
     /// (N,) or n rows of shape (n, N). Returns ``(omega, slip)``: ω = K v, shape (3,) or
     /// (n, 3) in rad/s, and the slips Π_i ζ_i, ζ_i = ω × r q̂_i − v_i e_i, shape (N, 3) or
-    /// (n, N, 3) in m/s. Vectorised in Rust over the rows, with the GIL released (do not
-    /// change ``v`` from another thread meanwhile).
+    /// (n, N, 3) in m/s. Vectorised in Rust over the rows (in parallel for many rows), with
+    /// the GIL released (do not change ``v`` from another thread meanwhile).
+    ///
+    /// ``out=(omega, slip)`` writes into two C-contiguous float64 arrays of those shapes
+    /// instead of allocating new ones (as NumPy's ``out=``), and returns them.
+    #[pyo3(signature = (v, out=None))]
     fn forward<'py>(
         &self,
         py: Python<'py>,
         v: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        out: Option<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         let n = self.inner.len();
         let (speeds, single) = rows(&v, n, "v")?;
         let count = speeds.len() / n.max(1);
+        if let Some((omega, slip)) = out {
+            let (want_w, want_s) = if single { (vec![3], vec![n, 3]) } else { (vec![count, 3], vec![count, n, 3]) };
+            for (a, want, what) in [(&omega, &want_w, "omega"), (&slip, &want_s, "slip")] {
+                if a.shape() != want.as_slice() || !a.is_c_contiguous() {
+                    return Err(PyValueError::new_err(format!(
+                        "out {what} must be a C-contiguous float64 array of shape {want:?}, found shape {:?}",
+                        a.shape()
+                    )));
+                }
+            }
+            let borrowed =
+                |e: numpy::BorrowError| PyValueError::new_err(format!("out: {e} (give two distinct arrays, not v)"));
+            let mut w = omega.try_readwrite().map_err(borrowed)?;
+            let mut s = slip.try_readwrite().map_err(borrowed)?;
+            let contiguous = |e: numpy::AsSliceError| PyValueError::new_err(format!("out: {e}"));
+            let (ws, ss) = (w.as_slice_mut().map_err(contiguous)?, s.as_slice_mut().map_err(contiguous)?);
+            py.detach(|| self.inner.forward_rows(&speeds, ws, ss));
+            drop((w, s));
+            return Ok((omega.into_any(), slip.into_any()));
+        }
         let (omega, slips) = py.detach(|| {
             let (mut omega, mut slips) = (vec![0.0; count * 3], vec![0.0; count * n * 3]);
             self.inner.forward_rows(&speeds, &mut omega, &mut slips);

@@ -70,6 +70,29 @@ def test_forward_one_row_and_other_layouts_of_input():
             kin.forward(bad)
 
 
+def test_forward_into_given_arrays():
+    kin, _, _ = kinematics("tilted four")
+    v = np.random.default_rng(2).normal(size=(10_000, 4))
+    want = kin.forward(v)
+    out = (np.empty((10_000, 3)), np.empty((10_000, 4, 3)))
+    got = kin.forward(v, out=out)
+    assert got[0] is out[0] and got[1] is out[1]
+    np.testing.assert_array_equal(out[0], want[0])
+    np.testing.assert_array_equal(out[1], want[1])
+    one = (np.empty(3), np.empty((4, 3)))
+    kin.forward(v[7], out=one)
+    np.testing.assert_array_equal(one[0], want[0][7])
+    with pytest.raises(ValueError, match=r"out omega must be a C-contiguous float64 array of shape \[10000, 3\]"):
+        kin.forward(v, out=(np.empty((10_000, 4)), out[1]))
+    with pytest.raises(ValueError, match="out slip must be a C-contiguous"):
+        kin.forward(v, out=(out[0], np.empty((4, 3, 10_000)).transpose(2, 0, 1)))
+    with pytest.raises(TypeError):
+        kin.forward(v, out=(out[0].astype(np.float32), out[1]))
+    same = np.empty((1, 12))
+    with pytest.raises(ValueError, match="out"):
+        kin.forward(v[:1], out=(same[:, :3], same.reshape(1, 4, 3)))
+
+
 def test_slip_is_the_papers_zeta():
     kin, radius, rollers = kinematics("pattern IV")
     q, _, e = frames(rollers)
