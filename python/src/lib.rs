@@ -205,7 +205,7 @@ enum DocumentParts {
 
 fn document_parts(doc: SimulateDocument) -> Result<DocumentParts, serde_json::Error> {
     Ok(match doc {
-        SimulateDocument::Single(s) => DocumentParts::Single(parts(s)?),
+        SimulateDocument::Single(s) => DocumentParts::Single(parts(*s)?),
         SimulateDocument::Candidates { candidates } => {
             DocumentParts::Candidates(candidates.into_iter().map(parts).collect::<Result<_, _>>()?)
         }
@@ -467,7 +467,7 @@ impl Layout {
         weight: f64,
     ) -> PyResult<Self> {
         let radius = check_radius(radius)?;
-        if count < 1 || count > spheredrive::problem::MAX_CONTACTS {
+        if !(1..=spheredrive::problem::MAX_CONTACTS).contains(&count) {
             return Err(PyValueError::new_err(format!(
                 "count must be within 1..={}, found {count}",
                 spheredrive::problem::MAX_CONTACTS
@@ -584,6 +584,9 @@ fn array2(py: Python<'_>, v: Vec<f64>, rows: usize, cols: usize) -> PyResult<Bou
     Ok(a.into_pyarray(py).into_any())
 }
 
+/// The `out=(omega, slip)` arrays of `Kinematics.forward`.
+type OutArrays<'py> = (Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>);
+
 #[pymethods]
 impl Kinematics {
     /// Prepares ``layout``: builds K, the exact-drive rows and the tangent rows.
@@ -632,7 +635,7 @@ impl Kinematics {
         &self,
         py: Python<'py>,
         v: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
-        out: Option<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>)>,
+        out: Option<OutArrays<'py>>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         let n = self.inner.len();
         let (speeds, single) = rows(&v, n, "v")?;

@@ -18,7 +18,7 @@ use crate::simulation::{CommandFailure, Simulation};
 #[serde(untagged)]
 pub enum SimulateDocument {
     /// A file with `layout:`: its one simulation object.
-    Single(SimulationJson),
+    Single(Box<SimulationJson>),
     /// A file with `candidates:`: one simulation object per candidate, in file order.
     Candidates {
         /// The candidates' simulation objects.
@@ -30,7 +30,7 @@ impl SimulateDocument {
     /// The simulation objects, in file order (one for a `layout:` file).
     pub fn simulations(&self) -> &[SimulationJson] {
         match self {
-            SimulateDocument::Single(s) => std::slice::from_ref(s),
+            SimulateDocument::Single(s) => std::slice::from_ref(s.as_ref()),
             SimulateDocument::Candidates { candidates } => candidates,
         }
     }
@@ -80,7 +80,7 @@ pub fn simulation_document(
     if from_candidates || objects.is_empty() {
         SimulateDocument::Candidates { candidates: objects }
     } else {
-        SimulateDocument::Single(objects.swap_remove(0))
+        SimulateDocument::Single(Box::new(objects.swap_remove(0)))
     }
 }
 
