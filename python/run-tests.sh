@@ -22,7 +22,8 @@ if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import maturin, numpy
   fi
 fi
 start=$(date +%s)
-"$venv/bin/pip" install --quiet --no-build-isolation --no-deps --force-reinstall "$here"
+# maturin's build backend runs the `maturin` program of the environment: put it on PATH.
+PATH="$venv/bin:$PATH" "$venv/bin/pip" install --quiet --no-build-isolation --no-deps --force-reinstall "$here"
 echo "python: built and installed ./python in $(( $(date +%s) - start )) s" >&2
 cd "$here/.."
 exec "$venv/bin/python" -m pytest -q python/tests "$@"
