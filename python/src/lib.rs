@@ -579,6 +579,25 @@ impl Kinematics {
     }
 }
 
+/// `len` zeros for an output array. Large buffers ask Linux for transparent huge pages before
+/// their first write (`calloc` memory is mapped lazily): 2 MiB page faults instead of 4 KiB
+/// ones, which otherwise cost more than the kinematics for 10⁶ rows. Without THP, a no-op.
+fn zeros(len: usize) -> Vec<f64> {
+    let v = vec![0.0f64; len];
+    #[cfg(target_os = "linux")]
+    {
+        const HUGE: usize = 2 << 20;
+        let (start, end) = (v.as_ptr() as usize, v.as_ptr() as usize + len * size_of::<f64>());
+        let (from, to) = (start.next_multiple_of(HUGE), end / HUGE * HUGE);
+        if to > from {
+            // SAFETY: madvise only advises the kernel about pages of this allocation, which
+            // stays mapped and owned by `v`; MADV_HUGEPAGE changes no contents.
+            unsafe { libc::madvise(from as *mut libc::c_void, to - from, libc::MADV_HUGEPAGE) };
+        }
+    }
+    v
+}
+
 fn array2(py: Python<'_>, v: Vec<f64>, rows: usize, cols: usize) -> PyResult<Bound<'_, PyAny>> {
     let a = Array2::from_shape_vec((rows, cols), v).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     Ok(a.into_pyarray(py).into_any())
@@ -661,7 +680,7 @@ impl Kinematics {
             return Ok((omega.into_any(), slip.into_any()));
         }
         let (omega, slips) = py.detach(|| {
-            let (mut omega, mut slips) = (vec![0.0; count * 3], vec![0.0; count * n * 3]);
+            let (mut omega, mut slips) = (zeros(count * 3), zeros(count * n * 3));
             self.inner.forward_rows(&speeds, &mut omega, &mut slips);
             (omega, slips)
         });
