@@ -25,13 +25,8 @@ pub fn load(path: &Path) -> Result<Problem, Failure> {
         return Err(Failure::Input(format!("{shown}: is a directory, expected a problem file (YAML)")));
     }
     let bytes = fs::read(path).map_err(|e| Failure::Input(format!("{shown}: cannot read: {e}")))?;
-    let text = String::from_utf8(bytes).map_err(|e| {
-        let before = &e.as_bytes()[..e.utf8_error().valid_up_to()];
-        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-        let column = before.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
-        Failure::Input(format!("{shown}:{line}:{column}: the file is not UTF-8 text"))
-    })?;
-    let parsed = if is_result(path) { problem::parse_result(&text) } else { problem::parse(&text) };
+    let parsed = problem::text_of(&bytes)
+        .and_then(|text| if is_result(path) { problem::parse_result(text) } else { problem::parse(text) });
     let problem = parsed.map_err(|e| Failure::Input(format!("{shown}:{e}")))?;
     for w in &problem.warnings {
         eprintln!("warning: {shown}:{w}");

@@ -28,15 +28,39 @@ pub const MAX_CONTACTS: usize = 100_000;
 /// Most commands in one command set.
 pub const MAX_COMMANDS: usize = 10_000_000;
 
-/// A bad problem file: 1-based line and column, and what is wrong with which field.
+/// A bad problem file: 1-based line and column, the field, and what is wrong with it.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ProblemError {
     /// 1-based line.
     pub line: usize,
     /// 1-based column.
     pub column: usize,
+    /// The dotted path of the field the message is about, as the message names it, e.g.
+    /// `layout.rollers[0].elevation` (for an unknown key, the key as written); empty when
+    /// the error is about no one field (malformed YAML at the top, an empty file).
+    pub field: String,
     /// What is wrong, naming the field.
     pub message: String,
+}
+
+impl ProblemError {
+    /// An error at `line`:`column` whose message starts with the field it is about (every
+    /// message of the parser does: `layout.rollers[0].elevation must be …`, `` `sphere` must
+    /// be …``, `commands: give either …`), which becomes [`ProblemError::field`].
+    fn at(line: usize, column: usize, message: String) -> Self {
+        let field = field_named(&message).to_string();
+        ProblemError { line, column, field, message }
+    }
+}
+
+/// The field path a message starts with, or "" when it starts with none.
+fn field_named(message: &str) -> &str {
+    const TOP: [&str; 8] = ["name", "sphere", "model", "commands", "layout", "candidates", "design", "tolerances"];
+    let first = message.split_whitespace().next().unwrap_or("");
+    let token = first.trim_matches('`').trim_end_matches(':').trim_end_matches('`');
+    let path_like = token.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '[' | ']'));
+    let top = token.split(['.', '[']).next().unwrap_or("");
+    if path_like && TOP.contains(&top) { token } else { "" }
 }
 
 impl fmt::Display for ProblemError {
@@ -192,6 +216,22 @@ fn deserialize<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, ProblemE
     .map_err(|e| yaml_error(&e, &path, text))
 }
 
+/// Parses and validates a problem file's bytes: [`parse`] once they are known to be UTF-8
+/// text ([`text_of`]).
+pub fn parse_bytes(bytes: &[u8]) -> Result<Problem, ProblemError> {
+    parse(text_of(bytes)?)
+}
+
+/// The bytes of a file as UTF-8 text, or an error at the first byte that is not.
+pub fn text_of(bytes: &[u8]) -> Result<&str, ProblemError> {
+    std::str::from_utf8(bytes).map_err(|e| {
+        let before = &bytes[..e.valid_up_to()];
+        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+        let column = before.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+        ProblemError { line, column, field: String::new(), message: "the file is not UTF-8 text".into() }
+    })
+}
+
 /// A YAML/serde error with the field path it happened at, in the user's words where the
 /// value has the wrong type (`text` is the file, to quote the value found).
 fn yaml_error(e: &serde_saphyr::Error, path: &str, text: &str) -> ProblemError {
@@ -201,23 +241,29 @@ fn yaml_error(e: &serde_saphyr::Error, path: &str, text: &str) -> ProblemError {
     // `Spanned` adds a `value` step to the path; no field of the schema has that name.
     let path = path.replace(".value", "");
     let path: Vec<&str> = path.split('.').filter(|s| *s != "value" && *s != "?" && !s.is_empty()).collect();
+    let mut field = path.join(".");
     if words::is_type_error(e)
         && let Some(message) = words::wrong_type(&path, text, line, column)
     {
-        return ProblemError { line, column, message };
+        return ProblemError { line, column, field, message };
+    }
+    // "missing field `x`" is about the field that is not there.
+    if let Some((missing, _)) = message.split_once("missing field `").and_then(|(_, rest)| rest.split_once('`')) {
+        field = if field.is_empty() { missing.to_string() } else { format!("{field}.{missing}") };
     }
     let message = match unknown_field(&message) {
-        Some((field, expected)) => {
+        Some((key, expected)) => {
             let at = path[..path.len().saturating_sub(1)].join(".");
-            let hint = did_you_mean(field, &expected).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
+            field = if at.is_empty() { key.to_string() } else { format!("{at}.{key}") };
+            let hint = did_you_mean(key, &expected).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
             let place = if at.is_empty() { "top level".to_string() } else { format!("`{at}`") };
-            format!("unknown field `{field}` in {place}{hint}; allowed: {}", expected.join(", "))
+            format!("unknown field `{key}` in {place}{hint}; allowed: {}", expected.join(", "))
         }
         None if path.is_empty() => message,
         None if message.starts_with(words::MUST_BE) => format!("`{}` {message}", path.join(".")),
         None => format!("{}: {message}", path.join(".")),
     };
-    ProblemError { line, column, message }
+    ProblemError { line, column, field, message }
 }
 
 /// Splits serde's "unknown field `x`, expected one of a, b" into the field and the choices.
@@ -245,7 +291,7 @@ pub(super) fn located<T>(s: &Spanned<T>, message: String) -> ProblemError {
 }
 
 pub(super) fn located_at(l: serde_saphyr::Location, message: String) -> ProblemError {
-    ProblemError { line: l.line().max(1) as usize, column: l.column().max(1) as usize, message }
+    ProblemError::at(l.line().max(1) as usize, l.column().max(1) as usize, message)
 }
 
 fn finite(s: &Spanned<f64>, field: &str) -> Result<f64, ProblemError> {

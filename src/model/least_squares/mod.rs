@@ -10,6 +10,7 @@
 mod linear;
 
 use nalgebra::{Matrix3, Vector3};
+use rayon::prelude::*;
 
 pub use linear::{FEASIBILITY_TOL, LinearResponse};
 
@@ -98,6 +99,46 @@ impl Kinematics {
     pub fn omega(&self, speeds: &[f64]) -> Vector3<f64> {
         debug_assert_eq!(speeds.len(), self.columns.len());
         self.columns.iter().zip(speeds).fold(Vector3::zeros(), |acc, (k, v)| acc + k * *v)
+    }
+
+    /// ω = K v and the slips Π_i ζ_i, ζ_i = ω × q_i − v_i e_i, of many rows of roller speeds
+    /// at once, in flat row-major buffers: `speeds` holds rows of N speeds, `omega` receives
+    /// 3 numbers per row and `slips` 3N (contact by contact). Blocks of rows run in parallel
+    /// (rayon); each row's numbers do not depend on the others or on the thread. Panics when
+    /// the lengths disagree.
+    pub fn forward_rows(&self, speeds: &[f64], omega: &mut [f64], slips: &mut [f64]) {
+        const BLOCK: usize = 4096;
+        let n = self.contacts.len();
+        let rows = omega.len() / 3;
+        assert!(
+            speeds.len() == rows * n && omega.len() == rows * 3 && slips.len() == rows * n * 3,
+            "forward_rows: {} speeds, {} omega and {} slip numbers for {n} contacts",
+            speeds.len(),
+            omega.len(),
+            slips.len()
+        );
+        if n == 0 {
+            omega.fill(0.0);
+            return;
+        }
+        omega
+            .par_chunks_mut(3 * BLOCK)
+            .zip(slips.par_chunks_mut(3 * n * BLOCK))
+            .zip(speeds.par_chunks(n * BLOCK))
+            .for_each(|((w, s), v)| self.forward_block(v, w, s));
+    }
+
+    fn forward_block(&self, speeds: &[f64], omega: &mut [f64], slips: &mut [f64]) {
+        let n = self.contacts.len();
+        for ((v, w_out), s_out) in
+            speeds.chunks_exact(n).zip(omega.chunks_exact_mut(3)).zip(slips.chunks_exact_mut(3 * n))
+        {
+            let w = self.omega(v);
+            w_out.copy_from_slice(w.as_slice());
+            for ((c, &vi), s) in self.contacts.iter().zip(v).zip(s_out.chunks_exact_mut(3)) {
+                s.copy_from_slice(c.slip(&w, vi).as_slice());
+            }
+        }
     }
 
     /// Unit directions along which ω is not fixed by the contacts (empty when G is regular).
@@ -281,6 +322,32 @@ mod tests {
             let want = [(p + 240f64.to_radians()).sin(), (p + 120f64.to_radians()).sin(), p.sin()];
             for (a, b) in v.iter().zip(want) {
                 assert!((a - b).abs() < 1e-12, "{phi}: {v:?} vs {want:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn forward_rows_is_omega_and_slip_row_by_row() {
+        let layout = Layout::new(
+            0.1,
+            vec![
+                Roller::new(0.1, 0.4, 0.2),
+                Roller::new(2.0, 0.3, -0.1).with_kind(ContactKind::Omni),
+                Roller::new(4.0, 0.5, 0.0).with_kind(ContactKind::Support),
+            ],
+        );
+        let kin = Kinematics::new(&layout);
+        // More rows than a parallel block, and a last block that is not full.
+        let rows = 2 * 4096 + 3;
+        let speeds: Vec<f64> = (0..3 * rows).map(|k| (k as f64 * 0.7).sin()).collect();
+        let (mut omega, mut slips) = (vec![0.0; 3 * rows], vec![0.0; 9 * rows]);
+        kin.forward_rows(&speeds, &mut omega, &mut slips);
+        for k in 0..rows {
+            let v = &speeds[3 * k..3 * k + 3];
+            let w = kin.omega(v);
+            assert_eq!(&omega[3 * k..3 * k + 3], w.as_slice());
+            for (i, c) in kin.contacts().iter().enumerate() {
+                assert_eq!(&slips[9 * k + 3 * i..9 * k + 3 * i + 3], c.slip(&w, v[i]).as_slice());
             }
         }
     }
