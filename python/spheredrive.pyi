@@ -92,6 +92,14 @@ class Problem:
         the closest one is returned with ``feasible`` False. Raises ``ValueError`` without a
         ``design:`` section."""
 
+    def tolerance(self, samples: int = 1000, seed: int = 1, progress: bool = False) -> Dict[str, Any]:
+        """The tolerance analysis of every layout under its ``tolerances:`` box (``spheredrive
+        tolerance --json``): the nominal summary, the spread of the slip over ``samples``
+        seeded deviation samples (mean, p50, p95, p99, max), the worst case over the box with
+        its deviations, and the sensitivities ∂(peak slip)/∂x ranked by |∂P/∂x| × tolerance.
+        The same ``seed`` gives the same document (but ``elapsed_s``). Raises ``ValueError``
+        without layouts or tolerances."""
+
 class Layout:
     """A sphere of radius r (m) and its contacts, angles in degrees.
 

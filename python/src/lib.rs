@@ -24,7 +24,9 @@ use spheredrive::design::search::optimize;
 use spheredrive::export::mjcf::{MjcfSettings, Regime};
 use spheredrive::export::problem::{ProblemExportError, problem_mjcf};
 use spheredrive::geometry::{ContactKind, reported_degrees};
+use spheredrive::report::tolerance::{self, ProblemAnalysis, ProblemAnalysisError};
 use spheredrive::report::{self, CommandJson, LayoutJson, RunError, SimulateDocument, SimulationJson};
+use spheredrive::tolerance::Settings;
 use spheredrive::{DrivePolicy, Keyword, Roller};
 
 pyo3::create_exception!(
@@ -349,6 +351,55 @@ impl Problem {
         }
         let doc =
             py.detach(|| serde_json::to_value(report::optimize_json(&self.inner.name, &design, &result, elapsed)));
+        to_py(py, &doc.map_err(json_error)?)
+    }
+
+    /// The tolerance analysis of every layout under its ``tolerances:`` box (``spheredrive
+    /// tolerance --json``): the nominal summary, the spread of peak, mean and RMS slip over
+    /// ``samples`` seeded deviation samples (mean, p50, p95, p99, max), the worst case over the
+    /// box with the deviations that give it, and the sensitivities ∂(peak slip)/∂x by central
+    /// differences, ranked by |∂P/∂x| × tolerance. The same ``seed`` gives the same document
+    /// (but ``elapsed_s``). Raises ``ValueError`` without layouts or tolerances, or for
+    /// ``samples`` outside 1..=1000000.
+    #[pyo3(signature = (samples=1000, seed=1, progress=false))]
+    fn tolerance<'py>(
+        &self,
+        py: Python<'py>,
+        samples: usize,
+        seed: u64,
+        progress: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let settings =
+            Settings::new(samples, seed, self.inner.model).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let tick = move |name: &str, n: usize| {
+            if progress {
+                Python::attach(|py| {
+                    if let Ok(err) = py.import("sys").and_then(|s| s.getattr("stderr")) {
+                        let _ = err.call_method1("write", (format!("\rtolerance: {name}: {n} evaluations"),));
+                    }
+                });
+            }
+        };
+        let (run, elapsed) = py.detach(|| {
+            let start = Instant::now();
+            let run = ProblemAnalysis::run(&self.inner, settings, &tick);
+            (run, start.elapsed().as_secs_f64())
+        });
+        let run = run.map_err(|e| match e {
+            ProblemAnalysisError::Failed { .. } => PyRuntimeError::new_err(e.to_string()),
+            _ => PyValueError::new_err(e.to_string()),
+        })?;
+        let doc = py.detach(|| {
+            let analysed = run.analysed();
+            serde_json::to_value(tolerance::tolerance_json(
+                &self.inner.name,
+                &self.inner.model,
+                samples,
+                seed,
+                &analysed,
+                elapsed,
+            ))
+        });
         to_py(py, &doc.map_err(json_error)?)
     }
 

@@ -114,6 +114,21 @@ def test_optimize_with_a_seed_equals_the_cli(path, cli):
     close(py, doc)
 
 
+def test_tolerance_with_a_seed_equals_the_cli(cli):
+    import json
+
+    path = ROOT / "problems" / "holder-tolerances.yaml"
+    doc = json.loads(cli("tolerance", path, "--samples", "64", "--seed", "3", "--json").stdout)
+    py = spheredrive.Problem.from_file(path).tolerance(samples=64, seed=3)
+    assert py.pop("elapsed_s") >= 0 and doc.pop("elapsed_s") >= 0
+    close(py, doc)
+
+
+def test_tolerance_without_tolerances():
+    with pytest.raises(ValueError, match="no `tolerances:` section"):
+        spheredrive.Problem.from_file(ROOT / "problems" / "paper.yaml").tolerance(samples=10)
+
+
 def test_optimize_progress_goes_to_stderr(capsys):
     spheredrive.Problem.from_file(ROOT / "problems" / "design-paper-holder.yaml").optimize(seed=1, progress=True)
     assert re.search(r"optimize: \d+ evaluations in [\d.]+ s\n$", capsys.readouterr().err)

@@ -3,8 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Subcommand, ValueEnum};
-use spheredrive::export::mjcf::{MjcfSettings, Regime, export};
-use spheredrive::{Kinematics, Simulation};
+use spheredrive::export::mjcf::{MjcfSettings, Regime};
+use spheredrive::export::problem::{ProblemExportError, problem_mjcf};
 
 use super::Failure;
 use super::io::{layouts_of, load, out, write_atomic};
@@ -60,32 +60,18 @@ fn mjcf(
     candidate: Option<&str>,
     scale: f64,
 ) -> Result<String, Failure> {
-    let shown = file.display();
     let problem = load(file)?;
-    let layouts = layouts_of(&problem, file)?;
-    let named = match candidate {
-        None => layouts.first(),
-        Some(c) => layouts.find(c).ok_or_else(|| {
-            let names: Vec<&str> = layouts.iter().map(|l| l.name.as_str()).collect();
-            Failure::Input(format!("{shown}: --candidate `{c}` is not in the file; it has {}", names.join(", ")))
-        })?,
-    };
-    let count = problem.commands.len();
-    if command >= count {
-        return Err(Failure::Input(format!(
-            "{shown}: --command {command}: the file has {count} commands (0 to {})",
-            count.max(1) - 1
-        )));
-    }
-    let kin = Kinematics::new(&named.layout);
-    let sim =
-        Simulation::run(&kin, &problem.commands, problem.model).map_err(|e| Failure::Other(format!("{shown}: {e}")))?;
+    layouts_of(&problem, file)?;
     let regime = match regime {
         RegimeArg::Dry => Regime::Dry,
         RegimeArg::Viscous => Regime::Viscous,
     };
     let settings = MjcfSettings { regime, ..MjcfSettings::default() };
-    let title = format!("{} / {} / command {command}", problem.name, named.name);
-    let speeds: Vec<f64> = sim.roller_speeds(command).iter().map(|v| v * scale).collect();
-    export(&title, &named.layout, &speeds, &settings).map_err(|e| Failure::Input(format!("{shown}: {e}")))
+    problem_mjcf(&problem, command, candidate, &settings, scale).map_err(|e| {
+        let message = format!("{}: {e}", file.display());
+        match e {
+            ProblemExportError::Simulation(_) => Failure::Other(message),
+            _ => Failure::Input(message),
+        }
+    })
 }

@@ -93,17 +93,7 @@ fn write_stored(
     dir: Option<&OutDir>,
     stem: &str,
 ) -> Result<(), Failure> {
-    let objects: Vec<_> = layouts
-        .iter()
-        .zip(kins)
-        .zip(sims)
-        .map(|((named, kin), sim)| report::simulation_json(&named.name, &problem.model, &named.layout, kin, sim))
-        .collect();
-    let from_candidates = problem.layouts().is_ok_and(|l| l.from_candidates);
-    let json = match objects.first() {
-        Some(first) if !from_candidates => to_json(first)?,
-        _ => to_json(&serde_json::json!({ "candidates": objects }))?,
-    };
+    let json = to_json(&report::simulation_document(problem, &problem.model, layouts, kins, sims))?;
     if output.json {
         out(&format!("{json}\n"))?;
     }

@@ -13,7 +13,11 @@ use crate::geometry::{Layout, reported_degrees};
 use crate::metrics::Summary;
 use crate::model::Model;
 use crate::names::Keyword;
-use crate::tolerance::{Analysis, Axis, Quantity, Sensitivity, Spread, SummarySpread, Tolerances, deviate, deviations};
+use crate::problem::{NamedLayout, NoLayouts, Problem};
+use crate::tolerance::{
+    Analysis, AnalysisError, Axis, Quantity, Sensitivity, Settings, Spread, SummarySpread, Tolerances, analyze,
+    deviate, deviations,
+};
 
 /// One contact's bounds or deviations as written in JSON: angles in degrees, the weight
 /// relative (0.2 = 20 %).
@@ -549,4 +553,72 @@ pub fn tolerance_document(title: &str, model: &Model, samples: usize, seed: u64,
 fn capitalised(s: &str) -> String {
     let mut c = s.chars();
     c.next().map_or_else(String::new, |f| f.to_uppercase().chain(c).collect())
+}
+
+/// Every layout of a problem analysed under its tolerance box (the layouts without a box of
+/// their own under a zero box), in file order: what `spheredrive tolerance` reports.
+#[derive(Debug, Clone)]
+pub struct ProblemAnalysis {
+    /// The layouts, in file order.
+    pub layouts: Vec<NamedLayout>,
+    /// Each layout's box.
+    pub boxes: Vec<Tolerances>,
+    /// Each layout's analysis.
+    pub analyses: Vec<Analysis>,
+}
+
+/// Why a problem's tolerance analysis could not be run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ProblemAnalysisError {
+    /// A design-only file.
+    #[error(transparent)]
+    NoLayouts(#[from] NoLayouts),
+    /// No layout has a tolerance box.
+    #[error(
+        "no `tolerances:` section and no contact with its own `tolerances:`; add one, e.g. `tolerances: {{elevation: 1, tilt: 2, weight: 0.2}}` (± degrees, ± relative)"
+    )]
+    NoTolerances,
+    /// The analysis of one layout failed.
+    #[error("{layout}: {error}")]
+    Failed {
+        /// The layout's name.
+        layout: String,
+        /// What failed.
+        error: AnalysisError,
+    },
+}
+
+impl ProblemAnalysis {
+    /// Analyses every layout of `problem`; `progress` is told the layout's name and the
+    /// evaluation count now and then.
+    pub fn run(
+        problem: &Problem,
+        settings: Settings,
+        progress: &(dyn Fn(&str, usize) + Sync),
+    ) -> Result<Self, ProblemAnalysisError> {
+        let layouts: Vec<NamedLayout> = problem.layouts()?.iter().cloned().collect();
+        if layouts.iter().all(|l| l.tolerances.is_none()) {
+            return Err(ProblemAnalysisError::NoTolerances);
+        }
+        let boxes: Vec<Tolerances> =
+            layouts.iter().map(|l| l.tolerances.clone().unwrap_or_else(|| Tolerances::zero(l.layout.len()))).collect();
+        let mut analyses = Vec::with_capacity(layouts.len());
+        for (named, tolerances) in layouts.iter().zip(&boxes) {
+            let tick = |n: usize| progress(&named.name, n);
+            let analysis = analyze(&named.layout, tolerances, &problem.commands, problem.model, settings, &tick)
+                .map_err(|error| ProblemAnalysisError::Failed { layout: named.name.clone(), error })?;
+            analyses.push(analysis);
+        }
+        Ok(ProblemAnalysis { layouts, boxes, analyses })
+    }
+
+    /// The layouts with their boxes and analyses, for the documents of this module.
+    pub fn analysed(&self) -> Vec<Analysed<'_>> {
+        self.layouts
+            .iter()
+            .zip(&self.boxes)
+            .zip(&self.analyses)
+            .map(|((n, t), a)| Analysed { name: &n.name, layout: &n.layout, tolerances: t, analysis: a })
+            .collect()
+    }
 }

@@ -22,7 +22,7 @@ pub mod sensitivity;
 pub mod stats;
 pub mod worst;
 
-pub use analysis::{Analysis, Settings, analyze};
+pub use analysis::{Analysis, AnalysisError, Settings, analyze};
 pub use bounds::{Axis, Bounds, Distribution, Quantity, ToleranceError, Tolerances};
 pub use deviation::{RollerDeviation, deviate, deviations, samples, vertices};
 pub use sensitivity::{Sensitivity, sensitivities};
