@@ -466,7 +466,8 @@ fn text_output_names_what_it_shows() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("other distinct candidates (peak-slip; lower is better):"), "{text}");
     let runner = text.lines().find(|l| l.contains("elevation") && l.contains(", tilt ")).expect("runners-up by name");
-    assert!(runner.trim_start().split("  ").nth(1).unwrap().starts_with("elevation "), "{runner}");
+    let fields: Vec<&str> = runner.trim_start().split("  ").collect();
+    assert!(fields[1].starts_with("transmission 1.0000") && fields[2].starts_with("elevation "), "{runner}");
     assert!(text.contains("converged (spread of the simplex's costs below 1e-13)"), "{text}");
     let inv = bin().args(["inverse", &problem("holder-exact.yaml")]).output().unwrap();
     let inv = String::from_utf8_lossy(&inv.stdout);

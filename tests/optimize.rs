@@ -124,3 +124,55 @@ fn the_same_seed_gives_the_same_result() {
     let other = optimize(&design(&text.replace("seed: 7", "seed: 8")), &|_| {}).unwrap();
     assert_ne!(a.best.params, other.best.params, "the seed matters");
 }
+
+/// The symmetric holder at elevation 20° under dry friction and the `tangent` rule, tilt free in
+/// `tilt`, over 12 headings (small, for a quick test).
+fn dry_holder(tilt: &str, constraints: &str) -> Design {
+    design(&format!(
+        "sphere: {{radius: 0.1}}\nmodel: {{slip: coulomb, drive: tangent}}\ncommands: {{speed: 1.0, headings: {{count: 12}}}}\n\
+         design:\n  symmetric: {{count: 3, azimuth: 30, elevation: 20, tilt: {tilt}}}\n  constraints: {{holding: [20, 60]{constraints}}}\n\
+         \x20 solver: {{method: particle-swarm, iterations: 12, population: 10, restarts: 1, seed: 1}}\n"
+    ))
+}
+
+/// Smallest achieved / commanded travel speed of a layout over the design's commands, from
+/// a fresh simulation's per-command speeds (not from the search's summary).
+fn lowest_transmission(d: &Design, e: &Evaluation) -> f64 {
+    let sim = spheredrive::Simulation::run(&spheredrive::Kinematics::new(&e.layout), &d.commands, d.model).unwrap();
+    (0..sim.len()).map(|k| sim.velocity(k).norm() / 1.0).fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn slip_ratio_objectives_need_half_the_commanded_speed_by_default() {
+    use spheredrive::design::{DEFAULT_MIN_TRANSMISSION, DesignWarning};
+    // Over tilts in [-90, -40] every layout with tilt below about -45° lags: the slip ratio is
+    // lowest where the ball hardly moves (tilt near -89°, transmission < 0.01).
+    let standing = dry_holder("[-90, -40]", ", min_transmission: 0");
+    assert_eq!(standing.constraints.min_transmission, Some(0.0));
+    let r = optimize(&standing, &|_| {}).unwrap();
+    assert!(r.best.feasible());
+    let t = lowest_transmission(&standing, &r.best);
+    assert!(t < 0.05, "with min_transmission: 0 the optimum stands still; transmission {t}");
+    let warned = standing.warnings(&r.best);
+    assert!(matches!(warned[..], [DesignWarning::LowTransmission { achieved, .. }] if (achieved - t).abs() < 1e-9));
+    // The same search without the setting: the default keeps the ball moving.
+    let moving = dry_holder("[-90, -40]", "");
+    assert_eq!(moving.constraints.min_transmission, Some(DEFAULT_MIN_TRANSMISSION));
+    let m = optimize(&moving, &|_| {}).unwrap();
+    assert!(m.best.feasible());
+    let t = lowest_transmission(&moving, &m.best);
+    assert!(t >= DEFAULT_MIN_TRANSMISSION - 1e-9, "default constraint: transmission {t}");
+    assert!(m.best.objective >= r.best.objective - 1e-12, "the relaxed search cannot do worse");
+    // Over the whole tilt range the default-constrained optimum travels at the commanded speed.
+    let full = dry_holder("[-90, 90]", "");
+    let f = optimize(&full, &|_| {}).unwrap();
+    assert!(lowest_transmission(&full, &f.best) >= DEFAULT_MIN_TRANSMISSION);
+}
+
+#[test]
+fn the_condition_objective_has_no_default_transmission() {
+    let d = design(&format!(
+        "{HEAD}design:\n  symmetric: {{count: 3, azimuth: 30, elevation: [20, 60], tilt: 0}}\n  objective: condition\n"
+    ));
+    assert_eq!(d.constraints.min_transmission, None);
+}

@@ -9,7 +9,7 @@ use spheredrive::design::search::{DesignResult, optimize};
 use spheredrive::design::{Design, Evaluation, Sweepable};
 use spheredrive::report::figures::Run;
 use spheredrive::report::pages::{self, Found, SearchFigures, SweepCurve};
-use spheredrive::report::text::{fixed, parameters};
+use spheredrive::report::text::{fixed, fmt_opt, parameters};
 use spheredrive::report::{self, DesignJson, ProblemJson, ProblemText, number};
 use spheredrive::{Keyword, Kinematics, Layout, Simulation};
 
@@ -93,7 +93,11 @@ impl Search<'_> {
     fn single(&self) -> Result<(), Failure> {
         let design = self.design;
         let (result, elapsed) = search(design, self.show)?;
-        let json = to_json(&report::optimize_json(self.name, design, &result, elapsed))?;
+        let doc = report::optimize_json(self.name, design, &result, elapsed);
+        for w in &doc.warnings {
+            eprintln!("warning: {}: {w}", self.source.display());
+        }
+        let json = to_json(&doc)?;
         if self.output.json {
             out(&format!("{json}\n"))?;
         } else {
@@ -152,10 +156,9 @@ impl Search<'_> {
 
     fn swept(&self, parameter: Sweepable, values: &[f64]) -> Result<(), Failure> {
         let start = Instant::now();
-        let warnings = inactive(self.design, parameter, values);
-        for w in &warnings {
-            eprintln!("warning: {w}");
-        }
+        let mut warnings = inactive(self.design, parameter, values);
+        let say = |list: &[String]| list.iter().for_each(|w| eprintln!("warning: {w}"));
+        say(&warnings);
         let designs: Vec<Design> = values
             .iter()
             .map(|&v| {
@@ -168,6 +171,17 @@ impl Search<'_> {
         for d in &designs {
             results.push(search(d, self.show)?.0);
         }
+        let lagging: Vec<String> = values
+            .iter()
+            .zip(&designs)
+            .zip(&results)
+            .flat_map(|((v, d), r)| {
+                let at = format!("{}={}", parameter.name(), number(*v));
+                d.warnings(&r.best).into_iter().map(move |w| format!("{at}: {w}"))
+            })
+            .collect();
+        say(&lagging);
+        warnings.extend(lagging);
         let points = values
             .iter()
             .zip(&designs)
@@ -246,11 +260,19 @@ fn found<'a>(
 /// The sweep's text table, with the violated constraints of each infeasible point.
 fn sweep_text(doc: &SweepJson, designs: &[Design], results: &[DesignResult]) -> String {
     let mut text = format!("== {}: best {} against {}\n", doc.name, doc.objective, doc.parameter);
-    text.push_str(&format!("   {:>16}  {:>10}  feasible  free parameters\n", doc.parameter, doc.objective));
+    text.push_str(&format!(
+        "   {:>16}  {:>10}  {:>12}  feasible  free parameters\n",
+        doc.parameter, doc.objective, "transmission"
+    ));
     for ((p, d), r) in doc.points.iter().zip(designs).zip(results) {
         let state = if p.feasible { "yes" } else { "no " };
         let params = parameters(d, &r.best.params);
-        text.push_str(&format!("   {:>16}  {:>10}  {state}       {params}\n", number(p.value), fixed(p.objective, 6)));
+        let t = fmt_opt(r.best.summary.as_ref().and_then(|s| s.min_transmission), 4);
+        text.push_str(&format!(
+            "   {:>16}  {:>10}  {t:>12}  {state}       {params}\n",
+            number(p.value),
+            fixed(p.objective, 6)
+        ));
         for v in d.violations(&r.best.layout, r.best.summary.as_ref()) {
             text.push_str(&format!("   {:>16}  no feasible layout: the closest violates {v}\n", ""));
         }

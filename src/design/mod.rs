@@ -9,6 +9,8 @@
 pub mod robust;
 pub mod search;
 
+use std::fmt;
+
 use serde::Serialize;
 
 use crate::commands::CommandSet;
@@ -78,6 +80,25 @@ pub struct Constraints {
     pub min_separation: Option<f64>,
     /// Smallest achieved / commanded speed over the commands.
     pub min_transmission: Option<f64>,
+}
+
+/// The `min_transmission` of a slip-ratio objective when the file gives none
+/// (docs/problem-files.md, "Design"): slip divided by the commanded speed rewards a layout
+/// whose rollers turn while the ball stands still, so the ball must make at least half the
+/// commanded speed. `min_transmission: 0` turns it off.
+pub const DEFAULT_MIN_TRANSMISSION: f64 = 0.5;
+
+/// Below this transmission `optimize` warns that the best layout lags the commanded motion.
+pub const WARN_TRANSMISSION: f64 = 0.9;
+
+impl Constraints {
+    /// These constraints with the defaults an objective implies: `min_transmission`
+    /// [`DEFAULT_MIN_TRANSMISSION`] for the slip-ratio objectives when it was not given.
+    pub fn defaulted(self, objective: Objective) -> Self {
+        let slip_ratio = objective != Objective::Condition;
+        let default = slip_ratio.then_some(DEFAULT_MIN_TRANSMISSION);
+        Constraints { min_transmission: self.min_transmission.or(default), ..self }
+    }
 }
 
 keywords! {
@@ -239,6 +260,33 @@ impl Evaluation {
     }
 }
 
+/// Something about a search's best layout that the user should know although it is feasible.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DesignWarning {
+    /// The smallest transmission ‖V‖/|V_d| is below [`WARN_TRANSMISSION`] under a slip-ratio
+    /// objective: the ball lags the commanded motion, and the slip ratio rewards that.
+    LowTransmission { achieved: f64, constraint: Option<f64> },
+}
+
+impl fmt::Display for DesignWarning {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        match *self {
+            DesignWarning::LowTransmission { achieved, constraint } => {
+                let limit = match constraint {
+                    Some(min) if min > 0.0 => format!("constraints.min_transmission is {min}"),
+                    _ => "constraints.min_transmission is off".to_string(),
+                };
+                write!(
+                    f,
+                    "the best layout's transmission is {achieved:.4} (< {WARN_TRANSMISSION}): the ball travels at \
+                     {:.1} % of the commanded speed, and the slip ratio rewards a ball that lags; {limit}",
+                    100.0 * achieved
+                )
+            }
+        }
+    }
+}
+
 /// One constraint a layout violates, with what was found (docs/models.md, "Design
 /// optimisation"); angles in radians.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -331,8 +379,8 @@ impl Violation {
     }
 }
 
-impl std::fmt::Display for Violation {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl fmt::Display for Violation {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
         let deg = |x: f64| format!("{:.2}°", x.to_degrees() + 0.0);
         let by = self.amount();
         match *self {
@@ -411,6 +459,18 @@ impl Design {
             out.push(Violation::Rank { rank: s.rank });
         }
         out
+    }
+
+    /// What the user should know about a layout this design found: a slip-ratio objective
+    /// with transmission below [`WARN_TRANSMISSION`].
+    pub fn warnings(&self, e: &Evaluation) -> Vec<DesignWarning> {
+        let low = e.summary.as_ref().and_then(|s| s.min_transmission).filter(|t| *t < WARN_TRANSMISSION);
+        match low {
+            Some(achieved) if self.objective != Objective::Condition => {
+                vec![DesignWarning::LowTransmission { achieved, constraint: self.constraints.min_transmission }]
+            }
+            _ => Vec::new(),
+        }
     }
 
     /// Bounds [lo, hi] of the free parameters, in template order (azimuth, elevation, tilt).

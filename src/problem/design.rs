@@ -53,10 +53,11 @@ pub fn validate(spec: &Spanned<DesignSpec>) -> Result<DesignParts, ProblemError>
             Template::Symmetric { count, first }
         }
     };
-    let constraints = constraints(d.constraints.as_ref())?;
+    let objective = objective(d.objective.as_ref())?;
+    let constraints = constraints(d.constraints.as_ref())?.defaulted(objective);
     let solver = solver(d.solver.as_ref())?;
     let robust = robust(spec, &template, &constraints, solver.seed)?;
-    Ok(DesignParts { template, constraints, objective: objective(d.objective.as_ref())?, solver, robust })
+    Ok(DesignParts { template, constraints, objective, solver, robust })
 }
 
 /// `design.robust` with `design.tolerances` (and `design.rollers[i].tolerances`): each needs

@@ -335,6 +335,9 @@ pub struct OptimizeJson {
     pub elapsed_s: f64,
     pub feasible: bool,
     pub solver: SolverJson,
+    /// What the user should know about `best` although it is feasible (e.g. a transmission
+    /// below 0.9 under a slip-ratio objective); empty when nothing.
+    pub warnings: Vec<String>,
 }
 
 /// Builds the `optimize` JSON of one search.
@@ -350,6 +353,7 @@ pub fn optimize_json(name: &str, design: &Design, result: &DesignResult, elapsed
         elapsed_s,
         feasible: result.best.feasible(),
         solver: SolverJson { settings: design.solver, status: result.status.clone() },
+        warnings: design.warnings(&result.best).iter().map(ToString::to_string).collect(),
     }
 }
 

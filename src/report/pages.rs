@@ -211,7 +211,7 @@ pub fn comparison_table(cmp: &Comparison, wide: bool) -> String {
     let mut out = text_table(&head, &rows);
     if !wide {
         out.push_str(&format!(
-            "(slip and speed in m/s; holding and tilt in degrees, min..max over the contacts;\n {} is the score ranked by, lower is better; --wide or --json for every column)\n",
+            "(slip in m/s; transmission: smallest achieved / commanded speed; holding and tilt in degrees,\n min..max over the contacts; {} is the score ranked by, lower is better; --wide or --json for every column)\n",
             cmp.ranked_by
         ));
     }
@@ -247,7 +247,7 @@ fn narrow_rows(cmp: &Comparison) -> (Vec<String>, Vec<Vec<String>>) {
         cmp.ranked_by,
         "peak slip",
         "rms slip",
-        "min speed",
+        "transmission",
         "holding",
         "tilt",
         "constraints",
@@ -273,7 +273,7 @@ fn narrow_rows(cmp: &Comparison) -> (Vec<String>, Vec<Vec<String>>) {
                 opt(Some(e.score), 4),
                 fixed(s.peak_slip, 4),
                 fixed(s.rms_slip, 4),
-                fixed(s.min_speed, 4),
+                opt(s.min_transmission, 4),
                 span(&e.layout, |r| r.elevation),
                 span(&e.layout, |r| r.tilt),
                 constraints,

@@ -13,7 +13,8 @@ use crate::noslip::slip_free;
 use crate::paper::PatternResult;
 use crate::simulation::Simulation;
 
-fn fmt_opt(x: Option<f64>, digits: usize) -> String {
+/// `x` with `digits` decimals, `-` when there is none.
+pub fn fmt_opt(x: Option<f64>, digits: usize) -> String {
     x.map_or_else(|| "-".to_string(), |v| fixed(v, digits))
 }
 
@@ -278,7 +279,9 @@ pub fn optimize_text(name: &str, design: &Design, result: &DesignResult, elapsed
         for c in &result.candidates[1..] {
             let state = if c.feasible() { "" } else { " (infeasible)" };
             let robust = c.robust_objective.map_or(String::new(), |r| format!(" (robust {r:.6})"));
-            writeln!(out, "     {:.6}{robust}{state}  {}", c.objective, parameters(design, &c.params)).unwrap();
+            let t = fmt_opt(c.summary.as_ref().and_then(|s| s.min_transmission), 4);
+            let params = parameters(design, &c.params);
+            writeln!(out, "     {:.6}{robust}{state}  transmission {t}  {params}", c.objective).unwrap();
         }
     }
     out
