@@ -8,7 +8,7 @@ use crate::commands::{CommandSet, WantedMotion};
 use crate::geometry::degrees_in_circle;
 use crate::metrics::{SlipExtrema, SlipStats, Summary, continuous};
 use crate::model::{
-    DrivePolicy, Forward, Infeasibility, Kinematics, LinearResponse, Model, SlipLaw, SlipModel, SolveFailure,
+    DrivePolicy, Forward, Infeasibility, Kinematics, LinearResponse, Model, SlipLaw, SlipModel, SolveFailure, WarmStart,
 };
 
 /// What one command did.
@@ -74,6 +74,8 @@ pub struct CommandEvaluator<'a> {
     slips: Vec<Vector3<f64>>,
     forces: Vec<Vector3<f64>>,
     sticking: Vec<bool>,
+    /// What each forward solve leaves for the next (commands in order are close headings).
+    warm: WarmStart,
 }
 
 impl<'a> CommandEvaluator<'a> {
@@ -98,7 +100,14 @@ impl<'a> CommandEvaluator<'a> {
             slips: zeros.clone(),
             forces: zeros,
             sticking: vec![false; n],
+            warm: WarmStart::default(),
         }
+    }
+
+    /// Forward solves so far whose fast answer was not certified (dry friction), answered by
+    /// the law's fallback instead.
+    pub fn fallbacks(&self) -> usize {
+        self.warm.fallbacks
     }
 
     /// One wanted motion.
@@ -182,7 +191,7 @@ impl<'a> CommandEvaluator<'a> {
     /// The law's forward solve for speeds `v` into the slip (and force and sticking)
     /// buffers; returns ω and whether forces were computed.
     fn forward(&mut self, v: &[f64]) -> Result<(Vector3<f64>, bool), SolveFailure> {
-        let forward = self.law.forward(self.kin, v)?;
+        let forward = self.law.forward_warm(self.kin, v, &mut self.warm)?;
         let omega = forward.omega();
         for ((s, c), &vi) in self.slips.iter_mut().zip(self.kin.contacts()).zip(v) {
             *s = c.slip(&omega, vi);

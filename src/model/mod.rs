@@ -114,6 +114,18 @@ pub struct Equilibrium {
     pub iterations: u32,
 }
 
+/// What one forward solve leaves for the next of a sweep, and what the sweep's solves needed.
+/// Under dry friction: the last answer's sticking set, from which the next solve starts (close
+/// headings share it), and how many answers came from the cone-program fallback. The other
+/// laws keep nothing.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct WarmStart {
+    /// The last answer's sticking set, by contact; empty for a cold start.
+    pub active: Vec<bool>,
+    /// Solves whose fast answer was not certified and came from the fallback instead.
+    pub fallbacks: usize,
+}
+
 /// What a forward solve gives.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Forward {
@@ -195,6 +207,13 @@ pub trait SlipLaw {
     /// contact forces where the law computes them.
     fn forward(&self, kin: &Kinematics, v: &[f64]) -> Result<Forward, SolveFailure>;
 
+    /// [`SlipLaw::forward`] as one solve of a sweep: `warm` carries what the previous solve
+    /// left and collects what this one needed. Laws that keep nothing ignore it.
+    fn forward_warm(&self, kin: &Kinematics, v: &[f64], warm: &mut WarmStart) -> Result<Forward, SolveFailure> {
+        let _ = warm;
+        self.forward(kin, v)
+    }
+
     /// Inverse at a fixed spin: roller speeds whose equilibrium is `omega_d`, dissipating least.
     fn hold(&self, kin: &Kinematics, omega_d: &Vector3<f64>) -> Result<Hold, Infeasibility>;
 
@@ -228,6 +247,10 @@ impl SlipModel {
 impl SlipLaw for SlipModel {
     fn forward(&self, kin: &Kinematics, v: &[f64]) -> Result<Forward, SolveFailure> {
         self.law().forward(kin, v)
+    }
+
+    fn forward_warm(&self, kin: &Kinematics, v: &[f64], warm: &mut WarmStart) -> Result<Forward, SolveFailure> {
+        self.law().forward_warm(kin, v, warm)
     }
 
     fn hold(&self, kin: &Kinematics, omega_d: &Vector3<f64>) -> Result<Hold, Infeasibility> {

@@ -1,20 +1,22 @@
 //! Dry (Coulomb) friction (docs/models.md, "Coulomb"): ω = argmin Σ c_i ‖Π_i ζ_i(ω)‖, the
-//! power-dissipation principle. The forward solve is a second-order cone program (clarabel):
+//! power-dissipation principle.
 //!
-//! minimise Σ c_i t_i over (ω, t) subject to ‖(d_i, l_i)‖ ≤ t_i, where
-//! d_i = −r⟨η_i, ω⟩ − v_i (drive part) and l_i = r⟨e_i, ω⟩ (lateral part, rollers only).
-//!
-//! The cone duals are the friction forces on the sphere, F_i = z_d e_i + z_l η_i, with
-//! ‖F_i‖ ≤ c_i, = c_i and F_i = −c_i ζ_i / ‖ζ_i‖ where the contact slides, and Σ q_i × F_i = 0.
-//! The inverse (the `exact` drive) is in [`hold`].
+//! The forward solve is an active-set Newton method on the three components of ω
+//! ([`active_set`]), warm-started in a sweep from the previous command's sticking set, whose
+//! every answer is checked against the optimality conditions ([`certificate`]): sliding
+//! contacts carry c_i along −ζ_i/‖ζ_i‖, sticking ones a force inside their disc, and the net
+//! friction torque Σ q_i × F_i is zero. An answer that fails is replaced by the second-order
+//! cone program ([`cone`], clarabel), and counted. The inverse (the `exact` drive) is in
+//! [`hold`].
 
+pub mod active_set;
+pub mod certificate;
+pub mod cone;
 pub mod hold;
 
-use clarabel::solver::SupportedConeT;
 use nalgebra::Vector3;
 
-use super::socp::{self, solve_linear_cone};
-use super::{Equilibrium, Forward, Hold, Infeasibility, Kinematics, SlipLaw, SolveFailure};
+use super::{Equilibrium, Forward, Hold, Infeasibility, Kinematics, SlipLaw, SolveFailure, WarmStart};
 
 /// A contact slower than this fraction of the speed scale (roller speeds, r‖ω‖) sticks.
 pub const STICK_TOL: f64 = 1e-6;
@@ -28,6 +30,10 @@ impl SlipLaw for Coulomb {
         solve(kin, v).map(Forward::Friction)
     }
 
+    fn forward_warm(&self, kin: &Kinematics, v: &[f64], warm: &mut WarmStart) -> Result<Forward, SolveFailure> {
+        solve_warm(kin, v, warm).map(Forward::Friction)
+    }
+
     fn hold(&self, kin: &Kinematics, omega_d: &Vector3<f64>) -> Result<Hold, Infeasibility> {
         hold::hold(kin, omega_d)
     }
@@ -37,78 +43,25 @@ impl SlipLaw for Coulomb {
     }
 }
 
-/// One cone row block: which contact, and whether it has a lateral row.
-struct Cone {
-    contact: usize,
-    lateral: bool,
-}
-
-/// Solves the Coulomb equilibrium for roller speeds `v` (one per contact).
+/// The Coulomb equilibrium for roller speeds `v` (one per contact), from a cold start: the
+/// active-set answer when it is certified, else the cone program's.
 pub fn solve(kin: &Kinematics, v: &[f64]) -> Result<Equilibrium, SolveFailure> {
-    let r = kin.radius();
-    let contacts = kin.contacts();
-    let cones: Vec<Cone> = kin.frictional().map(|(i, c)| Cone { contact: i, lateral: c.has_lateral() }).collect();
-    let n = 3 + cones.len();
-    if cones.is_empty() {
-        let zero = vec![Vector3::zeros(); contacts.len()];
-        return Ok(Equilibrium {
-            omega: Vector3::zeros(),
-            forces: zero,
-            sticking: vec![false; contacts.len()],
-            iterations: 0,
-        });
-    }
-    // Dense columns of A (rows: t, d, [l] per cone) and b.
-    let mut columns: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
-    let mut b = Vec::new();
-    let mut specs = Vec::new();
-    for (k, cone) in cones.iter().enumerate() {
-        let c = &contacts[cone.contact];
-        let row = b.len();
-        columns[3 + k].push((row, -1.0));
-        b.push(0.0);
-        for (col, x) in columns.iter_mut().zip(c.frame.axis.iter()) {
-            col.push((row + 1, r * x));
-        }
-        b.push(-v[cone.contact]);
-        if cone.lateral {
-            for (col, x) in columns.iter_mut().zip(c.frame.surface.iter()) {
-                col.push((row + 2, -r * x));
-            }
-            b.push(0.0);
-        }
-        specs.push(SupportedConeT::SecondOrderConeT(if cone.lateral { 3 } else { 2 }));
-    }
-    let mut q = vec![0.0; n];
-    for (k, cone) in cones.iter().enumerate() {
-        q[3 + k] = contacts[cone.contact].weight;
-    }
-    let sol = solve_linear_cone(&q, &columns, &b, &specs, 100)?;
-    if !socp::solved(sol.status) {
-        return Err(SolveFailure::Stopped(sol.status));
-    }
-    let mut omega = Vector3::new(sol.x[0], sol.x[1], sol.x[2]);
-    // The objective is flat along undetermined directions: report the minimum-norm ω.
-    for u in kin.undetermined_directions() {
-        omega -= u * u.dot(&omega);
-    }
-    let mut forces = vec![Vector3::zeros(); contacts.len()];
-    let mut row = 0;
-    for cone in &cones {
-        let f = &contacts[cone.contact].frame;
-        let lateral = if cone.lateral { sol.z[row + 2] } else { 0.0 };
-        forces[cone.contact] = f.surface * sol.z[row + 1] + f.axis * lateral;
-        row += if cone.lateral { 3 } else { 2 };
-    }
-    let scale = v.iter().fold(r * omega.norm(), |m, x| m.max(x.abs())).max(f64::MIN_POSITIVE);
-    let sticking = contacts
-        .iter()
-        .zip(v)
-        .map(|(c, vi)| c.is_driven() && c.slip(&omega, *vi).norm() <= STICK_TOL * scale)
-        .collect();
-    Ok(Equilibrium { omega, forces, sticking, iterations: sol.iterations })
+    solve_warm(kin, v, &mut WarmStart::default())
 }
 
+/// [`solve`] warm-started from `warm`'s sticking set, which it replaces by the answer's; a
+/// fallback to the cone program adds one to `warm.fallbacks`.
+pub fn solve_warm(kin: &Kinematics, v: &[f64], warm: &mut WarmStart) -> Result<Equilibrium, SolveFailure> {
+    match active_set::solve(kin, v, &mut warm.active) {
+        Ok(e) => Ok(e),
+        Err(_) => {
+            warm.fallbacks += 1;
+            let e = cone::solve(kin, v)?;
+            warm.active.clone_from(&e.sticking);
+            Ok(e)
+        }
+    }
+}
 #[cfg(test)]
 mod tests {
     use super::*;
