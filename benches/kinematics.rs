@@ -42,12 +42,35 @@ fn single_command(c: &mut Criterion) {
     });
 }
 
+/// An irregular 8-roller layout (azimuths 45° apart, elevations 20°/40°, tilts 0-105°).
+fn eight_rollers() -> Layout {
+    let rollers = (0..8)
+        .map(|i| {
+            let i = f64::from(i);
+            let elevation = if i % 2.0 == 0.0 { 20f64 } else { 40.0 };
+            Roller::new((45.0 * i).to_radians(), elevation.to_radians(), (15.0 * i).to_radians())
+        })
+        .collect();
+    Layout::new(0.1, rollers)
+}
+
 fn dry_friction(c: &mut Criterion) {
     let layout = pattern_iv();
     let kin = Kinematics::new(&layout);
     let v = [-0.5, -0.5, 1.0];
-    c.bench_function("coulomb: one solve, 3 rollers (clarabel)", |b| {
+    c.bench_function("coulomb: one solve, 3 rollers (active set, certified)", |b| {
         b.iter(|| coulomb::solve(&kin, black_box(&v)).unwrap())
+    });
+    c.bench_function("coulomb: one solve, 3 rollers (clarabel)", |b| {
+        b.iter(|| coulomb::cone::solve(&kin, black_box(&v)).unwrap())
+    });
+    let kin8 = Kinematics::new(&eight_rollers());
+    let v8: Vec<f64> = (0..8).map(|i| (0.7 * i as f64 + 0.3).sin()).collect();
+    c.bench_function("coulomb: one solve, 8 rollers (active set, certified)", |b| {
+        b.iter(|| coulomb::solve(&kin8, black_box(&v8)).unwrap())
+    });
+    c.bench_function("coulomb: one solve, 8 rollers (clarabel)", |b| {
+        b.iter(|| coulomb::cone::solve(&kin8, black_box(&v8)).unwrap())
     });
     c.bench_function("creep: one solve, 3 rollers, s = 0.05 m/s (Newton)", |b| {
         b.iter(|| creep::solve(&kin, black_box(&v), 0.05).unwrap())
@@ -58,8 +81,7 @@ fn dry_friction(c: &mut Criterion) {
     let commands = CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360);
     let model = Model { slip: SlipModel::Coulomb, ..Model::default() };
     let mut group = c.benchmark_group("coulomb sweep");
-    group.sample_size(10);
-    group.bench_function("360 headings, 3 rollers", |b| {
+    group.bench_function("360 headings, 3 rollers (tangent speeds, warm-started solves, summary)", |b| {
         b.iter(|| summarize(&kin, black_box(&commands), model).unwrap())
     });
     group.finish();

@@ -208,12 +208,13 @@ impl<'a> CommandEvaluator<'a> {
 }
 
 /// Visits every command's outcome; stops at the first solver failure (naming the command).
+/// Returns how many forward solves came from the law's fallback ([`Summary::fallbacks`]).
 pub fn for_each_command(
     kin: &Kinematics,
     commands: &CommandSet,
     model: Model,
     mut visit: impl FnMut(&Outcome),
-) -> Result<(), CommandFailure> {
+) -> Result<usize, CommandFailure> {
     let free_spin = matches!(commands, CommandSet::Motions(m) if m.free_spin);
     let mut eval = CommandEvaluator::new(kin, model, free_spin);
     let fail = |command: usize| move |failure: SolveFailure| CommandFailure { command, failure };
@@ -229,7 +230,7 @@ pub fn for_each_command(
             }
         }
     }
-    Ok(())
+    Ok(eval.fallbacks())
 }
 
 /// A solver failure at one command.
@@ -256,7 +257,7 @@ pub fn summarize(kin: &Kinematics, commands: &CommandSet, model: Model) -> Resul
         return Ok(Summary::linear(kin, &response, motions));
     }
     let mut stats = SlipStats::default();
-    for_each_command(kin, commands, model, |o| add(&mut stats, kin, o))?;
+    stats.fallbacks = for_each_command(kin, commands, model, |o| add(&mut stats, kin, o))?;
     Ok(Summary::new(kin, &stats))
 }
 
@@ -310,7 +311,7 @@ impl Simulation {
             summary: Summary::new(kin, &stats),
         };
         let mut index = 0;
-        for_each_command(kin, commands, model, |o| {
+        let fallbacks = for_each_command(kin, commands, model, |o| {
             add(&mut stats, kin, o);
             visit(o);
             index += 1;
@@ -326,6 +327,7 @@ impl Simulation {
             sim.sticking.extend_from_slice(o.sticking.unwrap_or(&[]));
             sim.misses.push(o.miss);
         })?;
+        stats.fallbacks = fallbacks;
         if let CommandSet::Motions(m) = commands
             && let Some(response) = model.slip.linear_response(kin, model.drive, m.free_spin)
             && let Some((peak_sq, ratio_peak_sq)) = continuous::exact_peak(&response, m)

@@ -6,10 +6,12 @@
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use spheredrive::commands::CommandSet;
 use spheredrive::model::coulomb::certificate::certify;
 use spheredrive::model::coulomb::{self, active_set, cone};
 use spheredrive::model::{Contact, Equilibrium, WarmStart};
-use spheredrive::{ContactKind, Kinematics, Layout, Roller};
+use spheredrive::simulation::summarize;
+use spheredrive::{ContactKind, Kinematics, Layout, Model, Roller, Simulation, SlipModel};
 
 /// The active-set solve from a cold start (no sticking set) or from `warm`.
 fn solve(kin: &Kinematics, v: &[f64], warm: Option<&[bool]>) -> Result<Equilibrium, active_set::Uncertified> {
@@ -475,4 +477,51 @@ fn the_certificate_rejects_answers_that_are_not_optimal() {
     let mut flagged = good.clone();
     flagged.sticking[0] = !flagged.sticking[0];
     assert!(certify(&kin, &v, &flagged).is_err());
+}
+
+/// A layout whose active-set answer from a cold start fails its certificate (found by the
+/// random test above): the simulation's answer is the cone program's, and `summary.fallbacks`
+/// counts it. The next command starts from the cone program's sticking set and is certified.
+#[test]
+fn an_uncertified_answer_falls_back_to_the_cone_program_and_is_counted() {
+    let contact = |azimuth, elevation, tilt, kind, weight| {
+        Roller::new(azimuth, elevation, tilt).with_kind(kind).with_weight(weight)
+    };
+    let (r, o, s) = (ContactKind::Roller, ContactKind::Omni, ContactKind::Support);
+    let layout = Layout::new(
+        0.14851651717912395,
+        vec![
+            contact(1.0432408732228466, 1.2511878794140803, 0.6692868202837815, r, 2.143706264508312),
+            contact(-1.2331405869041516, -0.3286309158178452, 0.8686882125307853, r, 1.2527847518639519),
+            contact(-0.02720970378151709, -0.850862623624009, 2.3882604234181417, s, 1.9550817554330107),
+            contact(-1.7128164049853003, 0.5608530282805162, -0.510329933749839, o, 2.5847821493420398),
+            contact(-2.0962058150571563, 1.3232158923351534, -1.8174396283273788, r, 1.4762319993211388),
+            contact(-0.4946856427202663, -1.1682925140421705, 0.751598324674947, s, 1.5400597099098279),
+            contact(-1.8099388066510742, 1.4377734481615299, 1.0076451766151888, o, 1.0741275274440356),
+        ],
+    );
+    let v = [0.0, 0.0, 0.0, -1.3151748975620858, 1.4081692489769235, 0.0, 1.9070372291283704];
+    let kin = Kinematics::new(&layout);
+    assert!(solve(&kin, &v, None).is_err(), "the active set certifies this case now: pick another");
+    let clar = coulomb(&kin, &v).unwrap();
+    let model = Model { slip: SlipModel::Coulomb, ..Model::default() };
+    let once = CommandSet::RollerSpeeds { rollers: v.len(), speeds: v.to_vec() };
+    let sim = Simulation::run(&kin, &once, model).unwrap();
+    assert_eq!(sim.summary.fallbacks, 1);
+    assert_eq!(sim.omega(0), clar.omega);
+    assert_eq!(sim.sticking(0), Some(&clar.sticking[..]));
+    assert_eq!(summarize(&kin, &once, model).unwrap().fallbacks, 1);
+    let twice = CommandSet::RollerSpeeds { rollers: v.len(), speeds: v.iter().chain(&v).copied().collect() };
+    let sim = Simulation::run(&kin, &twice, model).unwrap();
+    assert_eq!(sim.summary.fallbacks, 1);
+    let mut warm = clar.sticking.clone();
+    let second = active_set::solve(&kin, &v, &mut warm).unwrap();
+    assert_eq!(certify(&kin, &v, &second), Ok(()));
+    assert_eq!(sim.omega(1), second.omega);
+    assert!(
+        (dissipation(&kin, &v, &second.omega) - dissipation(&kin, &v, &clar.omega)).abs()
+            <= 1e-10 * dissipation(&kin, &v, &clar.omega)
+    );
+    // Under least squares nothing falls back.
+    assert_eq!(summarize(&kin, &twice, Model::default()).unwrap().fallbacks, 0);
 }

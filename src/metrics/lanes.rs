@@ -29,7 +29,7 @@ pub fn linear_stats(response: &LinearResponse, motions: &Motions) -> SlipStats {
         ratio.peak_sq = ratio_peak_sq;
     }
     let travel = travel_sums(&(response.omega_map() * scale), r, batch);
-    SlipStats { slip, ratio, travel, infeasible: infeasible(response, motions) }
+    SlipStats { slip, ratio, travel, infeasible: infeasible(response, motions), fallbacks: 0 }
 }
 
 /// Number of wanted motions the layout cannot produce under `exact`.

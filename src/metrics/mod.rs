@@ -144,6 +144,9 @@ pub struct SlipStats {
     pub travel: TravelSums,
     /// Commands the layout cannot produce under `exact` drive.
     pub infeasible: usize,
+    /// Forward solves answered by the law's fallback (dry friction: the cone program where
+    /// the active-set answer was not certified, docs/models.md, "Coulomb").
+    pub fallbacks: usize,
 }
 
 impl SlipStats {
@@ -206,6 +209,9 @@ pub struct Summary {
     pub no_slip_dimension: usize,
     /// Wanted motions the layout cannot produce (`exact` drive); 0 under `tangent`.
     pub infeasible_commands: usize,
+    /// Forward solves whose dry-friction active-set answer failed its optimality certificate
+    /// and came from the cone program instead (docs/models.md, "Coulomb"); 0 for the other laws.
+    pub fallbacks: usize,
 }
 
 impl Summary {
@@ -233,6 +239,7 @@ impl Summary {
             condition_stacked: kin.stacked_condition(),
             no_slip_dimension: no_slip_dimension(kin),
             infeasible_commands: stats.infeasible,
+            fallbacks: stats.fallbacks,
         }
     }
 
