@@ -6,7 +6,8 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use spheredrive::model::creep;
 
-use spheredrive::commands::{CommandSet, WantedMotion};
+use spheredrive::commands::{CommandSet, Headings, MotionSpec, Motions, WantedMotion};
+use spheredrive::model::DrivePolicy;
 use spheredrive::model::coulomb;
 use spheredrive::model::coulomb::hold::{hold as dry_exact, hold_free_spin as dry_free_spin};
 use spheredrive::simulation::{CommandEvaluator, summarize};
@@ -106,6 +107,23 @@ fn dry_inverse(c: &mut Criterion) {
     c.bench_function("dry exact: one heading, free spin (Pattern IV, 37°)", |b| {
         b.iter(|| dry_free_spin(&kin, black_box(&free)).unwrap())
     });
+    // A sweep under `exact`: per heading the inverse, then the forward solve of its speeds.
+    let dry_exact_model = Model { slip: SlipModel::Coulomb, drive: DrivePolicy::Exact };
+    let fixed = CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 72);
+    let free_spin = CommandSet::Motions(Motions::from_spec(MotionSpec {
+        speed: 1.0,
+        spin: None,
+        headings: Headings::Sweep { from: 0.0, to: 360.0, count: 72 },
+    }));
+    let mut group = c.benchmark_group("dry exact sweep");
+    group.sample_size(20);
+    group.bench_function("72 headings, tilt 20°, spin 0 (inverse + forward check)", |b| {
+        b.iter(|| summarize(&tilted, black_box(&fixed), dry_exact_model).unwrap())
+    });
+    group.bench_function("72 headings, Pattern IV, spin free (search + forward check)", |b| {
+        b.iter(|| summarize(&kin, black_box(&free_spin), dry_exact_model).unwrap())
+    });
+    group.finish();
     c.bench_function("creep exact: one heading, s = 0.05 m/s (tilt 20°, 37°)", |b| {
         b.iter(|| creep::hold(&tilted, black_box(&projected), 0.05).unwrap())
     });
