@@ -6,7 +6,8 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use spheredrive::model::creep;
 
-use spheredrive::commands::{CommandSet, WantedMotion};
+use spheredrive::commands::{CommandSet, Headings, MotionSpec, Motions, WantedMotion};
+use spheredrive::model::DrivePolicy;
 use spheredrive::model::coulomb;
 use spheredrive::model::coulomb::hold::{hold as dry_exact, hold_free_spin as dry_free_spin};
 use spheredrive::simulation::{CommandEvaluator, summarize};
@@ -42,12 +43,35 @@ fn single_command(c: &mut Criterion) {
     });
 }
 
+/// An irregular 8-roller layout (azimuths 45° apart, elevations 20°/40°, tilts 0-105°).
+fn eight_rollers() -> Layout {
+    let rollers = (0..8)
+        .map(|i| {
+            let i = f64::from(i);
+            let elevation = if i % 2.0 == 0.0 { 20f64 } else { 40.0 };
+            Roller::new((45.0 * i).to_radians(), elevation.to_radians(), (15.0 * i).to_radians())
+        })
+        .collect();
+    Layout::new(0.1, rollers)
+}
+
 fn dry_friction(c: &mut Criterion) {
     let layout = pattern_iv();
     let kin = Kinematics::new(&layout);
     let v = [-0.5, -0.5, 1.0];
-    c.bench_function("coulomb: one solve, 3 rollers (clarabel)", |b| {
+    c.bench_function("coulomb: one solve, 3 rollers (active set, certified)", |b| {
         b.iter(|| coulomb::solve(&kin, black_box(&v)).unwrap())
+    });
+    c.bench_function("coulomb: one solve, 3 rollers (clarabel)", |b| {
+        b.iter(|| coulomb::cone::solve(&kin, black_box(&v)).unwrap())
+    });
+    let kin8 = Kinematics::new(&eight_rollers());
+    let v8: Vec<f64> = (0..8).map(|i| (0.7 * i as f64 + 0.3).sin()).collect();
+    c.bench_function("coulomb: one solve, 8 rollers (active set, certified)", |b| {
+        b.iter(|| coulomb::solve(&kin8, black_box(&v8)).unwrap())
+    });
+    c.bench_function("coulomb: one solve, 8 rollers (clarabel)", |b| {
+        b.iter(|| coulomb::cone::solve(&kin8, black_box(&v8)).unwrap())
     });
     c.bench_function("creep: one solve, 3 rollers, s = 0.05 m/s (Newton)", |b| {
         b.iter(|| creep::solve(&kin, black_box(&v), 0.05).unwrap())
@@ -58,8 +82,7 @@ fn dry_friction(c: &mut Criterion) {
     let commands = CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360);
     let model = Model { slip: SlipModel::Coulomb, ..Model::default() };
     let mut group = c.benchmark_group("coulomb sweep");
-    group.sample_size(10);
-    group.bench_function("360 headings, 3 rollers", |b| {
+    group.bench_function("360 headings, 3 rollers (tangent speeds, warm-started solves, summary)", |b| {
         b.iter(|| summarize(&kin, black_box(&commands), model).unwrap())
     });
     group.finish();
@@ -84,6 +107,23 @@ fn dry_inverse(c: &mut Criterion) {
     c.bench_function("dry exact: one heading, free spin (Pattern IV, 37°)", |b| {
         b.iter(|| dry_free_spin(&kin, black_box(&free)).unwrap())
     });
+    // A sweep under `exact`: per heading the inverse, then the forward solve of its speeds.
+    let dry_exact_model = Model { slip: SlipModel::Coulomb, drive: DrivePolicy::Exact };
+    let fixed = CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 72);
+    let free_spin = CommandSet::Motions(Motions::from_spec(MotionSpec {
+        speed: 1.0,
+        spin: None,
+        headings: Headings::Sweep { from: 0.0, to: 360.0, count: 72 },
+    }));
+    let mut group = c.benchmark_group("dry exact sweep");
+    group.sample_size(20);
+    group.bench_function("72 headings, tilt 20°, spin 0 (inverse + forward check)", |b| {
+        b.iter(|| summarize(&tilted, black_box(&fixed), dry_exact_model).unwrap())
+    });
+    group.bench_function("72 headings, Pattern IV, spin free (search + forward check)", |b| {
+        b.iter(|| summarize(&kin, black_box(&free_spin), dry_exact_model).unwrap())
+    });
+    group.finish();
     c.bench_function("creep exact: one heading, s = 0.05 m/s (tilt 20°, 37°)", |b| {
         b.iter(|| creep::hold(&tilted, black_box(&projected), 0.05).unwrap())
     });

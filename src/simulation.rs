@@ -8,7 +8,7 @@ use crate::commands::{CommandSet, WantedMotion};
 use crate::geometry::degrees_in_circle;
 use crate::metrics::{SlipExtrema, SlipStats, Summary, continuous};
 use crate::model::{
-    DrivePolicy, Forward, Infeasibility, Kinematics, LinearResponse, Model, SlipLaw, SlipModel, SolveFailure,
+    DrivePolicy, Forward, Infeasibility, Kinematics, LinearResponse, Model, SlipLaw, SlipModel, SolveFailure, WarmStart,
 };
 
 /// What one command did.
@@ -74,6 +74,8 @@ pub struct CommandEvaluator<'a> {
     slips: Vec<Vector3<f64>>,
     forces: Vec<Vector3<f64>>,
     sticking: Vec<bool>,
+    /// What each forward solve leaves for the next (commands in order are close headings).
+    warm: WarmStart,
 }
 
 impl<'a> CommandEvaluator<'a> {
@@ -98,7 +100,14 @@ impl<'a> CommandEvaluator<'a> {
             slips: zeros.clone(),
             forces: zeros,
             sticking: vec![false; n],
+            warm: WarmStart::default(),
         }
+    }
+
+    /// Forward solves so far whose fast answer was not certified (dry friction), answered by
+    /// the law's fallback instead.
+    pub fn fallbacks(&self) -> usize {
+        self.warm.fallbacks
     }
 
     /// One wanted motion.
@@ -182,7 +191,7 @@ impl<'a> CommandEvaluator<'a> {
     /// The law's forward solve for speeds `v` into the slip (and force and sticking)
     /// buffers; returns ω and whether forces were computed.
     fn forward(&mut self, v: &[f64]) -> Result<(Vector3<f64>, bool), SolveFailure> {
-        let forward = self.law.forward(self.kin, v)?;
+        let forward = self.law.forward_warm(self.kin, v, &mut self.warm)?;
         let omega = forward.omega();
         for ((s, c), &vi) in self.slips.iter_mut().zip(self.kin.contacts()).zip(v) {
             *s = c.slip(&omega, vi);
@@ -199,12 +208,13 @@ impl<'a> CommandEvaluator<'a> {
 }
 
 /// Visits every command's outcome; stops at the first solver failure (naming the command).
+/// Returns how many forward solves came from the law's fallback ([`Summary::fallbacks`]).
 pub fn for_each_command(
     kin: &Kinematics,
     commands: &CommandSet,
     model: Model,
     mut visit: impl FnMut(&Outcome),
-) -> Result<(), CommandFailure> {
+) -> Result<usize, CommandFailure> {
     let free_spin = matches!(commands, CommandSet::Motions(m) if m.free_spin);
     let mut eval = CommandEvaluator::new(kin, model, free_spin);
     let fail = |command: usize| move |failure: SolveFailure| CommandFailure { command, failure };
@@ -220,7 +230,7 @@ pub fn for_each_command(
             }
         }
     }
-    Ok(())
+    Ok(eval.fallbacks())
 }
 
 /// A solver failure at one command.
@@ -247,7 +257,7 @@ pub fn summarize(kin: &Kinematics, commands: &CommandSet, model: Model) -> Resul
         return Ok(Summary::linear(kin, &response, motions));
     }
     let mut stats = SlipStats::default();
-    for_each_command(kin, commands, model, |o| add(&mut stats, kin, o))?;
+    stats.fallbacks = for_each_command(kin, commands, model, |o| add(&mut stats, kin, o))?;
     Ok(Summary::new(kin, &stats))
 }
 
@@ -301,7 +311,7 @@ impl Simulation {
             summary: Summary::new(kin, &stats),
         };
         let mut index = 0;
-        for_each_command(kin, commands, model, |o| {
+        let fallbacks = for_each_command(kin, commands, model, |o| {
             add(&mut stats, kin, o);
             visit(o);
             index += 1;
@@ -317,6 +327,7 @@ impl Simulation {
             sim.sticking.extend_from_slice(o.sticking.unwrap_or(&[]));
             sim.misses.push(o.miss);
         })?;
+        stats.fallbacks = fallbacks;
         if let CommandSet::Motions(m) = commands
             && let Some(response) = model.slip.linear_response(kin, model.drive, m.free_spin)
             && let Some((peak_sq, ratio_peak_sq)) = continuous::exact_peak(&response, m)
