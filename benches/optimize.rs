@@ -36,6 +36,16 @@ fn searches(c: &mut Criterion) {
         let design = problem::parse(&text).unwrap().design().cloned().unwrap();
         group.bench_function(name, |b| b.iter(|| optimize(&design, &|_| {}).unwrap()));
     }
+    // The dry holder and the same problem under least squares (issue: within 20×).
+    let text =
+        std::fs::read_to_string(format!("{}/problems/design-holder-dry.yaml", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    for (name, text) in [
+        ("design-holder-dry", text.clone()),
+        ("design-holder-dry as least squares", text.replace("slip: coulomb", "slip: least-squares")),
+    ] {
+        let design = problem::parse(&text).unwrap().design().cloned().unwrap();
+        group.bench_function(name, |b| b.iter(|| optimize(&design, &|_| {}).unwrap()));
+    }
     group.finish();
 }
 

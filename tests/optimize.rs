@@ -176,3 +176,21 @@ fn the_condition_objective_has_no_default_transmission() {
     ));
     assert_eq!(d.constraints.min_transmission, None);
 }
+
+#[test]
+fn the_shipped_dry_holder_beats_a_grid_and_keeps_the_ball_moving() {
+    let text =
+        std::fs::read_to_string(format!("{}/problems/design-holder-dry.yaml", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let d = design(&text);
+    let r = optimize(&d, &|_| {}).unwrap();
+    assert!(r.best.feasible());
+    // Brute force: elevations 20..60 by 5°, tilts −90..90 by 1°, the same commands, model and
+    // constraints (cost = objective when feasible).
+    let grid = (0..=8)
+        .flat_map(|i| (-90..=90).map(move |t| (20.0 + 5.0 * i as f64, t as f64)))
+        .map(|(e, t)| d.evaluate(&[f64::to_radians(e), f64::to_radians(t)]).cost())
+        .fold(f64::INFINITY, f64::min);
+    assert!(r.best.objective <= grid + 1e-9, "search {} vs grid {grid}", r.best.objective);
+    assert!(lowest_transmission(&d, &r.best) > 0.99, "the dry optimum follows the command");
+    assert!((r.best.params[0].to_degrees() - 20.0).abs() < 1e-6, "holding at the lower bound");
+}
