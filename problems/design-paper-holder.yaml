@@ -9,7 +9,7 @@ sphere: {radius: 0.1}
 model: {slip: least-squares, drive: exact}
 commands:
   speed: 1.0
-  headings: all                 # every heading: the peak is exact (2×2 eigenvalues), not sampled
+  headings: all                 # every heading: the summary is exact, not sampled
 design:
   symmetric: {count: 3, azimuth: 30, elevation: [20, 60], tilt: [-90, 90]}
   constraints:

@@ -60,7 +60,7 @@ pub enum Headings {
     },
     /// The headings as listed (degrees, not brought into [0, 360)).
     List(Vec<f64>),
-    /// `all`: 360 headings 0°, 1°, …, 359°, and the exact peak over the circle where it applies.
+    /// `all`: 360 headings 0°, 1°, …, 359°, and the summary over the whole circle where it applies.
     All,
 }
 
@@ -94,14 +94,22 @@ pub struct MotionSpec {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Motions {
     list: Vec<WantedMotion>,
-    batch: MotionBatch,
+    batch: Box<MotionBatch>,
     spec: Option<MotionSpec>,
     /// `spin: free`: each layout picks the spin that minimises its slip (exact drive).
     pub free_spin: bool,
-    /// `headings: all`: the list samples the circle, and the peak slip is taken over every
+    /// `headings: all`: the list samples the circle, and the summary is taken over every
     /// heading exactly where the model allows (docs/models.md, "Every heading at once").
     pub all_headings: bool,
+    /// The one travel speed of every command, if they share one.
+    speed: Option<f64>,
+    /// The distinct spins in order of first appearance, with the number of commands at each
+    /// (empty beyond [`CIRCLE_SPINS`] distinct spins).
+    spins: Vec<(f64, usize)>,
 }
+
+/// Most distinct spins [`Motions::circle`] tells apart.
+pub const CIRCLE_SPINS: usize = 64;
 
 /// Wanted motions column by column: ω_d = (a/r, b/r, spin) with (a, b) = (−V_y, V_x), and
 /// 1/|V_d| and the unit heading (cos φ, sin φ). Independent of the layout; built once.
@@ -125,15 +133,36 @@ impl Motions {
     /// Wraps a list of wanted motions.
     pub fn new(list: Vec<WantedMotion>) -> Self {
         let col = |f: fn(&WantedMotion) -> f64| list.iter().map(f).collect::<Vec<f64>>();
-        let batch = MotionBatch {
+        let batch = Box::new(MotionBatch {
             a: col(|m| -m.velocity().y),
             b: col(|m| m.velocity().x),
             spin: col(|m| m.spin),
             inverse_speed: col(|m| m.inverse_speed()),
             dir_x: col(|m| m.direction.x),
             dir_y: col(|m| m.direction.y),
-        };
-        Motions { list, batch, spec: None, free_spin: false, all_headings: false }
+        });
+        let speed = list.first().map(|m| m.speed).filter(|&v| list.iter().all(|m| m.speed == v));
+        let mut spins: Vec<(f64, usize)> = Vec::new();
+        for m in &list {
+            if let Some((_, n)) = spins.iter_mut().find(|(w, _)| *w == m.spin) {
+                *n += 1;
+            } else if spins.len() < CIRCLE_SPINS {
+                spins.push((m.spin, 1));
+            } else {
+                spins.clear();
+                break;
+            }
+        }
+        Motions { list, batch, spec: None, free_spin: false, all_headings: false, speed, spins }
+    }
+
+    /// Under `headings: all`, when every command travels at one speed |V| and the spins are
+    /// few: |V| and each spin Ω with the number of commands at it, so that the commands at Ω
+    /// stand for u(φ) = (cos φ, sin φ) over the whole circle (docs/models.md, "Every heading at
+    /// once"); `None` otherwise.
+    pub fn circle(&self) -> Option<(f64, &[(f64, usize)])> {
+        let speed = self.speed.filter(|_| self.all_headings && !self.spins.is_empty())?;
+        Some((speed, &self.spins))
     }
 
     /// The motions of a problem file's `commands:` (free spin starts at spin 0).

@@ -6,7 +6,7 @@ use nalgebra::{Vector2, Vector3};
 
 use crate::commands::{CommandSet, WantedMotion};
 use crate::geometry::degrees_in_circle;
-use crate::metrics::{SlipExtrema, SlipStats, Summary, continuous};
+use crate::metrics::{SlipExtrema, SlipStats, Summary};
 use crate::model::{
     DrivePolicy, Forward, Infeasibility, Kinematics, LinearResponse, Model, SlipLaw, SlipModel, SolveFailure,
 };
@@ -317,13 +317,15 @@ impl Simulation {
             sim.sticking.extend_from_slice(o.sticking.unwrap_or(&[]));
             sim.misses.push(o.miss);
         })?;
-        if let CommandSet::Motions(m) = commands
-            && let Some(response) = model.slip.linear_response(kin, model.drive, m.free_spin)
-            && let Some((peak_sq, ratio_peak_sq)) = continuous::exact_peak(&response, m)
-        {
-            (stats.slip.peak_sq, stats.ratio.peak_sq) = (peak_sq, ratio_peak_sq);
-        }
-        sim.summary = Summary::new(kin, &stats);
+        // Under `headings: all` the summary is over every heading (docs/models.md).
+        let every_heading = match commands {
+            CommandSet::Motions(m) => model
+                .slip
+                .linear_response(kin, model.drive, m.free_spin)
+                .and_then(|response| Summary::every_heading(kin, &response, m)),
+            CommandSet::RollerSpeeds { .. } => None,
+        };
+        sim.summary = every_heading.unwrap_or_else(|| Summary::new(kin, &stats));
         Ok(sim)
     }
 

@@ -285,27 +285,52 @@ pub fn max_heading_error(travel: &Matrix2<f64>, offset: &Vector2<f64>) -> f64 {
     travel_extrema(travel, offset).2
 }
 
-/// Under `headings: all` at one speed and no spin (or free spin): the exact peak of
-/// ‖Π_i ζ_i‖² and of the squared slip ratio over every heading. With
-/// ω_d = (|V|/r) R u, u = (cos φ, sin φ), R u = (−u_y, u_x, 0):
-/// max_φ ‖S_i ω_d‖² = (|V|/r)² λ_max(Rᵀ S_iᵀ S_i R), a 2×2 eigenvalue per contact.
-pub fn exact_peak(response: &LinearResponse, motions: &Motions) -> Option<(f64, f64)> {
-    let first = motions.first()?;
-    let same_speed = motions.iter().all(|m| m.speed == first.speed);
-    let spinless = motions.free_spin || motions.iter().all(|m| m.spin == 0.0);
-    if !(motions.all_headings && same_speed && spinless && first.speed > 0.0) {
-        return None;
+/// The summary over every heading of a command set that stands for the whole circle
+/// ([`Motions::circle`]: one speed |V| > 0, spins Ω_k at n_k commands each): the metrics of
+/// each spin over φ ∈ [0, 2π), combined as the sampled summary combines its commands,
+///
+///   peak = max_k peak_k,   mean = Σ n_k mean_k / Σ n_k,   RMS² = Σ n_k RMS_k² / Σ n_k,
+///
+/// and extremes of the speeds and the heading error over every k. Under `spin: free` the spin
+/// asked for does not count (P z = 0), so one circle stands for all. `None` where the commands
+/// do not stand for the circle.
+pub fn over_every_heading(response: &LinearResponse, motions: &Motions) -> Option<ContinuousSummary> {
+    let (speed, spins) = motions.circle()?;
+    let free: [(f64, usize); 1] = [(0.0, 1)];
+    let spins = if motions.free_spin { &free[..] } else { spins };
+    let mut total: Option<(ContinuousSummary, f64, f64)> = None;
+    for &(spin, n) in spins {
+        let s = response_summary(response, speed, spin)?;
+        let n = n as f64;
+        total = Some(match total {
+            None => (s, n * s.mean_slip, n * s.rms_slip * s.rms_slip),
+            Some((t, sum, sum_sq)) => (
+                ContinuousSummary {
+                    peak_slip: t.peak_slip.max(s.peak_slip),
+                    min_speed: t.min_speed.min(s.min_speed),
+                    max_speed: t.max_speed.max(s.max_speed),
+                    max_heading_error: t.max_heading_error.max(s.max_heading_error),
+                    ..t
+                },
+                sum + n * s.mean_slip,
+                sum_sq + n * s.rms_slip * s.rms_slip,
+            ),
+        });
     }
-    let rot = Matrix3x2::new(0.0, -1.0, 1.0, 0.0, 0.0, 0.0);
-    let largest = response
-        .slipping()
-        .iter()
-        .map(|&i| {
-            let m = response.slip_map(i) * rot;
-            (m.transpose() * m).symmetric_eigenvalues().max()
-        })
-        .fold(0.0f64, f64::max);
-    let r = response.radius();
-    let ratio_sq = largest / (r * r);
-    Some((ratio_sq * first.speed * first.speed, ratio_sq))
+    let (t, sum, sum_sq) = total?;
+    if spins.len() == 1 {
+        return Some(t);
+    }
+    let count = spins.iter().map(|&(_, n)| n as f64).sum::<f64>();
+    let (mean, rms, per_speed) = (sum / count, (sum_sq / count).sqrt(), 1.0 / speed);
+    Some(ContinuousSummary {
+        mean_slip: mean,
+        rms_slip: rms,
+        peak_slip_ratio: t.peak_slip * per_speed,
+        mean_slip_ratio: mean * per_speed,
+        rms_slip_ratio: rms * per_speed,
+        min_transmission: t.min_speed * per_speed,
+        max_transmission: t.max_speed * per_speed,
+        ..t
+    })
 }

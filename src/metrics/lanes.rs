@@ -6,13 +6,12 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::continuous::exact_peak;
 use super::{SlipStats, SlipSums, TravelSums};
 use crate::commands::{MotionBatch, Motions};
 use crate::model::LinearResponse;
 
 /// Metric sums of a linear response over wanted motions without storing anything (the
-/// optimiser's path), with the exact peak where `headings: all` allows it.
+/// optimiser's path where the commands do not stand for the whole circle).
 pub fn linear_stats(response: &LinearResponse, motions: &Motions) -> SlipStats {
     let batch = motions.batch();
     let r = response.radius();
@@ -23,10 +22,6 @@ pub fn linear_stats(response: &LinearResponse, motions: &Motions) -> SlipStats {
         let (sl, ra) = slip_sums(&(response.slip_map(i) * scale), batch);
         slip.merge(&sl);
         ratio.merge(&ra);
-    }
-    if let Some((peak_sq, ratio_peak_sq)) = exact_peak(response, motions) {
-        slip.peak_sq = peak_sq;
-        ratio.peak_sq = ratio_peak_sq;
     }
     let travel = travel_sums(&(response.omega_map() * scale), r, batch);
     SlipStats { slip, ratio, travel, infeasible: infeasible(response, motions) }

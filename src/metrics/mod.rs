@@ -10,7 +10,7 @@ use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 
 use crate::commands::{Motions, WantedMotion};
-use crate::model::{Kinematics, LinearResponse};
+use crate::model::{self, Kinematics, LinearResponse};
 use crate::noslip::no_slip_dimension;
 
 /// Sums of slip samples ‖Π_i ζ_i‖ (or slip ratios): count, Σ s, Σ s², max s².
@@ -206,6 +206,9 @@ pub struct Summary {
     pub no_slip_dimension: usize,
     /// Wanted motions the layout cannot produce (`exact` drive); 0 under `tangent`.
     pub infeasible_commands: usize,
+    /// True when every metric above is taken over every heading exactly
+    /// ([`Summary::every_heading`]); false when over the commands as sampled.
+    pub exact: bool,
 }
 
 impl Summary {
@@ -233,12 +236,56 @@ impl Summary {
             condition_stacked: kin.stacked_condition(),
             no_slip_dimension: no_slip_dimension(kin),
             infeasible_commands: stats.infeasible,
+            exact: false,
         }
     }
 
-    /// The summary of a linear response over wanted motions (the column-wise path).
+    /// The summary of a linear response over wanted motions: over every heading where the
+    /// commands stand for the circle ([`Summary::every_heading`]), else column-wise.
     pub fn linear(kin: &Kinematics, response: &LinearResponse, motions: &Motions) -> Self {
-        Summary::new(kin, &lanes::linear_stats(response, motions))
+        Summary::every_heading(kin, response, motions)
+            .unwrap_or_else(|| Summary::new(kin, &lanes::linear_stats(response, motions)))
+    }
+
+    /// Under `headings: all` with one speed > 0 ([`Motions::circle`]): every slip, speed and
+    /// heading metric over the whole circle of headings, exactly ([`continuous`],
+    /// docs/models.md, "Every heading at once"), `exact: true`. `infeasible_commands` still
+    /// counts the listed commands: none when ‖(M − I) P‖_F ‖ω_d‖ ≤ tol · |V|/r bounds every
+    /// miss, else command by command ([`lanes::infeasible`]). `None` where the commands do not
+    /// stand for the circle.
+    pub fn every_heading(kin: &Kinematics, response: &LinearResponse, motions: &Motions) -> Option<Self> {
+        let c = continuous::over_every_heading(response, motions)?;
+        let (speed, spins) = motions.circle()?;
+        let infeasible = match response.miss_map() {
+            None => 0,
+            Some(miss) => {
+                let travel = speed / response.radius();
+                let spin = if motions.free_spin { 0.0 } else { spins.iter().fold(0.0f64, |m, s| m.max(s.0.abs())) };
+                let bound = miss.norm() * travel.hypot(spin);
+                if bound <= 0.5 * model::FEASIBILITY_TOL * travel { 0 } else { lanes::infeasible(response, motions) }
+            }
+        };
+        let slipping = (c.contacts > 0).then_some(());
+        let (rank, condition) = kin.rank_and_condition();
+        Some(Summary {
+            peak_slip: c.peak_slip,
+            mean_slip: c.mean_slip,
+            rms_slip: c.rms_slip,
+            peak_slip_ratio: slipping.map(|_| c.peak_slip_ratio),
+            mean_slip_ratio: slipping.map(|_| c.mean_slip_ratio),
+            rms_slip_ratio: slipping.map(|_| c.rms_slip_ratio),
+            min_speed: c.min_speed,
+            max_speed: c.max_speed,
+            min_transmission: Some(c.min_transmission),
+            max_transmission: Some(c.max_transmission),
+            max_heading_error: Some(c.max_heading_error),
+            rank,
+            condition,
+            condition_stacked: kin.stacked_condition(),
+            no_slip_dimension: no_slip_dimension(kin),
+            infeasible_commands: infeasible,
+            exact: true,
+        })
     }
 }
 

@@ -114,6 +114,11 @@ impl LinearResponse {
         &self.slipping
     }
 
+    /// (M − I) P under `exact` (the miss of ω_d is (M − I) P ω_d); `None` under `tangent`.
+    pub fn miss_map(&self) -> Option<&Matrix3<f64>> {
+        self.miss.as_ref()
+    }
+
     /// True under `exact`, where a wanted motion may be infeasible ([`LinearResponse::miss`]).
     pub fn checks_feasibility(&self) -> bool {
         self.miss.is_some()
