@@ -65,6 +65,15 @@ pub enum Headings {
 }
 
 impl Headings {
+    /// Number of headings.
+    pub fn count(&self) -> usize {
+        match self {
+            Headings::Sweep { count, .. } => *count,
+            Headings::List(list) => list.len(),
+            Headings::All => 360,
+        }
+    }
+
     /// The headings in degrees, in order.
     pub fn degrees(&self) -> Vec<f64> {
         match self {
@@ -78,14 +87,36 @@ impl Headings {
     }
 }
 
-/// Wanted motions as a problem file gives them: one speed, one spin (or `free`) and the
-/// headings; kept with the motions so that a result can name the commands it ran.
+/// `commands.spin` (docs/problem-files.md): one spin, a list of spins, or `free`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Spin {
+    /// `spin: free`: each command gets the spin that slips least.
+    Free,
+    /// One spin ω_z (rad/s) for every command.
+    Fixed(f64),
+    /// Spins ω_z (rad/s): every heading at each spin, spin by spin in the order given.
+    List(Vec<f64>),
+}
+
+impl Spin {
+    /// The spins the commands run at, in order; `[0]` under `free` (where they start).
+    pub fn values(&self) -> &[f64] {
+        match self {
+            Spin::Free => &[0.0],
+            Spin::Fixed(x) => std::slice::from_ref(x),
+            Spin::List(list) => list,
+        }
+    }
+}
+
+/// Wanted motions as a problem file gives them: one speed, the spin (or spins, or `free`) and
+/// the headings; kept with the motions so that a result can name the commands it ran.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MotionSpec {
     /// |V_d| (m/s).
     pub speed: f64,
-    /// ω_z (rad/s); `None` for `spin: free`.
-    pub spin: Option<f64>,
+    /// ω_z.
+    pub spin: Spin,
     /// The headings.
     pub headings: Headings,
 }
@@ -165,12 +196,18 @@ impl Motions {
         Some((speed, &self.spins))
     }
 
-    /// The motions of a problem file's `commands:` (free spin starts at spin 0).
+    /// The motions of a problem file's `commands:`: every heading at the first spin, then every
+    /// heading at the next (free spin starts at spin 0).
     pub fn from_spec(spec: MotionSpec) -> Self {
-        let spin = spec.spin.unwrap_or(0.0);
-        let list = spec.headings.degrees().into_iter().map(|h| WantedMotion::new(spec.speed, h, spin)).collect();
+        let degrees = spec.headings.degrees();
+        let list = spec
+            .spin
+            .values()
+            .iter()
+            .flat_map(|&spin| degrees.iter().map(move |&h| WantedMotion::new(spec.speed, h, spin)))
+            .collect();
         let mut motions = Motions::new(list);
-        motions.free_spin = spec.spin.is_none();
+        motions.free_spin = spec.spin == Spin::Free;
         motions.all_headings = spec.headings == Headings::All;
         motions.spec = Some(spec);
         motions
@@ -180,7 +217,11 @@ impl Motions {
     /// `free_spin` and `all_headings` as they are now).
     pub fn spec(&self) -> Option<MotionSpec> {
         let given = self.spec.as_ref()?;
-        let spin = if self.free_spin { None } else { Some(given.spin.unwrap_or(0.0)) };
+        let spin = match (&given.spin, self.free_spin) {
+            (_, true) => Spin::Free,
+            (Spin::Free, false) => Spin::Fixed(0.0),
+            (spin, false) => spin.clone(),
+        };
         let headings = match (&given.headings, self.all_headings) {
             (_, true) => Headings::All,
             (Headings::All, false) => Headings::Sweep { from: 0.0, to: 360.0, count: 360 },
@@ -220,7 +261,7 @@ impl CommandSet {
     /// An even heading sweep: `count` headings from `from` (included) to `to` (excluded), degrees.
     pub fn sweep(speed: f64, spin: f64, from: f64, to: f64, count: usize) -> Self {
         let headings = Headings::Sweep { from, to, count };
-        CommandSet::Motions(Motions::from_spec(MotionSpec { speed, spin: Some(spin), headings }))
+        CommandSet::Motions(Motions::from_spec(MotionSpec { speed, spin: Spin::Fixed(spin), headings }))
     }
 
     /// Number of commands.

@@ -66,6 +66,27 @@ fn cases() -> Vec<(&'static str, String, usize, usize, &'static str)> {
             "commands.headings.count",
         ),
         (
+            "a word in a list of spins",
+            format!("{s}commands: {{spin: [-4, fast, 4], headings: all}}\n{OK_LAYOUT}"),
+            2,
+            23,
+            "`commands.spin[1]` must be a number in rad/s, found `fast`",
+        ),
+        (
+            "a non-finite spin in a list",
+            format!("{s}commands: {{spin: [-4, 0, .inf]}}\n{OK_LAYOUT}"),
+            2,
+            26,
+            "commands.spin[2] must be a finite number",
+        ),
+        (
+            "an empty list of spins",
+            format!("{s}commands: {{spin: []}}\n{OK_LAYOUT}"),
+            2,
+            18,
+            "commands.spin is an empty list",
+        ),
+        (
             "row of the wrong length",
             format!("{s}commands: {{roller_speeds: [[1, 2]]}}\n{OK_LAYOUT}"),
             2,

@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
-use spheredrive::commands::{Headings, MotionSpec, Motions};
+use spheredrive::commands::{Headings, MotionSpec, Motions, Spin};
 use spheredrive::metrics::Summary;
 use spheredrive::metrics::continuous::{ContinuousSummary, mean_with_bound, response_summary, slip_maps};
 use spheredrive::model::{Creep, LinearResponse};
@@ -218,7 +218,7 @@ fn check(kin: &Kinematics, config: Config, headings: usize, mean_tol: f64, worst
 
 /// `headings: all` at the configuration's speed and spin (or `free`).
 fn every_heading(config: Config) -> CommandSet {
-    let spin = (!config.free_spin).then_some(config.spin);
+    let spin = if config.free_spin { Spin::Free } else { Spin::Fixed(config.spin) };
     CommandSet::Motions(Motions::from_spec(MotionSpec { speed: config.speed, spin, headings: Headings::All }))
 }
 
@@ -373,6 +373,62 @@ fn the_summary_says_when_it_is_sampled() {
     assert!(!summarize(&kin, &listed, lsq).unwrap().exact);
     let speeds = CommandSet::RollerSpeeds { rollers: 3, speeds: vec![0.1, 0.2, -0.3] };
     assert!(!summarize(&kin, &speeds, lsq).unwrap().exact);
+}
+
+/// `commands.spin: [−4, 0, 4]` with `headings: all`: each spin over every heading. Against 10⁶
+/// headings per spin on the per-command path: the peak and the largest speed at least every
+/// sample and within 1e-9 of the best, the smallest speed and the heading error bounding the
+/// samples, the RMS to 1e-12 and the mean to 1e-9 (each spin has as many commands).
+#[test]
+fn a_list_of_spins_is_each_spin_over_every_heading() {
+    let mut rng = StdRng::seed_from_u64(16);
+    let spins = [-4.0, 0.0, 4.0];
+    for (k, drive) in
+        [DrivePolicy::Tangent, DrivePolicy::Exact, DrivePolicy::Tangent, DrivePolicy::Exact].into_iter().enumerate()
+    {
+        let layout = random_layout(&mut rng);
+        let kin = Kinematics::new(&layout);
+        let label = format!("{drive:?} layout {k}: {layout:?}");
+        let speed = rng.random_range(0.2..2.0);
+        let spec = MotionSpec { speed, spin: Spin::List(spins.to_vec()), headings: Headings::All };
+        let commands = CommandSet::Motions(Motions::from_spec(spec));
+        let model = Model { slip: SlipModel::LeastSquares, drive };
+        let summary = summarize(&kin, &commands, model).unwrap();
+        assert!(summary.exact, "{label}");
+        let (mut sum, mut sum_sq, mut samples) = (Sum::default(), Sum::default(), 0usize);
+        let (mut peak, mut max_speed, mut min_speed, mut heading) = (0.0f64, 0.0f64, f64::INFINITY, 0.0f64);
+        let headings = 1_000_000;
+        let mut slips = Vec::new();
+        for spin in spins {
+            let mut sweep = Sweep::new(&kin, Config { drive, speed, spin, free_spin: false });
+            for j in 0..headings {
+                let s = sweep.at(360.0 * j as f64 / headings as f64, &mut slips);
+                slips.iter().for_each(|&x| {
+                    sum.add(x);
+                    sum_sq.add(x * x);
+                });
+                samples += slips.len();
+                (peak, max_speed, min_speed) = (peak.max(s.peak), max_speed.max(s.speed), min_speed.min(s.speed));
+                heading = heading.max(s.heading_error);
+            }
+        }
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-300);
+        assert!(
+            summary.peak_slip >= peak * (1.0 - 1e-14) && rel(summary.peak_slip, peak) <= 1e-9,
+            "{label}: {summary:?} vs {peak}"
+        );
+        assert!(summary.max_speed >= max_speed * (1.0 - 1e-14) && rel(summary.max_speed, max_speed) <= 1e-9, "{label}");
+        assert!(summary.min_speed <= min_speed + 1e-14 * max_speed, "{label}: {summary:?} vs {min_speed}");
+        assert!(
+            summary.max_heading_error.unwrap().to_radians() >= heading - 1e-12,
+            "{label}: {summary:?} vs {heading}"
+        );
+        if samples > 0 {
+            let n = samples as f64;
+            assert!(rel(summary.rms_slip, (sum_sq.total() / n).sqrt()) <= RMS, "{label}: {summary:?}");
+            assert!(rel(summary.mean_slip, sum.total() / n) <= 1e-9, "{label}: {summary:?} vs {}", sum.total() / n);
+        }
+    }
 }
 
 /// Eight more layouts per configuration at 10⁶ headings:

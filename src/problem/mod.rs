@@ -13,7 +13,7 @@ use std::fmt;
 
 use serde_saphyr::Spanned;
 
-use crate::commands::{CommandSet, Headings, MotionSpec, Motions};
+use crate::commands::{CommandSet, Headings, MotionSpec, Motions, Spin};
 use crate::design::{Design, RollerTemplate};
 use crate::geometry::{ContactKind, Layout, Roller, reported_degrees};
 use crate::model::{Creep, DrivePolicy, Model, SlipKind, SlipLaw, SlipModel};
@@ -395,21 +395,39 @@ fn motion_spec(c: &CommandsSpec) -> Result<MotionSpec, ProblemError> {
             x
         }
     };
-    let spin = match &c.spin {
-        None => Some(0.0),
-        Some(s) => match s.value {
-            SpinSpec::Value(x) if x.is_finite() => Some(x),
-            SpinSpec::Value(x) => {
-                return Err(located(s, format!("commands.spin must be finite, found {x}")));
-            }
-            SpinSpec::Free => None,
-        },
-    };
     let headings = match &c.headings {
         None => Headings::Sweep { from: 0.0, to: 360.0, count: 360 },
         Some(h) => headings(h)?,
     };
+    let spin = match &c.spin {
+        None => Spin::Fixed(0.0),
+        Some(s) => match &s.value {
+            SpinSpec::Value(x) if x.is_finite() => Spin::Fixed(*x),
+            SpinSpec::Value(x) => {
+                return Err(located(s, format!("commands.spin must be finite, found {x}")));
+            }
+            SpinSpec::List(list) => Spin::List(spin_list(s, list, headings.count())?),
+            SpinSpec::Free => Spin::Free,
+        },
+    };
     Ok(MotionSpec { speed, spin, headings })
+}
+
+/// `commands.spin` as a list: not empty, every entry finite (an error points at the entry),
+/// and no more than [`MAX_COMMANDS`] commands with `headings` headings at each spin.
+fn spin_list(at: &Spanned<SpinSpec>, list: &[Spanned<f64>], headings: usize) -> Result<Vec<f64>, ProblemError> {
+    if list.is_empty() {
+        return Err(located(at, "commands.spin is an empty list".into()));
+    }
+    for (k, x) in list.iter().enumerate() {
+        finite(x, &format!("commands.spin[{k}]"))?;
+    }
+    if list.len().saturating_mul(headings) > MAX_COMMANDS {
+        let message =
+            format!("commands.spin: {} spins × {headings} headings is more than {MAX_COMMANDS} commands", list.len());
+        return Err(located(at, message));
+    }
+    Ok(list.iter().map(|x| x.value).collect())
 }
 
 /// A name from a closed set of choices, or a located error listing them (with a guess).

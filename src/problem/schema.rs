@@ -121,10 +121,11 @@ pub struct CommandsSpec {
     pub roller_speeds: Option<SpeedRows>,
 }
 
-/// `spin:` a number (rad/s) or `free`.
+/// `spin:` a number (rad/s), a list of numbers, or `free`.
 #[derive(Debug)]
 pub enum SpinSpec {
     Value(f64),
+    List(Vec<Spanned<f64>>),
     Free,
 }
 
@@ -238,7 +239,14 @@ impl<'de> Deserialize<'de> for SpinSpec {
         impl<'de> Visitor<'de> for V {
             type Value = SpinSpec;
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                f.write_str("a spin in rad/s or `free`")
+                f.write_str("a spin in rad/s, a list of spins or `free`")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<SpinSpec, A::Error> {
+                let mut list = Vec::new();
+                while let Some(x) = seq.next_element::<Spanned<f64>>()? {
+                    list.push(x);
+                }
+                Ok(SpinSpec::List(list))
             }
             fn visit_f64<E: de::Error>(self, x: f64) -> Result<SpinSpec, E> {
                 Ok(SpinSpec::Value(x))

@@ -168,7 +168,10 @@ fn wrong_types_are_named_in_the_users_words() {
     let e = err(&format!("sphere: {{radius: 1}}\ncommands: {{speed: fast}}\n{layout}"));
     assert_eq!(e.message, "`commands.speed` must be a number in m/s, found `fast`");
     let e = err(&format!("sphere: {{radius: 1}}\ncommands: {{spin: fast}}\n{layout}"));
-    assert_eq!(e.message, "`commands.spin` must be a number in rad/s or `free`, found `fast`");
+    assert_eq!(
+        e.message,
+        "`commands.spin` must be a number in rad/s, a list of them such as `[-4, 0, 4]`, or `free`, found `fast`"
+    );
 }
 
 #[test]
@@ -193,13 +196,26 @@ fn commands_keep_the_form_they_were_given_in() {
     let p = parse(&format!("{base}  spin: free\n  headings: [0, 450]\n")).unwrap();
     let CommandSet::Motions(m) = &p.commands else { panic!() };
     let spec = m.spec().unwrap();
-    assert_eq!((spec.speed, spec.spin), (1.0, None));
+    assert_eq!((spec.speed, spec.spin), (1.0, Spin::Free));
     assert_eq!(spec.headings, Headings::List(vec![0.0, 450.0]));
     assert!(m.free_spin && !m.all_headings);
     let p = parse(&format!("{base}  headings: all\n")).unwrap();
     let CommandSet::Motions(m) = &p.commands else { panic!() };
     assert_eq!(m.spec().unwrap().headings, Headings::All);
     assert!(m.all_headings && m.len() == 360);
+    // A list of spins: every heading at each spin, spin by spin.
+    let p = parse(&format!("{base}  spin: [-4, 0, 4.5]\n  headings: [10, 20]\n")).unwrap();
+    let CommandSet::Motions(m) = &p.commands else { panic!() };
+    assert_eq!(m.spec().unwrap().spin, Spin::List(vec![-4.0, 0.0, 4.5]));
+    let runs: Vec<(f64, f64)> = m.iter().map(|w| (w.spin, w.heading)).collect();
+    assert_eq!(runs, [(-4.0, 10.0), (-4.0, 20.0), (0.0, 10.0), (0.0, 20.0), (4.5, 10.0), (4.5, 20.0)]);
+    assert!(!m.free_spin && m.circle().is_none());
+    let p = parse(&format!("{base}  spin: [-4, 0, 4]\n  headings: all\n")).unwrap();
+    let CommandSet::Motions(m) = &p.commands else { panic!() };
+    assert_eq!(m.len(), 1080);
+    assert_eq!(m.circle(), Some((1.0, &[(-4.0, 360), (0.0, 360), (4.0, 360)][..])));
+    let e = err(&format!("{base}  spin: [1, 2]\n  headings: {{count: 6000000}}\n"));
+    assert!(e.message.contains("more than 10000000 commands"), "{}", e.message);
 }
 
 #[test]

@@ -65,7 +65,8 @@ pub fn what(segment: &str) -> Option<String> {
         ("drive", 0) => return Some(one_of(DrivePolicy::names())),
         ("creep_speed" | "speed", 0) => "a number in m/s",
         ("commands", 0) => "a map such as `{speed: 1.0, spin: 0, headings: all}`",
-        ("spin", 0) => "a number in rad/s or `free`",
+        ("spin", 0) => "a number in rad/s, a list of them such as `[-4, 0, 4]`, or `free`",
+        ("spin", 1) => "a number in rad/s",
         ("headings", 0) => {
             "`all`, a list of degrees such as `[0, 90]` or a map such as `{from: 0, to: 360, count: 36}`"
         }

@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use super::warnings;
-use crate::commands::{CommandSet, Headings};
+use crate::commands::{CommandSet, Headings, Spin};
 use crate::compare::Comparison;
 use crate::design::search::DesignResult;
 use crate::design::{Design, Evaluation, SolverSettings, Violation};
@@ -74,7 +74,7 @@ pub enum CommandsJson {
     Motions {
         /// |V_d| (m/s).
         speed: f64,
-        /// ω_z (rad/s) or `"free"`.
+        /// ω_z (rad/s), a list of them, or `"free"`.
         spin: SpinJson,
         /// `{from, to, count}`, a list of degrees, or `"all"`.
         headings: HeadingsJson,
@@ -86,12 +86,14 @@ pub enum CommandsJson {
     },
 }
 
-/// `spin`: a number (rad/s) or `"free"`.
+/// `spin`: a number (rad/s), a list of numbers or `"free"`.
 #[derive(Debug, Clone, Serialize)]
 #[serde(untagged)]
 pub enum SpinJson {
     /// A fixed spin.
     Value(f64),
+    /// Spins, each over every heading.
+    List(Vec<f64>),
     /// `"free"`.
     Free(&'static str),
 }
@@ -118,7 +120,11 @@ impl CommandsJson {
             }),
             CommandSet::Motions(m) => {
                 let spec = m.spec()?;
-                let spin = spec.spin.map_or(SpinJson::Free("free"), SpinJson::Value);
+                let spin = match spec.spin {
+                    Spin::Free => SpinJson::Free("free"),
+                    Spin::Fixed(x) => SpinJson::Value(x),
+                    Spin::List(list) => SpinJson::List(list),
+                };
                 let headings = match spec.headings {
                     Headings::Sweep { from, to, count } => HeadingsJson::Sweep { from, to, count },
                     Headings::List(list) => HeadingsJson::List(list),

@@ -78,6 +78,7 @@ fn commands_yaml(commands: &CommandSet) -> Result<String, UnwritableCommands> {
             writeln!(out, "  speed: {}", number(speed)).unwrap();
             match spin {
                 SpinJson::Value(x) => writeln!(out, "  spin: {}", number(x)).unwrap(),
+                SpinJson::List(xs) => writeln!(out, "  spin: [{}]", list(&xs)).unwrap(),
                 SpinJson::Free(word) => writeln!(out, "  spin: {word}").unwrap(),
             }
             match headings {
@@ -137,6 +138,7 @@ mod tests {
     fn every_form_of_commands_reads_back_as_written() {
         round_trip("");
         round_trip("commands: {speed: 0.3, spin: free, headings: [0, 450, 12.5]}\n");
+        round_trip("commands: {speed: 0.3, spin: [-4, 0, 4.5], headings: all}\n");
         round_trip("commands: {speed: 2, spin: -1.5e-7, headings: {from: 10, to: 20, count: 3}}\n");
         round_trip("model: {slip: creep, creep_speed: 0.05}\ncommands: {headings: all}\n");
         round_trip(
