@@ -9,9 +9,11 @@ use std::hint::black_box;
 use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{Criterion, Throughput, criterion_main};
 use nalgebra::{Matrix2, Matrix3x2, Vector2, Vector3};
+use spheredrive::commands::{Headings, MotionSpec, Motions, Spin};
 use spheredrive::metrics::continuous::{continuous_summary, response_summary, slip_circle, slip_maps, travel_map};
 use spheredrive::model::LinearResponse;
-use spheredrive::{DrivePolicy, Kinematics, Layout, Roller};
+use spheredrive::simulation::summarize;
+use spheredrive::{CommandSet, DrivePolicy, Kinematics, Layout, Model, Roller, SlipModel};
 
 /// Pattern IV (azimuths 30°, 150°, 270°, holding angle 30°) or its 8-roller version, tilted so
 /// that the slips are not all alike.
@@ -30,10 +32,10 @@ fn maps(n: usize, drive: DrivePolicy, spin: f64) -> Maps {
 
 fn from_maps<M: Measurement + 'static>(c: &mut Criterion<M>) {
     for (n, drive, spin, name) in [
-        (3, DrivePolicy::Exact, 0.0, "continuous summary, 3 rollers"),
-        (8, DrivePolicy::Exact, 0.0, "continuous summary, 8 rollers"),
-        (3, DrivePolicy::Tangent, 0.0, "continuous summary, 3 rollers, tangent"),
-        (3, DrivePolicy::Exact, 2.0, "continuous summary, 3 rollers, spin 2 rad/s"),
+        (3, DrivePolicy::Exact, 0.0, "continuous summary from the maps, 3 rollers"),
+        (8, DrivePolicy::Exact, 0.0, "continuous summary from the maps, 8 rollers"),
+        (3, DrivePolicy::Tangent, 0.0, "continuous summary from the maps, 3 rollers, tangent"),
+        (3, DrivePolicy::Exact, 2.0, "continuous summary from the maps, 3 rollers, spin 2 rad/s"),
     ] {
         let (slips, b, off) = maps(n, drive, spin);
         c.bench_function(name, |bench| {
@@ -50,15 +52,24 @@ fn from_maps<M: Measurement + 'static>(c: &mut Criterion<M>) {
     });
 }
 
+/// From the angles to the summary's metrics over every heading: K, the linear response
+/// (`exact` drive) and the continuous summary; the issue's `continuous summary, N rollers`.
 fn from_angles<M: Measurement + 'static>(c: &mut Criterion<M>) {
+    for (n, spin, name) in [
+        (3, 0.0, "continuous summary, 3 rollers"),
+        (8, 0.0, "continuous summary, 8 rollers"),
+        (3, 2.0, "continuous summary, 3 rollers, spin 2 rad/s"),
+    ] {
+        let layout = layout(n);
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                let kin = Kinematics::new(black_box(&layout));
+                let response = LinearResponse::new(&kin, DrivePolicy::Exact, false);
+                response_summary(&response, 1.0, spin)
+            })
+        });
+    }
     let layout = layout(3);
-    c.bench_function("continuous summary from angles, 3 rollers, exact", |b| {
-        b.iter(|| {
-            let kin = Kinematics::new(black_box(&layout));
-            let response = LinearResponse::new(&kin, DrivePolicy::Exact, false);
-            response_summary(&response, 1.0, 0.0)
-        })
-    });
     c.bench_function("K + linear response, 3 rollers, exact", |b| {
         b.iter(|| {
             let kin = Kinematics::new(black_box(&layout));
@@ -70,6 +81,22 @@ fn from_angles<M: Measurement + 'static>(c: &mut Criterion<M>) {
     c.bench_function("continuous summary from the linear response, 3 rollers, exact", |b| {
         b.iter(|| response_summary(black_box(&response), 1.0, 0.0))
     });
+    // The whole summary as the optimiser gets it (with rank, conditions, no-slip dimension and
+    // the feasibility count), against the 360 sampled headings it replaces.
+    let model = Model { slip: SlipModel::LeastSquares, drive: DrivePolicy::Exact };
+    let all = CommandSet::Motions(Motions::from_spec(MotionSpec {
+        speed: 1.0,
+        spin: Spin::Fixed(0.0),
+        headings: Headings::All,
+    }));
+    let sampled = CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360);
+    for (commands, name) in
+        [(&all, "summarize, 3 rollers, headings all"), (&sampled, "summarize, 3 rollers, 360 sampled headings")]
+    {
+        c.bench_function(name, |b| {
+            b.iter(|| summarize(&Kinematics::new(black_box(&layout)), commands, model).unwrap())
+        });
+    }
 }
 
 /// CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID), in nanoseconds.

@@ -1,6 +1,7 @@
 //! The design search: the nine-parameter free three-roller holder (every azimuth,
-//! elevation and tilt free, min_separation 30°, 180 headings, exact drive), and every
-//! shipped design problem.
+//! elevation and tilt free, min_separation 30°, exact drive) over 180 sampled headings and
+//! over every heading (`headings: all`, the summary from docs/models.md, "Every heading at
+//! once"), one evaluation of it, and every shipped design problem.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use spheredrive::design::search::optimize;
@@ -18,6 +19,14 @@ design:
   solver: {method: particle-swarm, iterations: 150, population: 40, restarts: 8, seed: 1}
 ";
 
+/// [`FREE9`] over every heading, with the smallest swarm tried that reaches sin 20° to 0.1 %
+/// (seed 1): 60 generations of 40 particles and 4 polishing starts.
+fn free9_all() -> String {
+    FREE9
+        .replace("headings: {from: 0, to: 360, count: 180}", "headings: all")
+        .replace("iterations: 150, population: 40, restarts: 8", "iterations: 60, population: 40, restarts: 4")
+}
+
 fn searches(c: &mut Criterion) {
     let mut group = c.benchmark_group("optimize");
     group.sample_size(10);
@@ -31,6 +40,23 @@ fn searches(c: &mut Criterion) {
         r.evaluations
     );
     group.bench_function("nine free angles, 180 headings", |b| b.iter(|| optimize(&design, &|_| {}).unwrap()));
+    let design = problem::parse(&free9_all()).unwrap().design().cloned().unwrap();
+    let r = optimize(&design, &|_| {}).unwrap();
+    let gap = r.best.objective / 20f64.to_radians().sin() - 1.0;
+    eprintln!(
+        "nine free angles, headings all: objective {:.6} ({:+.4}% from sin 20°), {} evaluations",
+        r.best.objective,
+        100.0 * gap,
+        r.evaluations
+    );
+    assert!(gap.abs() <= 1e-3, "the search should reach sin 20° to 0.1 %: {gap}");
+    group.bench_function("optimize free nine, headings all", |b| b.iter(|| optimize(&design, &|_| {}).unwrap()));
+    let params = r.best.params.clone();
+    group.sample_size(100);
+    group.bench_function("one evaluation, free nine, headings all", |b| {
+        b.iter(|| design.evaluate(std::hint::black_box(&params)))
+    });
+    group.sample_size(10);
     for name in ["design-paper-holder", "design-dribbler", "design-ballbot", "design-four-roller"] {
         let text = std::fs::read_to_string(format!("{}/problems/{name}.yaml", env!("CARGO_MANIFEST_DIR"))).unwrap();
         let design = problem::parse(&text).unwrap().design().cloned().unwrap();
