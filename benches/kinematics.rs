@@ -6,7 +6,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use spheredrive::model::creep;
 
-use spheredrive::commands::{CommandSet, Headings, MotionSpec, Motions, WantedMotion};
+use spheredrive::commands::{CommandSet, Headings, MotionSpec, Motions, Spin, WantedMotion};
 use spheredrive::model::DrivePolicy;
 use spheredrive::model::coulomb;
 use spheredrive::model::coulomb::hold::{hold as dry_exact, hold_free_spin as dry_free_spin};
@@ -112,7 +112,7 @@ fn dry_inverse(c: &mut Criterion) {
     let fixed = CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 72);
     let free_spin = CommandSet::Motions(Motions::from_spec(MotionSpec {
         speed: 1.0,
-        spin: None,
+        spin: Spin::Free,
         headings: Headings::Sweep { from: 0.0, to: 360.0, count: 72 },
     }));
     let mut group = c.benchmark_group("dry exact sweep");

@@ -60,11 +60,20 @@ pub enum Headings {
     },
     /// The headings as listed (degrees, not brought into [0, 360)).
     List(Vec<f64>),
-    /// `all`: 360 headings 0°, 1°, …, 359°, and the exact peak over the circle where it applies.
+    /// `all`: 360 headings 0°, 1°, …, 359°, and the summary over the whole circle where it applies.
     All,
 }
 
 impl Headings {
+    /// Number of headings.
+    pub fn count(&self) -> usize {
+        match self {
+            Headings::Sweep { count, .. } => *count,
+            Headings::List(list) => list.len(),
+            Headings::All => 360,
+        }
+    }
+
     /// The headings in degrees, in order.
     pub fn degrees(&self) -> Vec<f64> {
         match self {
@@ -78,14 +87,36 @@ impl Headings {
     }
 }
 
-/// Wanted motions as a problem file gives them: one speed, one spin (or `free`) and the
-/// headings; kept with the motions so that a result can name the commands it ran.
+/// `commands.spin` (docs/problem-files.md): one spin, a list of spins, or `free`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Spin {
+    /// `spin: free`: each command gets the spin that slips least.
+    Free,
+    /// One spin ω_z (rad/s) for every command.
+    Fixed(f64),
+    /// Spins ω_z (rad/s): every heading at each spin, spin by spin in the order given.
+    List(Vec<f64>),
+}
+
+impl Spin {
+    /// The spins the commands run at, in order; `[0]` under `free` (where they start).
+    pub fn values(&self) -> &[f64] {
+        match self {
+            Spin::Free => &[0.0],
+            Spin::Fixed(x) => std::slice::from_ref(x),
+            Spin::List(list) => list,
+        }
+    }
+}
+
+/// Wanted motions as a problem file gives them: one speed, the spin (or spins, or `free`) and
+/// the headings; kept with the motions so that a result can name the commands it ran.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MotionSpec {
     /// |V_d| (m/s).
     pub speed: f64,
-    /// ω_z (rad/s); `None` for `spin: free`.
-    pub spin: Option<f64>,
+    /// ω_z.
+    pub spin: Spin,
     /// The headings.
     pub headings: Headings,
 }
@@ -94,14 +125,22 @@ pub struct MotionSpec {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Motions {
     list: Vec<WantedMotion>,
-    batch: MotionBatch,
+    batch: Box<MotionBatch>,
     spec: Option<MotionSpec>,
     /// `spin: free`: each layout picks the spin that minimises its slip (exact drive).
     pub free_spin: bool,
-    /// `headings: all`: the list samples the circle, and the peak slip is taken over every
+    /// `headings: all`: the list samples the circle, and the summary is taken over every
     /// heading exactly where the model allows (docs/models.md, "Every heading at once").
     pub all_headings: bool,
+    /// The one travel speed of every command, if they share one.
+    speed: Option<f64>,
+    /// The distinct spins in order of first appearance, with the number of commands at each
+    /// (empty beyond [`CIRCLE_SPINS`] distinct spins).
+    spins: Vec<(f64, usize)>,
 }
+
+/// Most distinct spins [`Motions::circle`] tells apart.
+pub const CIRCLE_SPINS: usize = 64;
 
 /// Wanted motions column by column: ω_d = (a/r, b/r, spin) with (a, b) = (−V_y, V_x), and
 /// 1/|V_d| and the unit heading (cos φ, sin φ). Independent of the layout; built once.
@@ -125,23 +164,50 @@ impl Motions {
     /// Wraps a list of wanted motions.
     pub fn new(list: Vec<WantedMotion>) -> Self {
         let col = |f: fn(&WantedMotion) -> f64| list.iter().map(f).collect::<Vec<f64>>();
-        let batch = MotionBatch {
+        let batch = Box::new(MotionBatch {
             a: col(|m| -m.velocity().y),
             b: col(|m| m.velocity().x),
             spin: col(|m| m.spin),
             inverse_speed: col(|m| m.inverse_speed()),
             dir_x: col(|m| m.direction.x),
             dir_y: col(|m| m.direction.y),
-        };
-        Motions { list, batch, spec: None, free_spin: false, all_headings: false }
+        });
+        let speed = list.first().map(|m| m.speed).filter(|&v| list.iter().all(|m| m.speed == v));
+        let mut spins: Vec<(f64, usize)> = Vec::new();
+        for m in &list {
+            if let Some((_, n)) = spins.iter_mut().find(|(w, _)| *w == m.spin) {
+                *n += 1;
+            } else if spins.len() < CIRCLE_SPINS {
+                spins.push((m.spin, 1));
+            } else {
+                spins.clear();
+                break;
+            }
+        }
+        Motions { list, batch, spec: None, free_spin: false, all_headings: false, speed, spins }
     }
 
-    /// The motions of a problem file's `commands:` (free spin starts at spin 0).
+    /// Under `headings: all`, when every command travels at one speed |V| and the spins are
+    /// few: |V| and each spin Ω with the number of commands at it, so that the commands at Ω
+    /// stand for u(φ) = (cos φ, sin φ) over the whole circle (docs/models.md, "Every heading at
+    /// once"); `None` otherwise.
+    pub fn circle(&self) -> Option<(f64, &[(f64, usize)])> {
+        let speed = self.speed.filter(|_| self.all_headings && !self.spins.is_empty())?;
+        Some((speed, &self.spins))
+    }
+
+    /// The motions of a problem file's `commands:`: every heading at the first spin, then every
+    /// heading at the next (free spin starts at spin 0).
     pub fn from_spec(spec: MotionSpec) -> Self {
-        let spin = spec.spin.unwrap_or(0.0);
-        let list = spec.headings.degrees().into_iter().map(|h| WantedMotion::new(spec.speed, h, spin)).collect();
+        let degrees = spec.headings.degrees();
+        let list = spec
+            .spin
+            .values()
+            .iter()
+            .flat_map(|&spin| degrees.iter().map(move |&h| WantedMotion::new(spec.speed, h, spin)))
+            .collect();
         let mut motions = Motions::new(list);
-        motions.free_spin = spec.spin.is_none();
+        motions.free_spin = spec.spin == Spin::Free;
         motions.all_headings = spec.headings == Headings::All;
         motions.spec = Some(spec);
         motions
@@ -151,7 +217,11 @@ impl Motions {
     /// `free_spin` and `all_headings` as they are now).
     pub fn spec(&self) -> Option<MotionSpec> {
         let given = self.spec.as_ref()?;
-        let spin = if self.free_spin { None } else { Some(given.spin.unwrap_or(0.0)) };
+        let spin = match (&given.spin, self.free_spin) {
+            (_, true) => Spin::Free,
+            (Spin::Free, false) => Spin::Fixed(0.0),
+            (spin, false) => spin.clone(),
+        };
         let headings = match (&given.headings, self.all_headings) {
             (_, true) => Headings::All,
             (Headings::All, false) => Headings::Sweep { from: 0.0, to: 360.0, count: 360 },
@@ -191,7 +261,7 @@ impl CommandSet {
     /// An even heading sweep: `count` headings from `from` (included) to `to` (excluded), degrees.
     pub fn sweep(speed: f64, spin: f64, from: f64, to: f64, count: usize) -> Self {
         let headings = Headings::Sweep { from, to, count };
-        CommandSet::Motions(Motions::from_spec(MotionSpec { speed, spin: Some(spin), headings }))
+        CommandSet::Motions(Motions::from_spec(MotionSpec { speed, spin: Spin::Fixed(spin), headings }))
     }
 
     /// Number of commands.
