@@ -1,6 +1,6 @@
 //! The active-set Newton solver of dry friction (docs/models.md, "Coulomb"):
 //! ω = argmin Σ c_i ‖Π_i ζ_i(ω)‖ on the three components of ω, answers certified by
-//! [`certificate::certify`](super::certificate::certify).
+//! [`super::certificate::certify`].
 //!
 //! In speed units u = r ω / V (V the largest roller speed), contact i has the slip
 //! z_i = J_i u − g_i with orthonormal rows J_i = [−η_i; e_i] (omniwheel: [−η_i]) and
@@ -10,8 +10,8 @@
 //! (the step then also solves its rows) and kept if that lowers the dissipation; at a
 //! stationary point the sticking forces λ_i solve Σ_sliding c_i J_iᵀ ẑ_i + Σ_S J_iᵀ λ_i = 0
 //! (weighted minimum norm), and a contact whose λ_i leaves its disc (segment) is released
-//! along the direction that lowers the dissipation. [`line`] holds the exact line search,
-//! [`dependent`] what happens when the sticking rows are dependent, [`span`] the small
+//! along the direction that lowers the dissipation. `line` holds the exact line search,
+//! `dependent` what happens when the sticking rows are dependent, `span` the small
 //! linear algebra.
 
 mod dependent;
