@@ -86,8 +86,10 @@ impl Svd {
                 rotated = true;
                 // The rotation that makes columns p and q orthogonal (the smaller angle).
                 let zeta = (beta - alpha) / (2.0 * gamma);
-                let t = zeta.signum() / (zeta.abs() + 1f64.hypot(zeta));
-                let c = 1.0 / 1f64.hypot(t);
+                // √(1 + ζ²) without libm's slower hypot; beyond 1e150 t = 1/(2ζ) to rounding.
+                let root = if zeta.abs() < 1e150 { (1.0 + zeta * zeta).sqrt() } else { zeta.abs() };
+                let t = zeta.signum() / (zeta.abs() + root);
+                let c = 1.0 / (1.0 + t * t).sqrt();
                 let s = c * t;
                 for r in a.iter_mut() {
                     let (x, y) = (r[p], r[q]);
