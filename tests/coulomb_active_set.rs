@@ -6,7 +6,7 @@
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
-use spheredrive::commands::CommandSet;
+use spheredrive::commands::{CommandSet, WantedMotion};
 use spheredrive::model::coulomb::certificate::certify;
 use spheredrive::model::coulomb::{self, active_set, cone};
 use spheredrive::model::{Contact, Equilibrium, WarmStart};
@@ -524,4 +524,46 @@ fn an_uncertified_answer_falls_back_to_the_cone_program_and_is_counted() {
     );
     // Under least squares nothing falls back.
     assert_eq!(summarize(&kin, &twice, Model::default()).unwrap().fallbacks, 0);
+}
+
+/// The two-support dribbler's rollers (mirror images in the x-z plane) at heading 0: the
+/// least dissipation is reached along a segment on which the two rollers trade slip (the
+/// active set alone stops at its end, one roller sticking). The answer is the segment's point
+/// of least Σ c ‖ζ‖²: by the mirror symmetry, equal slips and ω_x = ω_z = 0, with clarabel's
+/// dissipation (and, there, clarabel's ω: an interior-point method ends inside the segment).
+#[test]
+fn a_flat_minimum_spreads_the_slip_over_the_rollers_that_share_it() {
+    let deg = f64::to_radians;
+    let layout = Layout::new(
+        0.1105,
+        vec![
+            Roller::new(deg(150.0), deg(40.0), deg(20.0)),
+            Roller::new(deg(210.0), deg(40.0), deg(-20.0)),
+            Roller::new(0.0, deg(-25.0), 0.0).with_kind(ContactKind::Support),
+        ],
+    );
+    let kin = Kinematics::new(&layout);
+    let v = kin.tangent_speeds(&WantedMotion::new(1.0, 0.0, 0.0).omega(0.1105));
+    let fast = coulomb::solve(&kin, &v).unwrap();
+    assert_eq!(certify(&kin, &v, &fast), Ok(()));
+    let slip = |i: usize| kin.contacts()[i].slip(&fast.omega, v[i]).norm();
+    assert!(slip(0) > 1e-3 && (slip(0) - slip(1)).abs() <= 1e-12, "{} {}", slip(0), slip(1));
+    assert_eq!(fast.sticking, vec![false; 3]);
+    assert!(fast.omega.x.abs() <= 1e-12 * fast.omega.norm() && fast.omega.z.abs() <= 1e-12 * fast.omega.norm());
+    let clar = coulomb(&kin, &v).unwrap();
+    let (ff, fc) = (dissipation(&kin, &v, &fast.omega), dissipation(&kin, &v, &clar.omega));
+    assert!(ff <= fc * (1.0 + 1e-12), "{ff} vs {fc}");
+    assert!((fast.omega - clar.omega).norm() <= 1e-6 * clar.omega.norm(), "{:?} vs {:?}", fast.omega, clar.omega);
+    // The end of the segment dissipates as little: ω + δ + α q_0 with δ = −q_0 × ζ_0 / ‖q_0‖²
+    // stops roller 0 (δ × q_0 = −ζ_0), and α keeps roller 1's slip along its direction.
+    let (q0, q1) = (kin.contacts()[0].point, kin.contacts()[1].point);
+    let z0 = kin.contacts()[0].slip(&fast.omega, v[0]);
+    let z1 = kin.contacts()[1].slip(&fast.omega, v[1]);
+    let delta = -q0.cross(&z0) / q0.norm_squared();
+    let across = q1.normalize().cross(&z1.normalize());
+    let alpha = -across.dot(&(z1 + delta.cross(&q1))) / across.dot(&q0.cross(&q1));
+    let end = fast.omega + delta + q0 * alpha;
+    assert!(kin.contacts()[0].slip(&end, v[0]).norm() <= 1e-12);
+    assert!((kin.contacts()[1].slip(&end, v[1]).norm() - 2.0 * slip(1)).abs() <= 1e-9 * slip(1));
+    assert!((dissipation(&kin, &v, &end) - ff).abs() <= 1e-12 * ff, "{} vs {ff}", dissipation(&kin, &v, &end));
 }

@@ -10,11 +10,12 @@
 //! (the step then also solves its rows) and kept if that lowers the dissipation; at a
 //! stationary point the sticking forces λ_i solve Σ_sliding c_i J_iᵀ ẑ_i + Σ_S J_iᵀ λ_i = 0
 //! (weighted minimum norm), and a contact whose λ_i leaves its disc (segment) is released
-//! along the direction that lowers the dissipation. [`line`] holds the exact line search,
-//! [`dependent`] what happens when the sticking rows are dependent, [`span`] the small
-//! linear algebra.
+//! along the direction that lowers the dissipation. Where the minimum is flat, [`face`] moves
+//! to its point of least Σ c_i ‖z_i‖². [`line`] holds the exact line search, [`dependent`]
+//! what happens when the sticking rows are dependent, [`span`] the small linear algebra.
 
 mod dependent;
+mod face;
 mod line;
 mod span;
 
@@ -570,17 +571,25 @@ pub fn solve(kin: &Kinematics, v: &[f64], active: &mut Vec<bool>) -> Result<Equi
     if !omega.iter().all(|x| x.is_finite()) {
         return Err(Uncertified::NonFinite);
     }
-    // Forces: sliding −c ζ/‖ζ‖, sticking −(λ_d e + λ_l η).
+    // Forces: sliding −c ζ/‖ζ‖, sticking −(λ_d e + λ_l η). The (drive, lateral) components
+    // keep a force in its plane (and an omniwheel's along e) even where a slip is so small
+    // that its direction is round-off.
+    let x = |t: &Term| if t.stick { t.lambda } else { t.z * (t.c / t.z.norm()) };
     let mut forces = vec![Vector3::zeros(); n];
     active.clear();
     active.resize(n, false);
     for t in solver.terms.iter() {
         let c = &contacts[t.contact];
-        // The (drive, lateral) components keep a force in its plane (and an omniwheel's along e)
-        // even where a slip is so small that its direction is round-off.
-        let x = if t.stick { t.lambda } else { t.z * (t.c / t.z.norm()) };
+        let x = x(t);
         forces[t.contact] = -(c.frame.surface * x.x + c.frame.axis * x.y);
         active[t.contact] = t.stick;
+    }
+    // Where the minimum is flat, the point of least Σ c ‖ζ‖² on it (the same forces certify it).
+    if let Some(u) = solver.spread(|k| x(&solver.terms[k])) {
+        let spread = u * (vmax / r);
+        if let Ok(e) = finish(kin, v, spread, forces.clone(), solver.iterations) {
+            return Ok(e);
+        }
     }
     finish(kin, v, omega, forces, solver.iterations)
 }
