@@ -1,13 +1,13 @@
 //! Small dense linear algebra shared by the models (docs/models.md, "Least squares"): the one
 //! rank rule of the library, least squares on stacked systems of three unknowns by a thin SVD
-//! (faer), and the closed forms that stand in for it where they are provably as accurate.
+//! (one-sided Jacobi on the three columns), and the closed forms that stand in for it where
+//! they are provably as accurate.
 //!
 //! A least-squares problem min ‖A x − b‖ over x ∈ ℝ³ with A of m rows is solved from the SVD
 //! A = U Σ Vᵀ, x = V Σ⁻¹ Uᵀ b, whose error grows like ε·κ(A). The normal equations
 //! (AᵀA) x = Aᵀ b lose ε·κ(A)² instead, so they are used only where κ(AᵀA) is provably ≤
 //! [`CLOSED_FORM_CONDITION`] (then κ(A) ≤ 10 and both errors are below 100 ε κ(A)).
 
-use faer::Mat;
 use nalgebra::{Matrix3, Vector3};
 
 /// The rank rule: of the singular values σ_1 ≥ σ_2 ≥ σ_3 of a matrix with `rows` rows, σ_k
@@ -39,6 +39,11 @@ pub fn gram(rows: &[Vector3<f64>]) -> Matrix3<f64> {
     rows.iter().fold(Matrix3::zeros(), |g, a| g + a * a.transpose())
 }
 
+/// Sweeps of the one-sided Jacobi SVD: each sweep rotates every pair of the three columns
+/// once; convergence is quadratic, so a handful suffice and this bound is never reached in
+/// practice (the result is still an SVD to the accuracy reached).
+const JACOBI_SWEEPS: usize = 40;
+
 /// The thin SVD A = U Σ Vᵀ of the m×3 matrix whose rows are given, singular values descending.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Svd {
@@ -53,23 +58,60 @@ pub struct Svd {
 }
 
 impl Svd {
-    /// The thin SVD of the stack (faer). A stack of fewer than three rows is padded with zero
-    /// rows, which change neither Σ nor V.
+    /// The thin SVD of the stack by one-sided Jacobi (Hestenes): plane rotations J_pq applied
+    /// to the three columns of A until every pair is orthogonal to rounding,
+    /// |a_pᵀa_q| ≤ ε ‖a_p‖ ‖a_q‖; then A V = [a_1 a_2 a_3], σ_k = ‖a_k‖ and U e_k = a_k / σ_k.
+    /// Each rotation is orthogonal, so the result is backward stable like a bidiagonal SVD
+    /// (errors of order ε ‖A‖ in Σ, ε / gap in V), and it needs no heap beyond U's rows.
+    /// Non-finite entries determine nothing.
     pub fn of_rows(rows: &[Vector3<f64>]) -> Self {
         let m = rows.len();
-        let padded = m.max(3);
-        let a = Mat::<f64>::from_fn(padded, 3, |i, j| if i < m { rows[i][j] } else { 0.0 });
-        let Ok(svd) = a.thin_svd() else {
-            // faer reports no convergence only for non-finite input: nothing is determined.
+        if rows.iter().any(|r| !r.iter().all(|x| x.is_finite())) {
             return Svd::nothing(m);
-        };
-        let s = svd.S().column_vector();
+        }
+        let mut a: Vec<[f64; 3]> = rows.iter().map(|r| [r.x, r.y, r.z]).collect();
+        let mut v = Matrix3::<f64>::identity();
+        for _ in 0..JACOBI_SWEEPS {
+            let mut rotated = false;
+            for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+                let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
+                for r in &a {
+                    alpha += r[p] * r[p];
+                    beta += r[q] * r[q];
+                    gamma += r[p] * r[q];
+                }
+                if gamma == 0.0 || gamma.abs() <= f64::EPSILON * (alpha.sqrt() * beta.sqrt()) {
+                    continue;
+                }
+                rotated = true;
+                // The rotation that makes columns p and q orthogonal (the smaller angle).
+                let zeta = (beta - alpha) / (2.0 * gamma);
+                // √(1 + ζ²) without libm's slower hypot; beyond 1e150 t = 1/(2ζ) to rounding.
+                let root = if zeta.abs() < 1e150 { (1.0 + zeta * zeta).sqrt() } else { zeta.abs() };
+                let t = zeta.signum() / (zeta.abs() + root);
+                let c = 1.0 / (1.0 + t * t).sqrt();
+                let s = c * t;
+                for r in a.iter_mut() {
+                    let (x, y) = (r[p], r[q]);
+                    (r[p], r[q]) = (c * x - s * y, s * x + c * y);
+                }
+                for i in 0..3 {
+                    let (x, y) = (v[(i, p)], v[(i, q)]);
+                    (v[(i, p)], v[(i, q)]) = (c * x - s * y, s * x + c * y);
+                }
+            }
+            if !rotated {
+                break;
+            }
+        }
+        let norms = [0, 1, 2].map(|k| a.iter().map(|r| r[k] * r[k]).sum::<f64>().sqrt());
         let mut order = [0usize, 1, 2];
-        order.sort_by(|&p, &q| s[q].total_cmp(&s[p]));
-        let sigma = order.map(|k| s[k].max(0.0));
-        let v = order.map(|k| Vector3::new(svd.V()[(0, k)], svd.V()[(1, k)], svd.V()[(2, k)]));
-        let u = (0..m).map(|i| order.map(|k| svd.U()[(i, k)])).collect();
-        let rank = if sigma.iter().all(|x| x.is_finite()) { rank(&sigma, m) } else { 0 };
+        order.sort_by(|&p, &q| norms[q].total_cmp(&norms[p]));
+        let sigma = order.map(|k| norms[k]);
+        let v = order.map(|k| Vector3::new(v[(0, k)], v[(1, k)], v[(2, k)]));
+        let unit = order.map(|k| if norms[k] > 0.0 { 1.0 / norms[k] } else { 0.0 });
+        let u = a.iter().map(|r| [0, 1, 2].map(|j| r[order[j]] * unit[j])).collect();
+        let rank = rank(&sigma, m);
         Svd { sigma, v, u, rank }
     }
 
@@ -143,6 +185,7 @@ pub fn singular_values(rows: &[Vector3<f64>]) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use faer::Mat;
 
     #[test]
     fn the_svd_solves_a_badly_conditioned_stack_to_eps_kappa() {
@@ -167,6 +210,46 @@ mod tests {
         assert_eq!(null.len(), 1);
         assert!((null[0].dot(&want).abs() - 1.0).abs() < 1e-12, "{null:?}");
         assert!(Svd::of_rows(&[]).null_space().len() == 3);
+    }
+
+    /// The Jacobi SVD against faer's bidiagonal SVD on random stacks of 1-24 rows, full rank,
+    /// rank-deficient and badly scaled: the same singular values to 1e-14 σ_1, A = U Σ Vᵀ to
+    /// 1e-14 ‖A‖, V orthonormal.
+    #[test]
+    fn the_jacobi_svd_agrees_with_a_bidiagonal_svd() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand::rngs::StdRng::seed_from_u64(11);
+        for case in 0..3000 {
+            let m = rng.random_range(1..=24);
+            let rank = rng.random_range(0..=3usize);
+            let basis: Vec<Vector3<f64>> = (0..3)
+                .map(|_| {
+                    Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
+                })
+                .collect();
+            let scale = 10f64.powf(rng.random_range(-8.0..8.0));
+            let rows: Vec<Vector3<f64>> = (0..m)
+                .map(|_| {
+                    let mut w =
+                        |k: usize| if k < rank { rng.random_range(-1.0..1.0) * 10f64.powi(-3 * k as i32) } else { 0.0 };
+                    (basis[0] * w(0) + basis[1] * w(1) + basis[2] * w(2)) * scale
+                })
+                .collect();
+            let svd = Svd::of_rows(&rows);
+            let a = Mat::<f64>::from_fn(m.max(3), 3, |i, j| if i < m { rows[i][j] } else { 0.0 });
+            let mut want: Vec<f64> = a.thin_svd().unwrap().S().column_vector().iter().copied().collect();
+            want.sort_by(|p, q| q.total_cmp(p));
+            let top = want[0].max(f64::MIN_POSITIVE);
+            for k in 0..3 {
+                assert!((svd.sigma[k] - want[k]).abs() <= 1e-14 * top, "case {case}: {:?} vs {want:?}", svd.sigma);
+            }
+            let vv = Matrix3::from_columns(&svd.v);
+            assert!((vv.transpose() * vv - Matrix3::identity()).norm() <= 1e-14, "case {case}");
+            for (i, r) in rows.iter().enumerate() {
+                let back = (0..3).fold(Vector3::zeros(), |x, k| x + svd.v[k] * (svd.u[i][k] * svd.sigma[k]));
+                assert!((back - r).norm() <= 1e-14 * top * (m as f64).sqrt(), "case {case}: {back:?} vs {r:?}");
+            }
+        }
     }
 
     #[test]
