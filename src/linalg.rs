@@ -60,7 +60,7 @@ pub struct Svd {
 impl Svd {
     /// The thin SVD of the stack by one-sided Jacobi (Hestenes): plane rotations J_pq applied
     /// to the three columns of A until every pair is orthogonal to rounding,
-    /// |a_pᵀa_q| ≤ ε ‖a_p‖ ‖a_q‖; then A V = [a_1 a_2 a_3], σ_k = ‖a_k‖ and U e_k = a_k / σ_k.
+    /// |a_pᵀa_q| ≤ ε ‖a_p‖ ‖a_q‖ (or one of them is below ε ‖A‖_F); then A V = [a_1 a_2 a_3], σ_k = ‖a_k‖ and U e_k = a_k / σ_k.
     /// Each rotation is orthogonal, so the result is backward stable like a bidiagonal SVD
     /// (errors of order ε ‖A‖ in Σ, ε / gap in V), and it needs no heap beyond U's rows.
     /// Non-finite entries determine nothing.
@@ -70,6 +70,10 @@ impl Svd {
             return Svd::nothing(m);
         }
         let mut a: Vec<[f64; 3]> = rows.iter().map(|r| [r.x, r.y, r.z]).collect();
+        // A column below ε ‖A‖_F is rounding noise (under every rank cut-off): rotating it
+        // against the others changes nothing that matters and, for a rank-deficient A, would
+        // never meet the orthogonality test.
+        let noise = f64::EPSILON * f64::EPSILON * rows.iter().map(|r| r.norm_squared()).sum::<f64>();
         let mut v = Matrix3::<f64>::identity();
         for _ in 0..JACOBI_SWEEPS {
             let mut rotated = false;
@@ -80,7 +84,10 @@ impl Svd {
                     beta += r[q] * r[q];
                     gamma += r[p] * r[q];
                 }
-                if gamma == 0.0 || gamma.abs() <= f64::EPSILON * (alpha.sqrt() * beta.sqrt()) {
+                if gamma == 0.0
+                    || gamma.abs() <= f64::EPSILON * (alpha.sqrt() * beta.sqrt())
+                    || alpha.min(beta) <= noise
+                {
                     continue;
                 }
                 rotated = true;
