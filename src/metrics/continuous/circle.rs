@@ -351,10 +351,9 @@ pub(super) mod tests {
         Trig2 { c0: r(), a1: r(), b1: r(), a2: r(), b2: r() }
     }
 
-    /// Dense samples of `t`, refined by golden sections around the best sample.
-    pub(in crate::metrics::continuous) fn sampled_extreme(t: &Trig2, max: bool) -> f64 {
-        let sign = if max { 1.0 } else { -1.0 };
-        let g = |phi: f64| sign * t.at(phi.cos(), phi.sin());
+    /// The largest of 4096 even samples of `g` over [0, 2π) and that sample refined by golden
+    /// sections between its neighbours: (refined value, best sample).
+    pub(in crate::metrics::continuous) fn refined_max(g: impl Fn(f64) -> f64) -> (f64, f64) {
         let n = 4096;
         let h = TAU / n as f64;
         let k = (0..n).max_by(|&i, &j| g(i as f64 * h).total_cmp(&g(j as f64 * h))).unwrap();
@@ -364,7 +363,13 @@ pub(super) mod tests {
             let (x1, x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
             if g(x1) > g(x2) { hi = x2 } else { lo = x1 }
         }
-        sign * g(0.5 * (lo + hi))
+        (g(0.5 * (lo + hi)), g(k as f64 * h))
+    }
+
+    /// Dense samples of `t`, refined by golden sections around the best sample.
+    pub(in crate::metrics::continuous) fn sampled_extreme(t: &Trig2, max: bool) -> f64 {
+        let sign = if max { 1.0 } else { -1.0 };
+        sign * refined_max(|phi: f64| sign * t.at(phi.cos(), phi.sin())).0
     }
 
     #[test]

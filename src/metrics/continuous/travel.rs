@@ -115,11 +115,10 @@ pub(super) fn heading_general(alpha: Complex<f64>, beta: Complex<f64>, gamma: Co
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::metrics::continuous::circle::tests::sampled_extreme;
+    use crate::metrics::continuous::circle::tests::{refined_max, sampled_extreme};
     use crate::metrics::continuous::{max_heading_error, speed_range};
     use rand::rngs::StdRng;
     use rand::{Rng, SeedableRng};
-    use std::f64::consts::TAU;
 
     fn sampled_heading(alpha: Complex<f64>, beta: Complex<f64>, gamma: Complex<f64>) -> f64 {
         let g = |phi: f64| {
@@ -127,16 +126,8 @@ mod tests {
             let w = alpha + gamma * z + beta * z * z;
             w.im.abs().atan2(w.re)
         };
-        let n = 4096;
-        let h = TAU / n as f64;
-        let k = (0..n).max_by(|&i, &j| g(i as f64 * h).total_cmp(&g(j as f64 * h))).unwrap();
-        let (mut lo, mut hi) = ((k as f64 - 1.0) * h, (k as f64 + 1.0) * h);
-        let r = 0.5 * (5f64.sqrt() - 1.0);
-        for _ in 0..80 {
-            let (x1, x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
-            if g(x1) > g(x2) { hi = x2 } else { lo = x1 }
-        }
-        g(0.5 * (lo + hi)).max(g(k as f64 * h))
+        let (refined, sampled) = refined_max(g);
+        refined.max(sampled)
     }
 
     #[test]
