@@ -160,6 +160,20 @@ pub fn peak_polar(runs: &[Run]) -> Polar {
     Polar { title: "Peak slip speed against heading".into(), r_label: "max_i ‖ζ_i‖ (m/s)".into(), series }
 }
 
+/// One view of the sphere (radius `r`, drawn as a circle, equal axes in metres) with the
+/// given series; `names` are the two coordinate axes shown.
+pub(super) fn sphere_view(title: &str, names: (&str, &str), r: f64, series: Vec<Series>) -> Panel {
+    Panel {
+        title: title.into(),
+        x_label: format!("{} (m)", names.0),
+        y_label: format!("{} (m)", names.1),
+        series,
+        equal_aspect: true,
+        circle: Some(r),
+        ..Panel::default()
+    }
+}
+
 /// A drawing of the layout: top view (x, y) and side view (x, z) of the sphere, each contact
 /// point, and its roller axis η_i as a segment through the contact (length r/2); a support
 /// has no axis and is drawn as a dot.
@@ -179,15 +193,7 @@ pub fn layout_figure(name: &str, layout: &Layout) -> Figure {
             }
             series.push(Series::line(&label, c, vec![[q[a], q[b]]]).styled(Style::Markers));
         }
-        Panel {
-            title: title.into(),
-            x_label: format!("{} (m)", names.0),
-            y_label: format!("{} (m)", names.1),
-            series,
-            equal_aspect: true,
-            circle: Some(r),
-            ..Panel::default()
-        }
+        sphere_view(title, names, r, series)
     };
     let panels = vec![view("top view", 0, 1, ("x", "y")), view("side view", 0, 2, ("x", "z"))];
     Figure { title: format!("Layout {name}: contact points and roller axes η_i"), panels }

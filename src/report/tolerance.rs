@@ -7,6 +7,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use super::document::{Block, Document, text_table};
+use super::figures::sphere_view;
 use super::json::{LayoutJson, ModelJson};
 use super::svg::{Figure, PALETTE, Panel, Series, Style};
 use crate::geometry::{Layout, reported_degrees};
@@ -487,15 +488,7 @@ pub fn worst_layout_figure(a: &Analysed) -> Figure {
             series.push(Series::line(name, color, axes).styled(Style::Segments));
             series.push(Series::line(name, color, points).styled(Style::Markers));
         }
-        Panel {
-            title: title.into(),
-            x_label: format!("{} (m)", names.0),
-            y_label: format!("{} (m)", names.1),
-            series,
-            equal_aspect: true,
-            circle: Some(r),
-            ..Panel::default()
-        }
+        sphere_view(title, names, r, series)
     };
     let scale = if m > 1.0 { format!(" (angular deviations ×{m})") } else { String::new() };
     Figure {
