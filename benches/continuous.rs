@@ -60,20 +60,32 @@ fn from_angles<M: Measurement + 'static>(c: &mut Criterion<M>) {
         (8, 0.0, "continuous summary, 8 rollers"),
         (3, 2.0, "continuous summary, 3 rollers, spin 2 rad/s"),
     ] {
+        // As the design loop does it: K and the response rebuilt in place, no allocation.
         let layout = layout(n);
+        let mut kin = Kinematics::new(&layout);
+        let mut response = LinearResponse::new(&kin, DrivePolicy::Exact, false);
         c.bench_function(name, |b| {
             b.iter(|| {
-                let kin = Kinematics::new(black_box(&layout));
-                let response = LinearResponse::new(&kin, DrivePolicy::Exact, false);
+                kin.rebuild(0.1, black_box(&layout.rollers));
+                response.rebuild(&kin, DrivePolicy::Exact, false);
                 response_summary(&response, 1.0, spin)
             })
         });
     }
     let layout = layout(3);
-    c.bench_function("K + linear response, 3 rollers, exact", |b| {
+    c.bench_function("continuous summary, 3 rollers, fresh K and response", |b| {
         b.iter(|| {
             let kin = Kinematics::new(black_box(&layout));
-            LinearResponse::new(&kin, DrivePolicy::Exact, false)
+            let response = LinearResponse::new(&kin, DrivePolicy::Exact, false);
+            response_summary(&response, 1.0, 0.0)
+        })
+    });
+    let mut kin = Kinematics::new(&layout);
+    let mut response = LinearResponse::new(&kin, DrivePolicy::Exact, false);
+    c.bench_function("K + linear response, 3 rollers, exact", |b| {
+        b.iter(|| {
+            kin.rebuild(0.1, black_box(&layout.rollers));
+            response.rebuild(&kin, DrivePolicy::Exact, false);
         })
     });
     let kin = Kinematics::new(&layout);

@@ -4,6 +4,8 @@
 //! once"), one evaluation of it, and every shipped design problem.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
 use spheredrive::design::search::optimize;
 use spheredrive::problem;
 
@@ -55,6 +57,14 @@ fn searches(c: &mut Criterion) {
     group.sample_size(100);
     group.bench_function("one evaluation, free nine, headings all", |b| {
         b.iter(|| design.evaluate(std::hint::black_box(&params)))
+    });
+    // The search's own cost (allocation-free, docs/models.md "Design optimisation") over 64
+    // seeded points of the box, as the swarm meets them: well and badly conditioned layouts.
+    let mut rng = StdRng::seed_from_u64(7);
+    let points: Vec<Vec<f64>> =
+        (0..64).map(|_| design.bounds().iter().map(|(lo, hi)| rng.random_range(*lo..=*hi)).collect()).collect();
+    group.bench_function("one cost, free nine, headings all (mean of 64 points)", |b| {
+        b.iter(|| points.iter().map(|p| design.cost(std::hint::black_box(p))).sum::<f64>() / 64.0)
     });
     group.sample_size(10);
     for name in ["design-paper-holder", "design-dribbler", "design-ballbot", "design-four-roller"] {

@@ -121,9 +121,7 @@ impl Layout {
 
     /// N-fold rotational symmetry: azimuths θ1 + 2πj/N, j = 0..N, every other angle shared.
     pub fn symmetric(radius: f64, count: usize, first: Roller) -> Self {
-        let step = std::f64::consts::TAU / count as f64;
-        let rollers = (0..count).map(|j| Roller { azimuth: first.azimuth + step * j as f64, ..first }).collect();
-        Layout { radius, rollers }
+        Layout { radius, rollers: symmetric_rollers(count, first).collect() }
     }
 
     /// Number of contacts N.
@@ -167,6 +165,13 @@ impl Layout {
             .flat_map(move |i| (i + 1..n).map(move |j| (i, j)))
             .map(move |(i, j)| great_circle_angle(&normals[i], &normals[j]))
     }
+}
+
+/// The contacts of N-fold rotational symmetry: azimuths θ1 + 2πj/N, j = 0..N, every other
+/// angle shared with `first`.
+pub fn symmetric_rollers(count: usize, first: Roller) -> impl Iterator<Item = Roller> {
+    let step = std::f64::consts::TAU / count as f64;
+    (0..count).map(move |j| Roller { azimuth: first.azimuth + step * j as f64, ..first })
 }
 
 #[cfg(test)]

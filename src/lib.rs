@@ -40,6 +40,7 @@
 //! assert!((sim.summary.min_speed - 0.8).abs() < 1e-12);
 //! ```
 
+pub mod inline;
 pub mod names;
 
 pub mod geometry;

@@ -10,6 +10,8 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::inline::{Directions, RowsOfU};
+
 /// The rank rule: of the singular values σ_1 ≥ σ_2 ≥ σ_3 of a matrix with `rows` rows, σ_k
 /// counts when σ_k > max(rows, 3) · ε · σ_1 (ε the machine epsilon): the size of the
 /// round-off an SVD leaves on a zero singular value. Returns that cut-off.
@@ -52,7 +54,7 @@ pub struct Svd {
     /// Right singular vectors v_k (unit), in the order of `sigma`.
     pub v: [Vector3<f64>; 3],
     /// Row i of U (the first three columns), for each row of A.
-    pub u: Vec<[f64; 3]>,
+    pub u: RowsOfU,
     /// The rank by the [`rank_cutoff`].
     pub rank: usize,
 }
@@ -69,7 +71,7 @@ impl Svd {
         if rows.iter().any(|r| !r.iter().all(|x| x.is_finite())) {
             return Svd::nothing(m);
         }
-        let mut a: Vec<[f64; 3]> = rows.iter().map(|r| [r.x, r.y, r.z]).collect();
+        let mut a: RowsOfU = rows.iter().map(|r| [r.x, r.y, r.z]).collect();
         // A column below ε ‖A‖_F is rounding noise (under every rank cut-off): rotating it
         // against the others changes nothing that matters and, for a rank-deficient A, would
         // never meet the orthogonality test.
@@ -125,12 +127,12 @@ impl Svd {
     /// The SVD of a stack that determines nothing (m rows, all zero).
     fn nothing(m: usize) -> Self {
         let v = [Vector3::x(), Vector3::y(), Vector3::z()];
-        Svd { sigma: [0.0; 3], v, u: vec![[0.0; 3]; m], rank: 0 }
+        Svd { sigma: [0.0; 3], v, u: smallvec::smallvec![[0.0; 3]; m], rank: 0 }
     }
 
     /// Unit vectors spanning the null space (the v_k beyond the rank), each with its largest
     /// component made positive and round-off entries (< 1e-12) zeroed, for stable reports.
-    pub fn null_space(&self) -> Vec<Vector3<f64>> {
+    pub fn null_space(&self) -> Directions {
         self.v[self.rank..].iter().map(signed_direction).collect()
     }
 
@@ -160,12 +162,12 @@ fn signed_direction(u: &Vector3<f64>) -> Vector3<f64> {
 
 /// (AᵀA)⁺ and the null space of A for a stack of rows: the closed-form inverse of the Gram
 /// matrix where it is [`well_conditioned`], else the SVD with the rank rule.
-pub fn gram_pseudo_inverse(rows: &[Vector3<f64>]) -> (Matrix3<f64>, Vec<Vector3<f64>>) {
+pub fn gram_pseudo_inverse(rows: &[Vector3<f64>]) -> (Matrix3<f64>, Directions) {
     let g = gram(rows);
     if well_conditioned(&g)
         && let Some(inv) = g.try_inverse()
     {
-        return (inv, Vec::new());
+        return (inv, Directions::new());
     }
     let svd = Svd::of_rows(rows);
     (svd.gram_pseudo_inverse(), svd.null_space())
@@ -173,15 +175,16 @@ pub fn gram_pseudo_inverse(rows: &[Vector3<f64>]) -> (Matrix3<f64>, Vec<Vector3<
 
 /// The null space of the stack whose rows are `vectors`, as orthonormal columns (all of ℝ³
 /// when there are none).
-pub fn common_orthogonal(vectors: impl Iterator<Item = Vector3<f64>>) -> Vec<Vector3<f64>> {
-    gram_pseudo_inverse(&vectors.collect::<Vec<_>>()).1
+pub fn common_orthogonal(vectors: impl Iterator<Item = Vector3<f64>>) -> Directions {
+    gram_pseudo_inverse(&vectors.collect::<crate::inline::Rows>()).1
 }
 
 /// Singular values (descending) of the stack: from the eigenvalues of its Gram matrix where
 /// they resolve every σ (all eigenvalues ≥ 1e-8 λ_max, so each σ is accurate to 1e-8
 /// relative and far above the [`rank_cutoff`]), else from the SVD.
 pub fn singular_values(rows: &[Vector3<f64>]) -> [f64; 3] {
-    let mut l: Vec<f64> = gram(rows).symmetric_eigenvalues().iter().copied().collect();
+    let e = gram(rows).symmetric_eigenvalues();
+    let mut l = [e[0], e[1], e[2]];
     l.sort_by(|a, b| b.total_cmp(a));
     if l[0] > 0.0 && l[2] >= 1e-8 * l[0] {
         return [l[0].sqrt(), l[1].sqrt(), l[2].sqrt()];

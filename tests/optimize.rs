@@ -194,3 +194,42 @@ fn the_shipped_dry_holder_beats_a_grid_and_keeps_the_ball_moving() {
     assert!(lowest_transmission(&d, &r.best) > 0.99, "the dry optimum follows the command");
     assert!((r.best.params[0].to_degrees() - 20.0).abs() < 1e-6, "holding at the lower bound");
 }
+
+/// The search's allocation-free cost (`Design::cost`) is the cost of the full evaluation, bit
+/// for bit, on every shipped design problem and on variants of the free holder that take each
+/// branch (spin list, free spin, tangent, infeasible commands, separation and holding
+/// violations), at random parameters inside and outside the box.
+#[test]
+fn the_fast_cost_is_the_evaluations_cost() {
+    use rand::{Rng, SeedableRng};
+    let root = env!("CARGO_MANIFEST_DIR");
+    let mut designs: Vec<(String, Design)> = std::fs::read_dir(format!("{root}/problems"))
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with("design-"))
+        .map(|e| (e.file_name().to_string_lossy().into_owned(), design(&std::fs::read_to_string(e.path()).unwrap())))
+        .collect();
+    let free = "design:\n  rollers:\n    - {azimuth: [0, 360], elevation: [0, 70], tilt: [-90, 90]}\n    - {azimuth: [0, 360], elevation: [0, 70], tilt: [-90, 90]}\n    - {azimuth: [0, 360], elevation: [0, 70], tilt: [-90, 90], kind: omni}\n  constraints: {holding: [20, 60], min_separation: 30, min_transmission: 0.7}\n";
+    for (name, model, commands) in [
+        ("exact, spin list", "{slip: least-squares, drive: exact}", "{speed: 1.0, headings: all, spin: [-4, 0, 4]}"),
+        ("exact, free spin", "{slip: least-squares, drive: exact}", "{speed: 1.0, headings: all, spin: free}"),
+        ("tangent", "{slip: least-squares, drive: tangent}", "{speed: 0.5, headings: all}"),
+        ("sampled headings", "{slip: least-squares, drive: exact}", "{speed: 1.0, headings: {count: 36}}"),
+    ] {
+        let text = format!("sphere: {{radius: 0.1}}\nmodel: {model}\ncommands: {commands}\n{free}");
+        designs.push((name.to_string(), design(&text)));
+    }
+    let mut rng = rand::rngs::StdRng::seed_from_u64(13);
+    let mut feasible = 0;
+    for (name, d) in &designs {
+        let bounds = d.bounds();
+        for _ in 0..60 {
+            let p: Vec<f64> = bounds.iter().map(|(lo, hi)| rng.random_range(lo - 0.2..=hi + 0.2)).collect();
+            let (got, want) = (d.cost(&p), d.evaluate(&p).cost());
+            assert_eq!(got.to_bits(), want.to_bits(), "{name} at {p:?}: {got} vs {want}");
+            feasible += usize::from(want < 1e6);
+        }
+    }
+    // Feasible and infeasible points were both met.
+    assert!(feasible > 100 && feasible < 60 * designs.len(), "{feasible}");
+}

@@ -6,6 +6,7 @@
 //! parameter vector; [`search::optimize`] finds the best. With `design.robust` every design
 //! is also scored over its tolerance box ([`robust`]).
 
+pub mod cost;
 pub mod robust;
 pub mod search;
 
@@ -14,8 +15,11 @@ use std::fmt;
 use serde::Serialize;
 
 use crate::commands::CommandSet;
-use crate::geometry::{ContactKind, Layout, Roller, reported_degrees};
+use nalgebra::Vector3;
+
+use crate::geometry::{ContactKind, Layout, Roller, great_circle_angle, reported_degrees, symmetric_rollers};
 use crate::metrics::Summary;
+use crate::metrics::continuous::ContinuousSummary;
 use crate::model::{Kinematics, Model};
 use crate::names::{Keyword, keywords};
 use crate::simulation::summarize;
@@ -125,6 +129,19 @@ impl Objective {
             Objective::RmsSlip => s.rms_slip_ratio.unwrap_or(s.rms_slip),
             Objective::Condition => s.condition.unwrap_or(f64::INFINITY),
         }
+    }
+
+    /// The objective from the metrics over every heading: the value [`Objective::of`] takes
+    /// from the [`Summary::every_heading`] built of them. `None` for `condition`, which needs
+    /// K's singular values.
+    pub fn of_circle(self, c: &ContinuousSummary) -> Option<f64> {
+        let ratios = c.slip_ratios();
+        Some(match self {
+            Objective::PeakSlip => ratios.map_or(c.peak_slip, |r| r[0]),
+            Objective::MeanSlip => ratios.map_or(c.mean_slip, |r| r[1]),
+            Objective::RmsSlip => ratios.map_or(c.rms_slip, |r| r[2]),
+            Objective::Condition => return None,
+        })
     }
 }
 
@@ -523,6 +540,13 @@ impl Design {
 
     /// The layout of a parameter vector (values clamped into their bounds).
     pub fn layout(&self, params: &[f64]) -> Layout {
+        let mut rollers = Vec::new();
+        self.rollers_into(params, &mut rollers);
+        Layout::new(self.radius, rollers)
+    }
+
+    /// The contacts of [`Design::layout`]`(params)` written into `rollers` (cleared first).
+    pub fn rollers_into(&self, params: &[f64], rollers: &mut Vec<Roller>) {
         let mut next = params.iter().copied();
         let mut take = |a: Angle| match a {
             Angle::Fixed(x) => x,
@@ -532,9 +556,10 @@ impl Design {
             let (azimuth, elevation, tilt) = (take(t.azimuth), take(t.elevation), take(t.tilt));
             Roller { azimuth, elevation, tilt, kind: t.kind, weight: t.weight }
         };
+        rollers.clear();
         match &self.template {
-            Template::Symmetric { count, first } => Layout::symmetric(self.radius, *count, roller(first)),
-            Template::Rollers(list) => Layout::new(self.radius, list.iter().map(roller).collect()),
+            Template::Symmetric { count, first } => rollers.extend(symmetric_rollers(*count, roller(first))),
+            Template::Rollers(list) => rollers.extend(list.iter().map(roller)),
         }
     }
 
@@ -568,7 +593,7 @@ impl Design {
     /// the tolerance box).
     pub fn score(&self, layout: Layout, summary: Option<Summary>) -> Evaluation {
         let (objective, violation) = self.rate(summary.as_ref());
-        let violation = violation + self.geometric_violation(&layout);
+        let violation = violation + self.geometric_violation(&layout.rollers, |i| layout.rollers[i].frame().normal);
         Evaluation { params: Vec::new(), layout, summary, objective, robust_objective: None, violation }
     }
 
@@ -576,26 +601,45 @@ impl Design {
     /// commands, rank under `condition`, transmission; [`INFEASIBLE`] when it is missing).
     fn rate(&self, summary: Option<&Summary>) -> (f64, f64) {
         let Some(s) = summary else { return (f64::INFINITY, INFEASIBLE) };
-        let mut violation = s.infeasible_commands as f64;
+        let mut violation = self.motion_violation(s.infeasible_commands, s.min_transmission);
         if self.objective == Objective::Condition {
             violation += 3usize.saturating_sub(s.rank) as f64;
-        }
-        if let (Some(min), Some(t)) = (self.constraints.min_transmission, s.min_transmission) {
-            violation += 100.0 * (min - t).max(0.0);
         }
         (self.objective.of(s), violation)
     }
 
-    /// Holding and separation shortfalls in degrees.
-    fn geometric_violation(&self, layout: &Layout) -> f64 {
+    /// The violation of the constraints on the motion: one per infeasible command, and 100 ×
+    /// the shortfall of the transmission below `min_transmission`.
+    fn motion_violation(&self, infeasible_commands: usize, min_transmission: Option<f64>) -> f64 {
+        let short = match (self.constraints.min_transmission, min_transmission) {
+            (Some(min), Some(t)) => 100.0 * (min - t).max(0.0),
+            _ => 0.0,
+        };
+        infeasible_commands as f64 + short
+    }
+
+    /// Holding and separation shortfalls in degrees, of contacts `rollers` whose unit normals
+    /// are `normal(i)`. A pair whose cosine is below cos(min) − 1e-12 is farther apart than the
+    /// minimum by far more than rounding and adds 0 without its angle being taken.
+    fn geometric_violation(&self, rollers: &[Roller], normal: impl Fn(usize) -> Vector3<f64>) -> f64 {
         let mut v = 0.0;
         if let Some((lo, hi)) = self.constraints.holding {
-            for r in &layout.rollers {
+            for r in rollers {
                 v += (lo - r.elevation).max(0.0).to_degrees() + (r.elevation - hi).max(0.0).to_degrees();
             }
         }
         if let Some(min) = self.constraints.min_separation {
-            v += layout.separations().map(|angle| (min - angle).max(0.0).to_degrees()).sum::<f64>();
+            let n = rollers.len();
+            let near = min.cos() - 1e-12;
+            let pairs = (0..n).flat_map(|i| (i + 1..n).map(move |j| (i, j)));
+            v += pairs
+                .map(|(i, j)| (normal(i), normal(j)))
+                .map(
+                    |(a, b)| {
+                        if a.dot(&b) < near { 0.0 } else { (min - great_circle_angle(&a, &b)).max(0.0).to_degrees() }
+                    },
+                )
+                .sum::<f64>();
         }
         v
     }

@@ -53,7 +53,7 @@ impl CostFunction for Cost<'_> {
         if n.is_multiple_of(256) {
             (self.progress)(n);
         }
-        let c = self.design.evaluate(params).cost();
+        let c = self.design.cost(params);
         if let Ok(mut log) = self.log.lock() {
             log.push(c);
         }

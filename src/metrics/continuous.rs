@@ -138,6 +138,14 @@ pub struct ContinuousSummary {
     pub max_heading_error: f64,
 }
 
+impl ContinuousSummary {
+    /// The peak, mean and RMS slip ratios, `None` without slipping contacts (where a summary
+    /// reports no ratio).
+    pub fn slip_ratios(&self) -> Option<[f64; 3]> {
+        (self.contacts > 0).then_some([self.peak_slip_ratio, self.mean_slip_ratio, self.rms_slip_ratio])
+    }
+}
+
 /// One contact's slip speed ‖A u + b‖ over the circle of headings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SlipCircle {

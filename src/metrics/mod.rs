@@ -262,25 +262,16 @@ impl Summary {
     /// stand for the circle.
     pub fn every_heading(kin: &Kinematics, response: &LinearResponse, motions: &Motions) -> Option<Self> {
         let c = continuous::over_every_heading(response, motions)?;
-        let (speed, spins) = motions.circle()?;
-        let infeasible = match response.miss_map() {
-            None => 0,
-            Some(miss) => {
-                let travel = speed / response.radius();
-                let spin = if motions.free_spin { 0.0 } else { spins.iter().fold(0.0f64, |m, s| m.max(s.0.abs())) };
-                let bound = miss.norm() * travel.hypot(spin);
-                if bound <= 0.5 * model::FEASIBILITY_TOL * travel { 0 } else { lanes::infeasible(response, motions) }
-            }
-        };
-        let slipping = (c.contacts > 0).then_some(());
+        let infeasible = infeasible_over_circle(response, motions)?;
+        let ratios = c.slip_ratios();
         let (rank, condition) = kin.rank_and_condition();
         Some(Summary {
             peak_slip: c.peak_slip,
             mean_slip: c.mean_slip,
             rms_slip: c.rms_slip,
-            peak_slip_ratio: slipping.map(|_| c.peak_slip_ratio),
-            mean_slip_ratio: slipping.map(|_| c.mean_slip_ratio),
-            rms_slip_ratio: slipping.map(|_| c.rms_slip_ratio),
+            peak_slip_ratio: ratios.map(|r| r[0]),
+            mean_slip_ratio: ratios.map(|r| r[1]),
+            rms_slip_ratio: ratios.map(|r| r[2]),
             min_speed: c.min_speed,
             max_speed: c.max_speed,
             min_transmission: Some(c.min_transmission),
@@ -295,6 +286,18 @@ impl Summary {
             exact: true,
         })
     }
+}
+
+/// How many of the listed commands of a circle ([`Motions::circle`]) `response` cannot
+/// produce: none when ‖(M − I) P‖_F ‖ω_d‖ ≤ tol · |V|/r bounds every miss, else command by
+/// command ([`lanes::infeasible`]); 0 under `tangent`. `None` where the commands are not a circle.
+pub fn infeasible_over_circle(response: &LinearResponse, motions: &Motions) -> Option<usize> {
+    let (speed, spins) = motions.circle()?;
+    let Some(miss) = response.miss_map() else { return Some(0) };
+    let travel = speed / response.radius();
+    let spin = if motions.free_spin { 0.0 } else { spins.iter().fold(0.0f64, |m, s| m.max(s.0.abs())) };
+    let bound = miss.norm() * travel.hypot(spin);
+    Some(if bound <= 0.5 * model::FEASIBILITY_TOL * travel { 0 } else { lanes::infeasible(response, motions) })
 }
 
 /// Where one contact's slip speed is smallest and largest over a heading sweep (paper §3).

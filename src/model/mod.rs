@@ -231,6 +231,18 @@ pub trait SlipLaw {
     fn linear_response(&self, _kin: &Kinematics, _drive: DrivePolicy, _free_spin: bool) -> Option<LinearResponse> {
         None
     }
+
+    /// [`SlipLaw::linear_response`] written into `response` in place
+    /// ([`LinearResponse::rebuild`]); false, leaving it as it was, where the law is not linear.
+    fn rebuild_linear_response(
+        &self,
+        _kin: &Kinematics,
+        _drive: DrivePolicy,
+        _free_spin: bool,
+        _response: &mut LinearResponse,
+    ) -> bool {
+        false
+    }
 }
 
 impl SlipModel {
@@ -267,5 +279,15 @@ impl SlipLaw for SlipModel {
 
     fn linear_response(&self, kin: &Kinematics, drive: DrivePolicy, free_spin: bool) -> Option<LinearResponse> {
         self.law().linear_response(kin, drive, free_spin)
+    }
+
+    fn rebuild_linear_response(
+        &self,
+        kin: &Kinematics,
+        drive: DrivePolicy,
+        free_spin: bool,
+        response: &mut LinearResponse,
+    ) -> bool {
+        self.law().rebuild_linear_response(kin, drive, free_spin, response)
     }
 }

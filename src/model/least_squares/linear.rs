@@ -9,7 +9,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::Kinematics;
+use super::{Contact, Kinematics};
 use crate::model::DrivePolicy;
 
 /// The 3×3 maps from ω_d to roller speeds, ω and slips of one layout under one policy.
@@ -39,32 +39,45 @@ impl LinearResponse {
     /// the spin of every command becomes the one that minimises Σ c_i ‖S_i ω_d‖² (among the
     /// feasible ones under `exact`), a linear function of the travel velocity.
     pub fn new(kin: &Kinematics, drive: DrivePolicy, free_spin: bool) -> Self {
-        let speeds = kin.speed_rows(drive);
-        let omega = kin.columns().iter().zip(&speeds).fold(Matrix3::zeros(), |m, (k, h)| m + k * h.transpose());
-        let r = kin.radius();
-        let slips: Vec<Matrix3<f64>> = kin
-            .contacts()
-            .iter()
-            .zip(&speeds)
-            .map(|(c, h)| {
-                let q = c.frame.normal;
-                let e = c.frame.surface;
-                c.frictional_map(&(-q.cross_matrix() * omega * r - e * h.transpose()))
-            })
-            .collect();
-        let slipping = kin.contacts().iter().enumerate().filter(|(_, c)| c.is_driven()).map(|(i, _)| i).collect();
-        let miss = (drive == DrivePolicy::Exact).then(|| omega - Matrix3::identity());
-        let target = if free_spin { spin_choice(kin, &slips, miss.as_ref()) } else { Matrix3::identity() };
-        LinearResponse {
-            radius: r,
-            speeds: speeds.iter().map(|h| target.transpose() * h).collect(),
-            omega: omega * target,
-            slips: slips.iter().map(|s| s * target).collect(),
-            slipping,
-            target,
+        let mut response = LinearResponse {
+            radius: kin.radius(),
+            speeds: Vec::new(),
+            omega: Matrix3::zeros(),
+            slips: Vec::new(),
+            slipping: Vec::new(),
+            target: Matrix3::identity(),
             free_spin,
-            miss: miss.map(|m| m * target),
+            miss: None,
+        };
+        response.rebuild(kin, drive, free_spin);
+        response
+    }
+
+    /// Makes this [`LinearResponse::new`]`(kin, drive, free_spin)` in place, reusing its
+    /// storage: no heap allocation once it has held as many contacts.
+    pub fn rebuild(&mut self, kin: &Kinematics, drive: DrivePolicy, free_spin: bool) {
+        let r = kin.radius();
+        kin.speed_rows_into(drive, &mut self.speeds);
+        let omega = kin.columns().iter().zip(&self.speeds).fold(Matrix3::zeros(), |m, (k, h)| m + k * h.transpose());
+        let slip = |(c, h): (&Contact, &Vector3<f64>)| {
+            let (q, e) = (c.frame.normal, c.frame.surface);
+            c.frictional_map(&(-q.cross_matrix() * omega * r - e * h.transpose()))
+        };
+        self.slips.clear();
+        self.slips.extend(kin.contacts().iter().zip(&self.speeds).map(slip));
+        self.slipping.clear();
+        self.slipping.extend(kin.contacts().iter().enumerate().filter(|(_, c)| c.is_driven()).map(|(i, _)| i));
+        let miss = (drive == DrivePolicy::Exact).then(|| omega - Matrix3::identity());
+        let target = if free_spin { spin_choice(kin, &self.slips, miss.as_ref()) } else { Matrix3::identity() };
+        if free_spin {
+            self.speeds.iter_mut().for_each(|h| *h = target.transpose() * *h);
+            self.slips.iter_mut().for_each(|s| *s *= target);
         }
+        self.radius = r;
+        self.omega = omega * target;
+        self.target = target;
+        self.free_spin = free_spin;
+        self.miss = miss.map(|m| m * target);
     }
 
     /// The rotation aimed at for a wanted ω_d: ω_d itself, or with the chosen spin.

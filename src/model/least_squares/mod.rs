@@ -15,7 +15,8 @@ use rayon::prelude::*;
 pub use linear::{FEASIBILITY_TOL, LinearResponse};
 
 use super::{Contact, DrivePolicy, Forward, Hold, Infeasibility, SlipLaw, SolveFailure};
-use crate::geometry::Layout;
+use crate::geometry::{Layout, Roller};
+use crate::inline::{Directions, PerContact, Rows};
 use crate::linalg::{self, Svd, gram_pseudo_inverse, well_conditioned};
 
 /// A layout prepared for the slip laws: its contacts, the layout matrix K and what the
@@ -27,7 +28,7 @@ pub struct Kinematics {
     /// Column i of K: the ω produced by unit speed of roller i.
     columns: Vec<Vector3<f64>>,
     /// Directions of ω on which no contact exerts friction torque (null space of A).
-    undetermined: Vec<Vector3<f64>>,
+    undetermined: Directions,
     /// G / r² = AᵀA of the stacked system.
     gram: Matrix3<f64>,
     /// The singular values of A (/ r) and its row count, where the SVD was taken.
@@ -42,26 +43,53 @@ impl Kinematics {
     /// SVD with the library's rank rule. Where G = AᵀA is provably well conditioned the
     /// closed form K = −r G⁻¹ [c_i η_i] is as accurate and is taken instead.
     pub fn new(layout: &Layout) -> Self {
-        let r = layout.radius;
-        let contacts: Vec<Contact> = layout.rollers.iter().map(|roller| Contact::new(roller, r)).collect();
-        let gram = contacts.iter().fold(Matrix3::zeros(), |g, c| g + c.gram());
-        if well_conditioned(&gram)
+        Kinematics::of_rollers(layout.radius, &layout.rollers)
+    }
+
+    /// [`Kinematics::new`] of the rollers of a layout on a sphere of radius `radius`.
+    pub fn of_rollers(radius: f64, rollers: &[Roller]) -> Self {
+        let mut kin = Kinematics {
+            radius,
+            contacts: Vec::new(),
+            columns: Vec::new(),
+            undetermined: Directions::new(),
+            gram: Matrix3::zeros(),
+            stacked: None,
+        };
+        kin.rebuild(radius, rollers);
+        kin
+    }
+
+    /// Makes this [`Kinematics::of_rollers`]`(radius, rollers)` in place, reusing its storage:
+    /// no heap allocation once it has held as many contacts (the design loop keeps one per
+    /// thread), and none up to [`crate::inline::INLINE_CONTACTS`] contacts besides.
+    pub fn rebuild(&mut self, radius: f64, rollers: &[Roller]) {
+        let r = radius;
+        let Kinematics { contacts, columns, undetermined, gram, stacked, .. } = self;
+        self.radius = r;
+        contacts.clear();
+        contacts.extend(rollers.iter().map(|roller| Contact::new(roller, r)));
+        *gram = contacts.iter().fold(Matrix3::zeros(), |g, c| g + c.gram());
+        columns.clear();
+        undetermined.clear();
+        *stacked = None;
+        if well_conditioned(gram)
             && let Some(inv) = gram.try_inverse()
         {
             let column =
                 |c: &Contact| if c.is_driven() { inv * c.frame.axis * (-c.weight / r) } else { Vector3::zeros() };
-            let columns = contacts.iter().map(column).collect();
-            return Kinematics { radius: r, contacts, columns, undetermined: Vec::new(), gram, stacked: None };
+            columns.extend(contacts.iter().map(column));
+            return;
         }
-        let (rows, drive_rows) = stacked_rows(&contacts);
+        let (rows, drive_rows) = stacked_rows(contacts);
         let svd = Svd::of_rows(&rows);
         let column = |(c, row): (&Contact, &Option<usize>)| match row {
             Some(k) => svd.pseudo_inverse_column(*k) * (c.weight.sqrt() / r),
             None => Vector3::zeros(),
         };
-        let columns = contacts.iter().zip(&drive_rows).map(column).collect();
-        let stacked = Some((svd.sigma, rows.len()));
-        Kinematics { radius: r, contacts, columns, undetermined: svd.null_space(), gram, stacked }
+        columns.extend(contacts.iter().zip(&drive_rows).map(column));
+        *stacked = Some((svd.sigma, rows.len()));
+        undetermined.extend(svd.null_space());
     }
 
     /// Sphere radius r.
@@ -192,6 +220,13 @@ impl Kinematics {
     /// The rows h_i of the linear policy v = H ω_d: `tangent` has h_i = −r η_i, `exact`
     /// h_i = −r (I + E D⁺) η_i (the least-squares inverse); 0 for supports, which have no drive.
     pub fn speed_rows(&self, drive: DrivePolicy) -> Vec<Vector3<f64>> {
+        let mut rows = Vec::with_capacity(self.contacts.len());
+        self.speed_rows_into(drive, &mut rows);
+        rows
+    }
+
+    /// [`Kinematics::speed_rows`] written into `rows` (cleared first).
+    pub fn speed_rows_into(&self, drive: DrivePolicy, rows: &mut Vec<Vector3<f64>>) {
         let r = self.radius;
         let correction = match drive {
             DrivePolicy::Tangent => Matrix3::zeros(),
@@ -202,7 +237,8 @@ impl Kinematics {
             _ if c.weight == 0.0 => -c.frame.axis * r,
             _ => -(c.frame.axis + correction * c.frame.axis) * r,
         };
-        self.contacts.iter().map(row).collect()
+        rows.clear();
+        rows.extend(self.contacts.iter().map(row));
     }
 
     /// The `tangent` speeds v_i = −r⟨η_i, ω_d⟩ for one rotation (0 for supports).
@@ -215,7 +251,7 @@ impl Kinematics {
     /// torques balance the lateral friction of the rollers at ω = ω_d. D⁺ comes from the
     /// stack of rows √c_i η_iᵀ under the library's rank rule.
     fn exact_correction(&self) -> Matrix3<f64> {
-        let drive: Vec<Vector3<f64>> =
+        let drive: Rows =
             self.contacts.iter().filter(|c| c.is_driven()).map(|c| c.frame.axis * c.weight.sqrt()).collect();
         let e = self.contacts.iter().fold(Matrix3::zeros(), |m, c| m + c.lateral_gram());
         e * gram_pseudo_inverse(&drive).0
@@ -224,9 +260,9 @@ impl Kinematics {
 
 /// The rows of the stacked system A / r (docs/models.md, "Least squares"), and for each contact
 /// the index of its drive row (`None` for supports).
-fn stacked_rows(contacts: &[Contact]) -> (Vec<Vector3<f64>>, Vec<Option<usize>>) {
-    let mut rows = Vec::with_capacity(2 * contacts.len());
-    let mut drive = Vec::with_capacity(contacts.len());
+fn stacked_rows(contacts: &[Contact]) -> (Rows, PerContact<Option<usize>>) {
+    let mut rows = Rows::new();
+    let mut drive = PerContact::new();
     for c in contacts {
         let w = c.weight.sqrt();
         drive.push(c.is_driven().then(|| {
@@ -265,6 +301,17 @@ impl SlipLaw for LeastSquares {
 
     fn linear_response(&self, kin: &Kinematics, drive: DrivePolicy, free_spin: bool) -> Option<LinearResponse> {
         Some(LinearResponse::new(kin, drive, free_spin))
+    }
+
+    fn rebuild_linear_response(
+        &self,
+        kin: &Kinematics,
+        drive: DrivePolicy,
+        free_spin: bool,
+        response: &mut LinearResponse,
+    ) -> bool {
+        response.rebuild(kin, drive, free_spin);
+        true
     }
 }
 
