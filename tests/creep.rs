@@ -120,3 +120,25 @@ fn pattern_four_moves_from_dry_to_viscous_as_the_creep_speed_grows() {
     assert!(speeds.windows(2).all(|w| w[1] <= w[0] + 1e-9), "monotone: {speeds:?}");
     assert!(speeds.iter().any(|s| *s < 0.99 && *s > 0.81), "a real transition: {speeds:?}");
 }
+
+/// A case proptest found (seed cc 4f62451b…): slips of ~30 m/s at s = 1e6 make forces of
+/// ~1e-5, and the balance tolerance must shrink with them, or ω misses by 4e-7 and the
+/// inverse reports no speeds. The answer is the least-squares exact drive, as above.
+#[test]
+fn creep_exact_at_large_creep_speed_scales_its_balance_tolerance() {
+    let rollers = vec![
+        Roller::new(1.5072, -1.1416, -2.4405).with_weight(0.2),
+        Roller::new(-2.1093, -0.7764, -2.2300).with_weight(2.9857),
+        Roller::new(-1.7250, -0.1310, 2.2631).with_weight(0.2),
+    ];
+    let kin = Kinematics::new(&Layout::new(0.1, rollers));
+    let rows = kin.speed_rows(DrivePolicy::Exact);
+    for heading in [321.45, 100.0, 0.0] {
+        let omega_d = WantedMotion::new(1.0, heading, 0.5).omega(0.1);
+        let d = creep::hold(&kin, &omega_d, 1e6).unwrap();
+        let scale = rows.iter().map(|h| h.dot(&omega_d).abs()).fold(1.0, f64::max);
+        for (v, h) in d.speeds.iter().zip(&rows) {
+            assert!((v - h.dot(&omega_d)).abs() <= 1e-6 * scale, "{heading}: {:?}", d.speeds);
+        }
+    }
+}

@@ -259,7 +259,10 @@ pub fn hold(kin: &Kinematics, omega_d: &Vector3<f64>, s: f64) -> Result<Hold, In
         })
         .collect();
     let weights: f64 = terms.iter().map(|t| t.weight).sum();
-    let tol = 1e-13 * weights.max(f64::MIN_POSITIVE);
+    // The forces c (l e − d η)/ρ are of size c u/s for slips u ≪ s, and the balance they
+    // leave fixes ω to about (residual / force scale) relative: the tolerance scales with them.
+    let speed = terms.iter().fold(r * omega_d.norm(), |m, t| m.max(t.lateral.abs()));
+    let tol = 1e-13 * weights.max(f64::MIN_POSITIVE) * (speed / s).clamp(f64::EPSILON, 1.0);
     let mut d = restore(&terms, DVector::zeros(terms.len()), s, tol).ok_or(Infeasibility::NotFound)?;
     for _ in 0..100 {
         let (p, g, h) = power(&terms, &d, s);
