@@ -87,6 +87,26 @@ impl Headings {
     }
 }
 
+impl Headings {
+    /// For an N-fold symmetric layout: the first 1/N of headings spaced evenly over the whole
+    /// circle (`all`, or a sweep over 360° whose count N divides), which stand for all of them
+    /// (turning the layout by 360°/N maps it onto itself and each heading onto the heading
+    /// count/N further on). `None` for other heading sets, or N < 2.
+    pub fn fundamental(&self, n: usize) -> Option<Headings> {
+        let (from, to, count) = match *self {
+            Headings::All => (0.0, 360.0, 360),
+            Headings::Sweep { from, to, count } => (from, to, count),
+            Headings::List(_) => return None,
+        };
+        let whole = (to - from - 360.0).abs() <= 1e-12 * 360.0;
+        (n >= 2 && whole && count.is_multiple_of(n)).then(|| Headings::Sweep {
+            from,
+            to: from + (to - from) / n as f64,
+            count: count / n,
+        })
+    }
+}
+
 /// `commands.spin` (docs/problem-files.md): one spin, a list of spins, or `free`.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Spin {

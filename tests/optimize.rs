@@ -233,3 +233,32 @@ fn the_fast_cost_is_the_evaluations_cost() {
     // Feasible and infeasible points were both met.
     assert!(feasible > 100 && feasible < 60 * designs.len(), "{feasible}");
 }
+
+/// An N-fold symmetric design is scored by the search over the first 1/N of its headings
+/// (src/design/symmetry.rs): the same cost as the full evaluation up to rounding, under every
+/// law and drive, with spin, and with infeasible commands counted N times.
+#[test]
+fn a_symmetric_design_costs_the_same_over_a_fundamental_domain() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand::rngs::StdRng::seed_from_u64(17);
+    for (model, commands, count) in [
+        ("{slip: coulomb, drive: tangent}", "{speed: 1.0, headings: all}", 3),
+        ("{slip: coulomb, drive: tangent}", "{speed: 0.5, headings: {from: 10, to: 370, count: 72}, spin: 3}", 4),
+        ("{slip: creep, creep_speed: 0.05, drive: tangent}", "{speed: 1.0, headings: {count: 36}}", 3),
+        ("{slip: least-squares, drive: exact}", "{speed: 1.0, headings: {count: 90}, spin: [-2, 2]}", 5),
+        ("{slip: coulomb, drive: exact}", "{speed: 1.0, headings: {count: 12}}", 3),
+    ] {
+        let d = design(&format!(
+            "sphere: {{radius: 0.1}}\nmodel: {model}\ncommands: {commands}\ndesign:\n  symmetric: {{count: {count}, azimuth: [0, 120], elevation: [-30, 60], tilt: [-90, 90]}}\n  constraints: {{holding: [-20, 50], min_transmission: 0.8}}\n"
+        ));
+        let points = if model.contains("exact") && model.contains("coulomb") { 6 } else { 30 };
+        let mut feasible = 0;
+        for _ in 0..points {
+            let p: Vec<f64> = d.bounds().iter().map(|(lo, hi)| rng.random_range(*lo..=*hi)).collect();
+            let (got, want) = (d.cost(&p), d.evaluate(&p).cost());
+            assert!((got - want).abs() <= 1e-9 * want.abs(), "{model} {commands} at {p:?}: {got} vs {want}");
+            feasible += usize::from(want < 1e6);
+        }
+        assert!(feasible > 0 && feasible < points, "{model} {commands}: {feasible} of {points} feasible");
+    }
+}

@@ -41,9 +41,10 @@ thread_local! {
 impl Design {
     /// What the search minimises at `params`: [`Design::evaluate`]`(params).cost()`, without
     /// building the evaluation where the summary is over every heading of a linear response
-    /// (see the module docs); through [`Design::evaluate`] otherwise.
+    /// (see the module docs); for other N-fold symmetric designs over 1/N of the headings
+    /// (`symmetry.rs`, equal up to rounding); through [`Design::evaluate`] otherwise.
     pub fn cost(&self, params: &[f64]) -> f64 {
-        self.circle_cost(params).unwrap_or_else(|| self.evaluate(params).cost())
+        self.circle_cost(params).or_else(|| self.symmetric_cost(params)).unwrap_or_else(|| self.evaluate(params).cost())
     }
 
     /// The cost over every heading of a linear response, or `None` where the design needs

@@ -9,6 +9,7 @@
 pub mod cost;
 pub mod robust;
 pub mod search;
+mod symmetry;
 
 use std::fmt;
 

@@ -1,0 +1,35 @@
+//! N-fold symmetric designs scored over a fundamental domain of headings (docs/models.md,
+//! "Design optimisation"): turning a `design.symmetric` layout of N contacts by 360°/N about
+//! z maps it onto itself, and every slip law is invariant under that turn, so the command at
+//! heading φ + 360°/N gives the same slips, speeds and heading error as the command at φ, the
+//! contacts renumbered. Over headings spaced evenly over the whole circle with a count N
+//! divides, the first 1/N of them therefore give the same peak, mean and RMS (each orbit
+//! counts equally), the same speed extrema and heading error, and 1/N of the infeasible
+//! commands: the search's cost at 1/N of the solves, equal to the full evaluation's up to
+//! rounding. What is reported is evaluated over every command.
+
+use super::{Design, Template};
+use crate::commands::{CommandSet, Motions};
+use crate::metrics::Summary;
+use crate::model::Kinematics;
+use crate::simulation::summarize;
+
+impl Design {
+    /// The search's cost of an N-fold symmetric design over the first 1/N of its headings
+    /// (see the module docs); `None` where that does not apply (another template, a robust
+    /// design, commands that are not evenly spaced over the circle).
+    pub(super) fn symmetric_cost(&self, params: &[f64]) -> Option<f64> {
+        let Template::Symmetric { count, .. } = &self.template else { return None };
+        let CommandSet::Motions(motions) = &self.commands else { return None };
+        if self.robust.is_some() {
+            return None;
+        }
+        let mut spec = motions.spec()?;
+        spec.headings = spec.headings.fundamental(*count)?;
+        let reduced = CommandSet::Motions(Motions::from_spec(spec));
+        let layout = self.layout(params);
+        let summary = summarize(&Kinematics::new(&layout), &reduced, self.model).ok();
+        let summary = summary.map(|s| Summary { infeasible_commands: s.infeasible_commands * count, ..s });
+        Some(self.score(layout, summary).cost())
+    }
+}
