@@ -1,6 +1,7 @@
 //! The design search against independent values: the closed-form optimum of the symmetric
 //! holder, an exhaustive grid, the isotropy angle of a ballbot, and the constraints.
 
+use spheredrive::SlipModel;
 use spheredrive::design::search::optimize;
 use spheredrive::design::{Design, Evaluation};
 use spheredrive::problem;
@@ -196,7 +197,7 @@ fn the_shipped_dry_holder_beats_a_grid_and_keeps_the_ball_moving() {
 }
 
 /// The search's allocation-free cost (`Design::cost`) is the cost of the full evaluation, bit
-/// for bit, on every shipped design problem and on variants of the free holder that take each
+/// for bit under least squares, on every shipped design problem and on variants of the free holder that take each
 /// branch (spin list, free spin, tangent, infeasible commands, separation and holding
 /// violations), at random parameters inside and outside the box.
 #[test]
@@ -226,7 +227,12 @@ fn the_fast_cost_is_the_evaluations_cost() {
         for _ in 0..60 {
             let p: Vec<f64> = bounds.iter().map(|(lo, hi)| rng.random_range(lo - 0.2..=hi + 0.2)).collect();
             let (got, want) = (d.cost(&p), d.evaluate(&p).cost());
-            assert_eq!(got.to_bits(), want.to_bits(), "{name} at {p:?}: {got} vs {want}");
+            if d.model.slip == SlipModel::LeastSquares {
+                assert_eq!(got.to_bits(), want.to_bits(), "{name} at {p:?}: {got} vs {want}");
+            } else {
+                // Other laws: over 1/N of the headings for a symmetric design (next test).
+                assert!((got - want).abs() <= 1e-9 * want.abs(), "{name} at {p:?}: {got} vs {want}");
+            }
             feasible += usize::from(want < 1e6);
         }
     }
