@@ -1,6 +1,6 @@
 //! The design loop allocates nothing (docs/models.md, "Design optimisation"): after a
 //! thread's first evaluation, `Design::cost` of a layout of up to 8 contacts under least
-//! squares over every heading makes no heap allocation. Counted by a global allocator that
+//! squares (over every heading or sampled headings) makes no heap allocation. Counted by a global allocator that
 //! counts this thread's allocations.
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -41,19 +41,26 @@ fn allocations() -> usize {
 }
 
 /// Free templates of 3 and 8 contacts of every kind, exact and tangent drive, fixed spin,
-/// a spin list and free spin, with holding and separation constraints.
+/// a spin list and free spin, every heading and sampled headings, with holding and
+/// separation constraints.
 #[test]
 fn the_design_cost_allocates_nothing_after_the_first_call() {
     let roller =
         |kind: &str| format!("    - {{azimuth: [0, 360], elevation: [-60, 70], tilt: [-90, 90], kind: {kind}}}\n");
     let kinds = ["roller", "omni", "support", "roller", "roller", "omni", "roller", "roller"];
     let mut rng = rand::rngs::StdRng::seed_from_u64(5);
-    for (count, drive, spin) in
-        [(3, "exact", "0"), (8, "exact", "0"), (3, "tangent", "2"), (8, "exact", "[-4, 0, 4]"), (3, "exact", "free")]
-    {
+    for (count, drive, spin, headings) in [
+        (3, "exact", "0", "all"),
+        (8, "exact", "0", "all"),
+        (3, "tangent", "2", "all"),
+        (8, "exact", "[-4, 0, 4]", "all"),
+        (3, "exact", "free", "all"),
+        (3, "exact", "1", "{count: 72}"),
+        (8, "tangent", "0", "{from: 0, to: 180, count: 30}"),
+    ] {
         let rollers: String = kinds[..count].iter().map(|k| roller(k)).collect();
         let text = format!(
-            "sphere: {{radius: 0.1}}\nmodel: {{slip: least-squares, drive: {drive}}}\ncommands: {{speed: 1.0, headings: all, spin: {spin}}}\ndesign:\n  rollers:\n{rollers}  constraints: {{holding: [-50, 60], min_separation: 20}}\n"
+            "sphere: {{radius: 0.1}}\nmodel: {{slip: least-squares, drive: {drive}}}\ncommands: {{speed: 1.0, headings: {headings}, spin: {spin}}}\ndesign:\n  rollers:\n{rollers}  constraints: {{holding: [-50, 60], min_separation: 20}}\n"
         );
         let design = problem::parse(&text).unwrap().design().cloned().unwrap();
         let points: Vec<Vec<f64>> =
@@ -64,6 +71,9 @@ fn the_design_cost_allocates_nothing_after_the_first_call() {
         let total: f64 = points.iter().map(|p| design.cost(p)).sum();
         let made = allocations() - before;
         assert!(total.is_finite());
-        assert_eq!(made, 0, "{count} contacts, {drive}, spin {spin}: {made} allocations in 200 costs");
+        assert_eq!(
+            made, 0,
+            "{count} contacts, {drive}, spin {spin}, headings {headings}: {made} allocations in 200 costs"
+        );
     }
 }

@@ -1,9 +1,9 @@
 //! The search's cost of a parameter vector without heap allocation (docs/models.md, "Design
-//! optimisation"): where the summary is taken over every heading from a linear response
-//! (least squares, `headings: all`), the cost needs only the metrics over the circle, the
-//! feasibility count and the geometry, not the summary's structural numbers (rank,
-//! conditions, no-slip dimension), nor a [`Layout`](crate::geometry::Layout) or an
-//! [`Evaluation`](super::Evaluation). Each thread keeps one K and one linear response and
+//! optimisation"): where the summary comes from a linear response (least squares; over every
+//! heading under `headings: all`, else column-wise over the commands), the cost needs only
+//! the slip metrics, the feasibility count, the transmission and the geometry, not the
+//! summary's structural numbers (rank, conditions, no-slip dimension), nor a
+//! [`Layout`](crate::geometry::Layout) or an [`Evaluation`](super::Evaluation). Each thread keeps one K and one linear response and
 //! rebuilds them in place ([`Kinematics::rebuild`], [`LinearResponse::rebuild`]), so that
 //! after its first evaluation a thread allocates nothing.
 //!
@@ -17,6 +17,7 @@ use crate::commands::CommandSet;
 use crate::geometry::Roller;
 use crate::metrics::continuous::over_every_heading;
 use crate::metrics::infeasible_over_circle;
+use crate::metrics::lanes::linear_stats;
 use crate::model::{DrivePolicy, Kinematics, LinearResponse, SlipLaw};
 
 /// One thread's storage for the design loop.
@@ -40,19 +41,21 @@ thread_local! {
 
 impl Design {
     /// What the search minimises at `params`: [`Design::evaluate`]`(params).cost()`, without
-    /// building the evaluation where the summary is over every heading of a linear response
-    /// (see the module docs); for other N-fold symmetric designs over 1/N of the headings
+    /// building the evaluation where the summary comes from a linear response (see the module
+    /// docs); for other N-fold symmetric designs over 1/N of the headings
     /// (`symmetry.rs`, equal up to rounding); through [`Design::evaluate`] otherwise.
     pub fn cost(&self, params: &[f64]) -> f64 {
-        self.circle_cost(params).or_else(|| self.symmetric_cost(params)).unwrap_or_else(|| self.evaluate(params).cost())
+        self.linear_cost(params).or_else(|| self.symmetric_cost(params)).unwrap_or_else(|| self.evaluate(params).cost())
     }
 
-    /// The cost over every heading of a linear response, or `None` where the design needs
-    /// more (a robust design, a non-linear law, commands that are not a circle, the
-    /// `condition` objective).
-    fn circle_cost(&self, params: &[f64]) -> Option<f64> {
+    /// The cost from a linear response (least squares): over every heading where the
+    /// commands are a circle, else from the sampled sums ([`Summary::linear`]'s two cases), or
+    /// `None` where the design needs more (a robust design, a non-linear law, the `condition`
+    /// objective).
+    ///
+    /// [`Summary::linear`]: crate::metrics::Summary::linear
+    fn linear_cost(&self, params: &[f64]) -> Option<f64> {
         let CommandSet::Motions(motions) = &self.commands else { return None };
-        motions.circle()?;
         if self.robust.is_some() || self.objective == Objective::Condition {
             return None;
         }
@@ -64,13 +67,17 @@ impl Design {
             if !linear {
                 return None;
             }
-            let c = over_every_heading(&s.response, motions)?;
-            let infeasible = infeasible_over_circle(&s.response, motions)?;
-            let objective = self.objective.of_circle(&c)?;
+            let circle = over_every_heading(&s.response, motions)
+                .zip(infeasible_over_circle(&s.response, motions))
+                .map(|(c, infeasible)| (self.objective.of_circle(&c), infeasible, Some(c.min_transmission)));
+            let (objective, infeasible, transmission) = circle.unwrap_or_else(|| {
+                let stats = linear_stats(&s.response, motions);
+                (self.objective.of_stats(&stats), stats.infeasible, stats.min_transmission())
+            });
             let contacts = s.kin.contacts();
-            let violation = self.motion_violation(infeasible, Some(c.min_transmission))
+            let violation = self.motion_violation(infeasible, transmission)
                 + self.geometric_violation(&s.rollers, |i| contacts[i].frame.normal);
-            Some(if violation == 0.0 { objective } else { INFEASIBLE + violation })
+            Some(if violation == 0.0 { objective? } else { INFEASIBLE + violation })
         })
     }
 }

@@ -19,8 +19,8 @@ use crate::commands::CommandSet;
 use nalgebra::Vector3;
 
 use crate::geometry::{ContactKind, Layout, Roller, great_circle_angle, reported_degrees, symmetric_rollers};
-use crate::metrics::Summary;
 use crate::metrics::continuous::ContinuousSummary;
+use crate::metrics::{SlipStats, Summary};
 use crate::model::{Kinematics, Model};
 use crate::names::{Keyword, keywords};
 use crate::simulation::summarize;
@@ -136,13 +136,25 @@ impl Objective {
     /// from the [`Summary::every_heading`] built of them. `None` for `condition`, which needs
     /// K's singular values.
     pub fn of_circle(self, c: &ContinuousSummary) -> Option<f64> {
-        let ratios = c.slip_ratios();
-        Some(match self {
-            Objective::PeakSlip => ratios.map_or(c.peak_slip, |r| r[0]),
-            Objective::MeanSlip => ratios.map_or(c.mean_slip, |r| r[1]),
-            Objective::RmsSlip => ratios.map_or(c.rms_slip, |r| r[2]),
+        self.of_slips([c.peak_slip, c.mean_slip, c.rms_slip], c.slip_ratios())
+    }
+
+    /// The objective from sampled sums: the value [`Objective::of`] takes from the
+    /// [`Summary::new`] built of them. `None` for `condition`.
+    pub fn of_stats(self, stats: &SlipStats) -> Option<f64> {
+        self.of_slips(stats.slips(), stats.slip_ratios())
+    }
+
+    /// A slip objective from (peak, mean, RMS) of the slip and of the slip ratio (`None`: no
+    /// commanded speed, the slip counts); `None` for `condition`.
+    fn of_slips(self, slips: [f64; 3], ratios: Option<[f64; 3]>) -> Option<f64> {
+        let k = match self {
+            Objective::PeakSlip => 0,
+            Objective::MeanSlip => 1,
+            Objective::RmsSlip => 2,
             Objective::Condition => return None,
-        })
+        };
+        Some(ratios.map_or(slips[k], |r| r[k]))
     }
 }
 

@@ -150,6 +150,21 @@ pub struct SlipStats {
 }
 
 impl SlipStats {
+    /// Peak, mean and RMS of ‖Π_i ζ_i‖ (m/s) over the samples.
+    pub fn slips(&self) -> [f64; 3] {
+        [self.slip.peak_sq.sqrt(), self.slip.mean(), self.slip.rms()]
+    }
+
+    /// Peak, mean and RMS of the slip ratio, `None` without a sample of a wanted motion.
+    pub fn slip_ratios(&self) -> Option<[f64; 3]> {
+        (self.ratio.samples > 0).then(|| [self.ratio.peak_sq.sqrt(), self.ratio.mean(), self.ratio.rms()])
+    }
+
+    /// The smallest achieved / commanded speed, `None` without wanted motions.
+    pub fn min_transmission(&self) -> Option<f64> {
+        (self.travel.motions > 0).then_some(self.travel.min_transmission)
+    }
+
     /// Adds one command: its wanted motion (if any), achieved ω and the per-contact slips.
     pub fn add(
         &mut self,
@@ -221,20 +236,21 @@ impl Summary {
     /// Closes the sums and adds the structural numbers of K.
     pub fn new(kin: &Kinematics, stats: &SlipStats) -> Self {
         let t = &stats.travel;
-        let ratio = |x: f64| (stats.ratio.samples > 0).then_some(x);
         let motion = |x: f64| (t.motions > 0).then_some(x);
         let seen = |x: f64| if t.commands > 0 { x } else { 0.0 };
         let (rank, condition) = kin.rank_and_condition();
+        let [peak_slip, mean_slip, rms_slip] = stats.slips();
+        let ratios = stats.slip_ratios();
         Summary {
-            peak_slip: stats.slip.peak_sq.sqrt(),
-            mean_slip: stats.slip.mean(),
-            rms_slip: stats.slip.rms(),
-            peak_slip_ratio: ratio(stats.ratio.peak_sq.sqrt()),
-            mean_slip_ratio: ratio(stats.ratio.mean()),
-            rms_slip_ratio: ratio(stats.ratio.rms()),
+            peak_slip,
+            mean_slip,
+            rms_slip,
+            peak_slip_ratio: ratios.map(|r| r[0]),
+            mean_slip_ratio: ratios.map(|r| r[1]),
+            rms_slip_ratio: ratios.map(|r| r[2]),
             min_speed: seen(t.min_speed),
             max_speed: seen(t.max_speed),
-            min_transmission: motion(t.min_transmission),
+            min_transmission: stats.min_transmission(),
             max_transmission: motion(t.max_transmission),
             max_heading_error: motion(t.max_heading_error().to_degrees()),
             rank,
