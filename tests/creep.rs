@@ -94,9 +94,12 @@ proptest! {
         let kin = Kinematics::new(&Layout::new(0.1, rollers));
         prop_assume!(kin.rank() == 3);
         let omega_d = WantedMotion::new(1.0, heading, 0.5).omega(0.1);
-        let d = creep::hold(&kin, &omega_d, 1e6).unwrap();
         let rows = kin.speed_rows(DrivePolicy::Exact);
         let scale = rows.iter().map(|h| h.dot(&omega_d).abs()).fold(1.0, f64::max);
+        // "Far above": speeds (and so slips) of at most 100 m/s, where creep differs from
+        // least squares by (u/s)² ≤ 1e-8 relative; badly conditioned layouts ask for 8000.
+        prop_assume!(scale <= 100.0);
+        let d = creep::hold(&kin, &omega_d, 1e6).unwrap();
         for (v, h) in d.speeds.iter().zip(&rows) {
             prop_assert!((v - h.dot(&omega_d)).abs() <= 1e-6 * scale, "{:?} vs {:?}", d.speeds, rows.iter().map(|h| h.dot(&omega_d)).collect::<Vec<_>>());
         }

@@ -190,18 +190,28 @@ struct HoldTerm {
 }
 
 /// F(d) and its 3×m Jacobian.
-fn balance(terms: &[HoldTerm], d: &DVector<f64>, s: f64) -> (Vector3<f64>, DMatrix<f64>) {
+fn balance(terms: &[HoldTerm], d: &DVector<f64>, s: f64) -> Balance {
     let mut f = Vector3::zeros();
+    let mut scale = 0.0;
     let mut jac = DMatrix::zeros(3, terms.len());
     for (k, t) in terms.iter().enumerate() {
         let rho = (d[k] * d[k] + t.lateral * t.lateral + s * s).sqrt();
         let dir = t.surface * t.lateral - t.axis * d[k];
         f += dir * (t.weight / rho);
+        scale += dir.norm() * (t.weight / rho);
         // ∂/∂d [(l e − d η)/ρ] = −η/ρ − (l e − d η) d/ρ³.
         let col = (-t.axis / rho - dir * (d[k] / rho.powi(3))) * t.weight;
         jac.set_column(k, &DVector::from_column_slice(col.as_slice()));
     }
-    (f, jac)
+    Balance { f, jac, scale }
+}
+
+/// The net friction force F(d) = Σ c (l e − d η)/ρ, its Jacobian in d, and the size of its
+/// terms Σ c ‖l e − d η‖/ρ, against which F's residual is judged.
+struct Balance {
+    f: Vector3<f64>,
+    jac: DMatrix<f64>,
+    scale: f64,
 }
 
 /// Σ c (ρ − s), its gradient c d/ρ and the diagonal of its Hessian c (l² + s²)/ρ³.
@@ -217,21 +227,23 @@ fn power(terms: &[HoldTerm], d: &DVector<f64>, s: f64) -> (f64, DVector<f64>, DV
     (p, g, h)
 }
 
-/// Minimum-norm damped Gauss–Newton to F(d) = 0; `None` if it stalls.
+/// Minimum-norm damped Gauss–Newton to F(d) = 0, until ‖F‖ ≤ `tol` times the size of its
+/// terms (forces of c u/s for slips u ≪ s: the residual is judged against them, not against
+/// c); `None` if it stalls.
 fn restore(terms: &[HoldTerm], mut d: DVector<f64>, s: f64, tol: f64) -> Option<DVector<f64>> {
-    let (mut f, mut jac) = balance(terms, &d, s);
+    let mut b = balance(terms, &d, s);
     let mut damping = 1e-12;
     for _ in 0..200 {
-        if f.norm() <= tol {
+        if b.f.norm() <= tol * b.scale {
             return Some(d);
         }
-        let jjt =
-            &jac * jac.transpose() + DMatrix::identity(3, 3) * (damping * jac.norm_squared().max(f64::MIN_POSITIVE));
-        let y = jjt.lu().solve(&DVector::from_column_slice(f.as_slice()))?;
-        let trial = &d - jac.transpose() * y;
-        let (f2, j2) = balance(terms, &trial, s);
-        if f2.norm() < f.norm() {
-            (d, f, jac) = (trial, f2, j2);
+        let jjt = &b.jac * b.jac.transpose()
+            + DMatrix::identity(3, 3) * (damping * b.jac.norm_squared().max(f64::MIN_POSITIVE));
+        let y = jjt.lu().solve(&DVector::from_column_slice(b.f.as_slice()))?;
+        let trial = &d - b.jac.transpose() * y;
+        let next = balance(terms, &trial, s);
+        if next.f.norm() < b.f.norm() {
+            (d, b) = (trial, next);
             damping = (damping * 0.1).max(1e-15);
         } else if damping > 1e8 {
             return None;
@@ -239,7 +251,7 @@ fn restore(terms: &[HoldTerm], mut d: DVector<f64>, s: f64, tol: f64) -> Option<
             damping *= 10.0;
         }
     }
-    (f.norm() <= tol).then_some(d)
+    (b.f.norm() <= tol * b.scale).then_some(d)
 }
 
 /// The least-power roller speeds that hold ω_d under creep speed `s` (see the module text).
@@ -258,15 +270,11 @@ pub fn hold(kin: &Kinematics, omega_d: &Vector3<f64>, s: f64) -> Result<Hold, In
             lateral: c.lateral_direction().map_or(0.0, |e| r * e.dot(omega_d)),
         })
         .collect();
-    let weights: f64 = terms.iter().map(|t| t.weight).sum();
-    // The forces c (l e − d η)/ρ are of size c u/s for slips u ≪ s, and the balance they
-    // leave fixes ω to about (residual / force scale) relative: the tolerance scales with them.
-    let speed = terms.iter().fold(r * omega_d.norm(), |m, t| m.max(t.lateral.abs()));
-    let tol = 1e-13 * weights.max(f64::MIN_POSITIVE) * (speed / s).clamp(f64::EPSILON, 1.0);
+    let tol = 1e-13;
     let mut d = restore(&terms, DVector::zeros(terms.len()), s, tol).ok_or(Infeasibility::NotFound)?;
     for _ in 0..100 {
         let (p, g, h) = power(&terms, &d, s);
-        let (_, jac) = balance(&terms, &d, s);
+        let jac = balance(&terms, &d, s).jac;
         // KKT of the quadratic model: [H Jᵀ; J 0] [Δ; λ] = [−g; 0].
         let m = terms.len();
         let mut kkt = DMatrix::zeros(m + 3, m + 3);
