@@ -66,7 +66,7 @@ fn from_angles<M: Measurement + 'static>(c: &mut Criterion<M>) {
         let mut response = LinearResponse::new(&kin, DrivePolicy::Exact, false);
         c.bench_function(name, |b| {
             b.iter(|| {
-                kin.rebuild(0.1, black_box(&layout.rollers));
+                kin.rebuild(layout.radius, black_box(&layout.rollers));
                 response.rebuild(&kin, DrivePolicy::Exact, false);
                 response_summary(&response, 1.0, spin)
             })
@@ -82,9 +82,9 @@ fn from_angles<M: Measurement + 'static>(c: &mut Criterion<M>) {
     });
     let mut kin = Kinematics::new(&layout);
     let mut response = LinearResponse::new(&kin, DrivePolicy::Exact, false);
-    c.bench_function("K + linear response, 3 rollers, exact", |b| {
+    c.bench_function("K + linear response rebuilt in place, 3 rollers, exact", |b| {
         b.iter(|| {
-            kin.rebuild(0.1, black_box(&layout.rollers));
+            kin.rebuild(layout.radius, black_box(&layout.rollers));
             response.rebuild(&kin, DrivePolicy::Exact, false);
         })
     });

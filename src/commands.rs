@@ -85,9 +85,7 @@ impl Headings {
             Headings::All => Headings::Sweep { from: 0.0, to: 360.0, count: 360 }.degrees(),
         }
     }
-}
 
-impl Headings {
     /// For an N-fold symmetric layout: the first 1/N of headings spaced evenly over the whole
     /// circle (`all`, or a sweep over 360° whose count N divides), which stand for all of them
     /// (turning the layout by 360°/N maps it onto itself and each heading onto the heading
@@ -295,5 +293,30 @@ impl CommandSet {
     /// True when there is no command.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_fundamental_domain_is_the_first_nth_of_a_whole_circle() {
+        let sweep = |from: f64, to: f64, count: usize| Headings::Sweep { from, to, count };
+        // Its headings are the first count/N of the whole set's.
+        for (whole, n) in [(Headings::All, 3), (sweep(10.0, 370.0, 72), 4), (sweep(-90.0, 270.0, 90), 5)] {
+            let part = whole.fundamental(n).unwrap();
+            let (all, first) = (whole.degrees(), part.degrees());
+            assert_eq!(first.len() * n, all.len());
+            for (a, b) in first.iter().zip(&all) {
+                assert!((a - b).abs() < 1e-12, "{whole:?} / {n}: {a} vs {b}");
+            }
+        }
+        // Not a whole circle, a count N does not divide, N < 2, a list, a reversed sweep.
+        assert_eq!(sweep(0.0, 180.0, 90).fundamental(3), None);
+        assert_eq!(Headings::All.fundamental(7), None);
+        assert_eq!(Headings::All.fundamental(1), None);
+        assert_eq!(Headings::List(vec![0.0, 120.0, 240.0]).fundamental(3), None);
+        assert_eq!(sweep(360.0, 0.0, 360).fundamental(3), None);
     }
 }

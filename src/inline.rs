@@ -1,6 +1,7 @@
 //! Storage sized for the layouts the library meets (docs/models.md, "Design optimisation"):
-//! up to [`INLINE_CONTACTS`] contacts live in place, without heap allocation, so that the
-//! design loop builds K, the linear response and the summary of a layout on the stack; larger
+//! the small stacks of the least-squares solves (rows of the stacked system, a thin SVD's U,
+//! null spaces) of up to [`INLINE_CONTACTS`] contacts live in place, without heap allocation,
+//! so that the design loop rebuilds K and the linear response without allocating; larger
 //! layouts spill to the heap and work the same.
 
 use nalgebra::Vector3;

@@ -220,6 +220,14 @@ fn the_fast_cost_is_the_evaluations_cost() {
         let text = format!("sphere: {{radius: 0.1}}\nmodel: {model}\ncommands: {commands}\n{free}");
         designs.push((name.to_string(), design(&text)));
     }
+    // The condition objective on a symmetric template with a transmission constraint that
+    // binds (tangent drive; scored through the full evaluation).
+    designs.push((
+        "symmetric, condition".to_string(),
+        design(&format!(
+            "{HEAD}design:\n  symmetric: {{count: 3, azimuth: 30, elevation: [0, 60], tilt: [-90, 90]}}\n  constraints: {{min_transmission: 0.97}}\n  objective: condition\n"
+        ).replace("headings: {count: 180}", "headings: all").replace("drive: exact", "drive: tangent")),
+    ));
     let mut rng = rand::rngs::StdRng::seed_from_u64(13);
     let mut feasible = 0;
     for (name, d) in &designs {

@@ -12,7 +12,7 @@
 
 use std::cell::RefCell;
 
-use super::{Design, INFEASIBLE, Objective};
+use super::{Design, Objective, penalised};
 use crate::commands::CommandSet;
 use crate::geometry::Roller;
 use crate::metrics::continuous::over_every_heading;
@@ -45,7 +45,8 @@ impl Design {
     /// docs); for other N-fold symmetric designs over 1/N of the headings
     /// (`symmetry.rs`, equal up to rounding); through [`Design::evaluate`] otherwise.
     pub fn cost(&self, params: &[f64]) -> f64 {
-        self.linear_cost(params).or_else(|| self.symmetric_cost(params)).unwrap_or_else(|| self.evaluate(params).cost())
+        let fast = if self.model.slip.is_linear() { self.linear_cost(params) } else { self.symmetric_cost(params) };
+        fast.unwrap_or_else(|| self.evaluate(params).cost())
     }
 
     /// The cost from a linear response (least squares): over every heading where the
@@ -59,7 +60,10 @@ impl Design {
         if self.robust.is_some() || self.objective == Objective::Condition {
             return None;
         }
-        SCRATCH.with_borrow_mut(|s| {
+        // A thread busy with another cost (none today: nothing below runs rayon) falls back.
+        SCRATCH.with(|scratch| {
+            let mut s = scratch.try_borrow_mut().ok()?;
+            let s = &mut *s;
             self.rollers_into(params, &mut s.rollers);
             s.kin.rebuild(self.radius, &s.rollers);
             let linear =
@@ -67,9 +71,10 @@ impl Design {
             if !linear {
                 return None;
             }
-            let circle = over_every_heading(&s.response, motions)
-                .zip(infeasible_over_circle(&s.response, motions))
-                .map(|(c, infeasible)| (self.objective.of_circle(&c), infeasible, Some(c.min_transmission)));
+            let circle = over_every_heading(&s.response, motions).and_then(|c| {
+                let infeasible = infeasible_over_circle(&s.response, motions)?;
+                Some((self.objective.of_circle(&c), infeasible, Some(c.min_transmission)))
+            });
             let (objective, infeasible, transmission) = circle.unwrap_or_else(|| {
                 let stats = linear_stats(&s.response, motions);
                 (self.objective.of_stats(&stats), stats.infeasible, stats.min_transmission())
@@ -77,7 +82,7 @@ impl Design {
             let contacts = s.kin.contacts();
             let violation = self.motion_violation(infeasible, transmission)
                 + self.geometric_violation(&s.rollers, |i| contacts[i].frame.normal);
-            Some(if violation == 0.0 { objective? } else { INFEASIBLE + violation })
+            Some(penalised(objective?, violation))
         })
     }
 }

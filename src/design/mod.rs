@@ -6,19 +6,19 @@
 //! parameter vector; [`search::optimize`] finds the best. With `design.robust` every design
 //! is also scored over its tolerance box ([`robust`]).
 
-pub mod cost;
+mod cost;
 pub mod robust;
 pub mod search;
 mod symmetry;
 
 use std::fmt;
 
+use nalgebra::Vector3;
 use serde::Serialize;
 
 use crate::commands::CommandSet;
-use nalgebra::Vector3;
-
 use crate::geometry::{ContactKind, Layout, Roller, great_circle_angle, reported_degrees, symmetric_rollers};
+use crate::inline::PerContact;
 use crate::metrics::continuous::ContinuousSummary;
 use crate::metrics::{SlipStats, Summary};
 use crate::model::{Kinematics, Model};
@@ -259,6 +259,11 @@ pub struct Design {
 /// Designs that violate a constraint cost this much more than any feasible one.
 pub const INFEASIBLE: f64 = 1e6;
 
+/// The objective where the violation is 0, else [`INFEASIBLE`] + violation.
+fn penalised(objective: f64, violation: f64) -> f64 {
+    if violation == 0.0 { objective } else { INFEASIBLE + violation }
+}
+
 /// One scored parameter vector.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Evaluation {
@@ -286,7 +291,7 @@ impl Evaluation {
     /// What the search minimises: the (robust) objective if feasible, else [`INFEASIBLE`] +
     /// violation.
     pub fn cost(&self) -> f64 {
-        if self.feasible() { self.robust_objective.unwrap_or(self.objective) } else { INFEASIBLE + self.violation }
+        penalised(self.robust_objective.unwrap_or(self.objective), self.violation)
     }
 }
 
@@ -559,7 +564,7 @@ impl Design {
     }
 
     /// The contacts of [`Design::layout`]`(params)` written into `rollers` (cleared first).
-    pub fn rollers_into(&self, params: &[f64], rollers: &mut Vec<Roller>) {
+    pub(crate) fn rollers_into(&self, params: &[f64], rollers: &mut Vec<Roller>) {
         let mut next = params.iter().copied();
         let mut take = |a: Angle| match a {
             Angle::Fixed(x) => x,
@@ -606,7 +611,8 @@ impl Design {
     /// the tolerance box).
     pub fn score(&self, layout: Layout, summary: Option<Summary>) -> Evaluation {
         let (objective, violation) = self.rate(summary.as_ref());
-        let violation = violation + self.geometric_violation(&layout.rollers, |i| layout.rollers[i].frame().normal);
+        let normals: PerContact<Vector3<f64>> = layout.rollers.iter().map(|r| r.frame().normal).collect();
+        let violation = violation + self.geometric_violation(&layout.rollers, |i| normals[i]);
         Evaluation { params: Vec::new(), layout, summary, objective, robust_objective: None, violation }
     }
 

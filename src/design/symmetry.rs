@@ -6,12 +6,14 @@
 //! divides, the first 1/N of them therefore give the same peak, mean and RMS (each orbit
 //! counts equally), the same speed extrema and heading error, and 1/N of the infeasible
 //! commands: the search's cost at 1/N of the solves, equal to the full evaluation's up to
-//! rounding. What is reported is evaluated over every command.
+//! the solvers' tolerance (a command at a threshold, a contact that sticks or a command that
+//! is feasible only just, may count N times or not at all). What is reported is evaluated
+//! over every command. Linear laws are left to `cost.rs`, which is exact over the circle.
 
 use super::{Design, Template};
 use crate::commands::{CommandSet, Motions};
 use crate::metrics::Summary;
-use crate::model::Kinematics;
+use crate::model::{Kinematics, SlipLaw};
 use crate::simulation::summarize;
 
 impl Design {
@@ -20,6 +22,10 @@ impl Design {
     /// design, commands that are not evenly spaced over the circle).
     pub(super) fn symmetric_cost(&self, params: &[f64]) -> Option<f64> {
         let Template::Symmetric { count, .. } = &self.template else { return None };
+        // Linear laws are scored over every heading exactly (`cost.rs`), as they are reported.
+        if self.model.slip.is_linear() {
+            return None;
+        }
         let CommandSet::Motions(motions) = &self.commands else { return None };
         if self.robust.is_some() {
             return None;

@@ -236,11 +236,16 @@ pub trait SlipLaw {
     /// ([`LinearResponse::rebuild`]); false, leaving it as it was, where the law is not linear.
     fn rebuild_linear_response(
         &self,
-        _kin: &Kinematics,
-        _drive: DrivePolicy,
-        _free_spin: bool,
-        _response: &mut LinearResponse,
+        kin: &Kinematics,
+        drive: DrivePolicy,
+        free_spin: bool,
+        response: &mut LinearResponse,
     ) -> bool {
+        self.linear_response(kin, drive, free_spin).map(|r| *response = r).is_some()
+    }
+
+    /// True when [`SlipLaw::linear_response`] answers, whatever the layout.
+    fn is_linear(&self) -> bool {
         false
     }
 }
@@ -289,5 +294,9 @@ impl SlipLaw for SlipModel {
         response: &mut LinearResponse,
     ) -> bool {
         self.law().rebuild_linear_response(kin, drive, free_spin, response)
+    }
+
+    fn is_linear(&self) -> bool {
+        self.law().is_linear()
     }
 }

@@ -60,9 +60,10 @@ impl Kinematics {
         kin
     }
 
-    /// Makes this [`Kinematics::of_rollers`]`(radius, rollers)` in place, reusing its storage:
-    /// no heap allocation once it has held as many contacts (the design loop keeps one per
-    /// thread), and none up to [`crate::inline::INLINE_CONTACTS`] contacts besides.
+    /// Makes this [`Kinematics::of_rollers`]`(radius, rollers)` in place, reusing its storage
+    /// (the design loop keeps one per thread): no heap allocation once it has held as many
+    /// contacts, for up to [`crate::inline::INLINE_CONTACTS`] contacts (beyond, the SVD's
+    /// stack of rows goes to the heap).
     pub fn rebuild(&mut self, radius: f64, rollers: &[Roller]) {
         let r = radius;
         let Kinematics { contacts, columns, undetermined, gram, stacked, .. } = self;
@@ -311,6 +312,10 @@ impl SlipLaw for LeastSquares {
         response: &mut LinearResponse,
     ) -> bool {
         response.rebuild(kin, drive, free_spin);
+        true
+    }
+
+    fn is_linear(&self) -> bool {
         true
     }
 }
