@@ -248,13 +248,27 @@ fn add(stats: &mut SlipStats, kin: &Kinematics, o: &Outcome) {
     stats.infeasible += usize::from(o.miss.is_some());
 }
 
+/// The summary over every heading under dry friction with the `tangent` drive, where the
+/// commands stand for the circle (`headings: all`, [`Summary::dry_every_heading`]).
+fn dry_every_heading(kin: &Kinematics, commands: &CommandSet, model: Model) -> Option<Summary> {
+    let dry_tangent = model.slip == SlipModel::Coulomb && model.drive == DrivePolicy::Tangent;
+    match commands {
+        CommandSet::Motions(motions) if dry_tangent => Summary::dry_every_heading(kin, motions),
+        _ => None,
+    }
+}
+
 /// Summary metrics only, nothing stored (the optimiser's path). A linear law over wanted
-/// motions takes the column-wise path; everything else goes command by command.
+/// motions takes the column-wise path, dry friction with the `tangent` drive under
+/// `headings: all` the continuous one; everything else goes command by command.
 pub fn summarize(kin: &Kinematics, commands: &CommandSet, model: Model) -> Result<Summary, CommandFailure> {
     if let CommandSet::Motions(motions) = commands
         && let Some(response) = model.slip.linear_response(kin, model.drive, motions.free_spin)
     {
         return Ok(Summary::linear(kin, &response, motions));
+    }
+    if let Some(summary) = dry_every_heading(kin, commands, model) {
+        return Ok(summary);
     }
     let mut stats = SlipStats::default();
     stats.fallbacks = for_each_command(kin, commands, model, |o| add(&mut stats, kin, o))?;
@@ -333,7 +347,8 @@ impl Simulation {
             CommandSet::Motions(m) => model
                 .slip
                 .linear_response(kin, model.drive, m.free_spin)
-                .and_then(|response| Summary::every_heading(kin, &response, m)),
+                .and_then(|response| Summary::every_heading(kin, &response, m))
+                .or_else(|| dry_every_heading(kin, commands, model)),
             CommandSet::RollerSpeeds { .. } => None,
         };
         sim.summary = every_heading.unwrap_or_else(|| Summary::new(kin, &stats));

@@ -1,9 +1,11 @@
 //! Metrics over a command set (docs/models.md, "Metrics"): peak, mean and RMS slip, slip
 //! ratio, achieved speed and transmission, heading error, and the structural numbers of K.
 //! [`SlipStats`] accumulates them command by command; [`lanes`] sums a linear response
-//! column-wise; [`continuous`] takes them over every heading at once.
+//! column-wise; [`continuous`] takes them over every heading at once, and [`dry_circle`] does
+//! so under dry friction.
 
 pub mod continuous;
+pub mod dry_circle;
 pub mod lanes;
 
 use nalgebra::{Vector2, Vector3};
@@ -213,7 +215,8 @@ pub struct Summary {
     /// and came from the cone program instead (docs/models.md, "Coulomb"); 0 for the other laws.
     pub fallbacks: usize,
     /// True when every metric above is taken over every heading exactly
-    /// ([`Summary::every_heading`]); false when over the commands as sampled.
+    /// ([`Summary::every_heading`], [`Summary::dry_every_heading`]); false when over the
+    /// commands as sampled.
     pub exact: bool,
 }
 
@@ -272,9 +275,26 @@ impl Summary {
                 if bound <= 0.5 * model::FEASIBILITY_TOL * travel { 0 } else { lanes::infeasible(response, motions) }
             }
         };
+        Some(Summary::over_circle(kin, &c, infeasible, 0))
+    }
+
+    /// Under dry friction with the `tangent` drive and `headings: all` at one speed > 0
+    /// ([`Motions::circle`]): every metric over the whole circle of headings, piece by piece
+    /// between the headings where the sticking set changes ([`dry_circle`], docs/models.md,
+    /// "Every heading under dry friction"), `exact: true`, `fallbacks` counting its solves
+    /// answered by the cone program. The caller checks the model. `None` where the commands
+    /// do not stand for the circle or the method does not apply (more than 64 contacts) or
+    /// fails (a solve or a sticking set that keeps changing): the commands are then sampled.
+    pub fn dry_every_heading(kin: &Kinematics, motions: &Motions) -> Option<Self> {
+        let c = dry_circle::over_every_heading(kin, motions)?.ok()?;
+        Some(Summary::over_circle(kin, &c.summary, 0, c.fallbacks))
+    }
+
+    /// The summary from metrics over every heading, with the structural numbers of K.
+    fn over_circle(kin: &Kinematics, c: &continuous::ContinuousSummary, infeasible: usize, fallbacks: usize) -> Self {
         let slipping = (c.contacts > 0).then_some(());
         let (rank, condition) = kin.rank_and_condition();
-        Some(Summary {
+        Summary {
             peak_slip: c.peak_slip,
             mean_slip: c.mean_slip,
             rms_slip: c.rms_slip,
@@ -291,9 +311,9 @@ impl Summary {
             condition_stacked: kin.stacked_condition(),
             no_slip_dimension: no_slip_dimension(kin),
             infeasible_commands: infeasible,
-            fallbacks: 0,
+            fallbacks,
             exact: true,
-        })
+        }
     }
 }
 

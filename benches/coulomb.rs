@@ -1,0 +1,38 @@
+//! The summary over every heading under dry friction (`metrics::dry_circle`), against the
+//! warm-started 360-heading sweep it replaces under `headings: all`: Pattern IV tilted 10°
+//! (azimuths 30°, 150°, 270°, elevation 30°), `tangent` drive, 1 m/s, no spin.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use spheredrive::commands::{CommandSet, Headings, MotionSpec, Motions, Spin};
+use spheredrive::metrics::dry_circle;
+use spheredrive::simulation::summarize;
+use spheredrive::{DrivePolicy, Kinematics, Layout, Model, Roller, SlipModel};
+
+fn tilted_pattern_iv() -> Layout {
+    Layout::symmetric(0.1, 3, Roller::new(30f64.to_radians(), 30f64.to_radians(), 10f64.to_radians()))
+}
+
+fn coulomb_circle(c: &mut Criterion) {
+    let kin = Kinematics::new(&tilted_pattern_iv());
+    let model = Model { slip: SlipModel::Coulomb, drive: DrivePolicy::Tangent };
+    let all = CommandSet::Motions(Motions::from_spec(MotionSpec {
+        speed: 1.0,
+        spin: Spin::Fixed(0.0),
+        headings: Headings::All,
+    }));
+    let sampled = CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360);
+    c.bench_function("coulomb continuous summary, 3 rollers", |b| {
+        b.iter(|| summarize(black_box(&kin), &all, model).unwrap())
+    });
+    c.bench_function("coulomb continuous summary, 3 rollers, over a third of the circle", |b| {
+        b.iter(|| dry_circle::over_arc(black_box(&kin), false, 1.0, 0.0, 0.0, std::f64::consts::TAU / 3.0).unwrap())
+    });
+    c.bench_function("coulomb continuous: 360 sampled headings, 3 rollers (warm-started sweep)", |b| {
+        b.iter(|| summarize(black_box(&kin), &sampled, model).unwrap())
+    });
+}
+
+criterion_group!(benches, coulomb_circle);
+criterion_main!(benches);

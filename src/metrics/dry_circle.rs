@@ -1,0 +1,336 @@
+//! Every summary metric over a whole interval of headings under dry (Coulomb) friction with
+//! the `tangent` drive (docs/models.md, "Every heading under dry friction"), without sampling.
+//!
+//! # The model
+//!
+//! At travel speed |V| > 0 and spin Ω, heading φ asks for
+//! ω_d(φ) = (|V|/r)(−sin φ, cos φ, 0) + Ω z, and the tangent roller speeds are linear in it
+//! (under `spin: free` through the spin choice P, with P z = 0):
+//! v(φ) = cos φ · p + sin φ · q + w, a trigonometric polynomial of degree 1. The equilibrium
+//! ω(v) = argmin Σ c_i ‖Π_i ζ_i(ω, v)‖ is positively homogeneous in v. On an interval where
+//! the sticking set S (the contacts with Π_i ζ_i = 0) is fixed, ω solves a smooth system (the
+//! sticking rows J_S u = g_S(φ) and the stationarity of the sliding sum on that affine set),
+//! so ω(φ), every sliding slip and the travel velocity are smooth there, and analytic up to
+//! the ends: a slip that vanishes at an end does so linearly (‖Π_j ζ_j‖ = ρ_j with ρ_j
+//! analytic through 0). Along the circle S changes only at isolated headings, the
+//! breakpoints, where the metrics have kinks. [`over_arc`] follows the equilibrium, cuts the
+//! interval at its breakpoints and takes every metric piece by piece.
+//!
+//! # The method
+//!
+//! 1. **Grid.** [`CELLS_PER_TURN`] = 48 cells per turn (at least 8 on a shorter interval),
+//!    each heading solved by the certified active-set solver warm-started from its neighbour
+//!    (`coulomb::solve_warm`; an uncertified answer comes from the cone program and is
+//!    counted in `fallbacks`).
+//! 2. **Breakpoints.** Where two neighbours' sticking sets differ, a sign function g of the
+//!    contacts that change (their slips s_c/|V|, or |F_c|/c_c − 1 for a contact whose force
+//!    reaches its friction disc as it releases) is negative on the one side, positive on the
+//!    other and continuous through the change. Within about 1e-6/|g′| rad of it the solver's
+//!    answers are not clean (a slip below STICK_TOL = 1e-6 of the speeds counts as sticking
+//!    in the certificate, the active set is not certified and the cone program answers, to
+//!    about 1e-8), so g is not evaluated there: regula falsi with the Illinois modification,
+//!    each step aimed two band widths short of the estimated zero, brackets the change to
+//!    eight band widths (bisection as the safeguard), and the zero of the quadratic through
+//!    three clean samples on either side (a band width apart) locates it; the two one-sided
+//!    zeros agree to about |g‴| (10 δ)³/|g′| ≈ 1e-13 rad ([`Breakpoint::spread`] reports it,
+//!    the goal is [`BREAK_TOL`] = 1e-12 rad). About 7 solves per breakpoint.
+//! 3. **Mean and RMS.** On each piece, ∫ Σ_j s_j dφ and ∫ Σ_j s_j² dφ (s_j = ‖Π_j ζ_j‖ over the
+//!    driven contacts) by adaptive 15-point Gauss–Kronrod panels, bisected until
+//!    |K15 − G7| ≤ [`QUAD_TOL`] = 1e-12 of the integral (from the grid) in proportion to the
+//!    panel's width; the sum of the |K15 − G7| is reported ([`DryArc::mean_error`],
+//!    [`DryArc::mean_square_error`]). |K15 − G7| is the error of the 7-point Gauss rule; for
+//!    an integrand analytic on the piece the K15 value kept is far more accurate (degree 22
+//!    against 13), so the figure is a conservative estimate, not a proof (no bound on the
+//!    integrand off the real axis is known here).
+//! 4. **Peak and extrema.** For every driven contact's slip speed (the peak), the travel speed
+//!    (largest and least) and the heading error ∠(V, u): the values at each piece's ends, from
+//!    the quadratic through the three samples nearest the end (error about |f‴| d³, d ≲ 4e-5
+//!    rad), and every local maximum of the samples of a piece (grid, breakpoint and quadrature
+//!    headings, about 20 per piece, denser towards its ends) whose parabola through it and
+//!    its neighbours predicts a gain that, taken 4 times, could beat the best so far, refined
+//!    by Brent's method inside its bracket to 1e-9 rad in φ (value error ~ f″ · 1e-18). A gain
+//!    below 1e-11 of the unit (|V|, or π for the angle) is the solver's noise and is not
+//!    refined.
+//!
+//! # What is guaranteed, and what is assumed
+//!
+//! - Every piece at least one grid cell long contains a grid heading, so its set is seen and
+//!   both its breakpoints are located. A shorter piece inside one cell whose ends have the
+//!   same set (a contact that sticks briefly and releases) is missed by the grid; every
+//!   quadrature node then checks its piece's set, and a node with another set is located on
+//!   both sides and the piece cut and integrated anew. A piece that no grid heading and no
+//!   node hits is missed: this needs a piece shorter than the node spacing there (about a
+//!   tenth of the piece's length in the middle). The tests compare with 10⁵ headings.
+//! - Smoothness within a piece is assumed (the implicit function theorem applies while the
+//!   sliding Hessian is non-singular on the free directions and the minimum is unique); where
+//!   the dry minimum is flat, the solver's choice (least Σ c_i ‖Π_i ζ_i‖²) is followed.
+//! - Every value taken is that of a certified equilibrium on the interval or the limit of a
+//!   piece's smooth functions at its end, so each extremum is at least every sample (to the
+//!   solver's noise). A local maximum whose samples lie more than 4 times their parabola's
+//!   gain below the best is not refined (this needs a curvature that the ~20 samples per
+//!   piece do not show).
+//!
+//! Layouts of more than 64 contacts, the `exact` drive (whose inverse is a cone program per
+//! heading) and `creep` stay on the sampled summary.
+
+mod extrema;
+mod pieces;
+mod quadrature;
+mod track;
+
+use crate::commands::Motions;
+use crate::metrics::continuous::ContinuousSummary;
+use crate::model::{DrivePolicy, Kinematics, LinearResponse, SolveFailure};
+use extrema::Objective;
+pub use pieces::{CELLS_PER_TURN, QUAD_TOL};
+pub use track::BREAK_TOL;
+use track::Track;
+
+/// Most pieces hidden between samples that are searched for and cut out.
+const MAX_HIDDEN: usize = 32;
+
+/// Why the metrics over a heading interval were not found (the summary then samples).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DryCircleFailure {
+    /// A speed ≤ 0, an empty or non-finite interval, or one longer than a turn.
+    #[error("no heading interval: speed {speed} m/s, span {span} rad")]
+    NoInterval {
+        /// |V| (m/s).
+        speed: f64,
+        /// The interval's length (rad).
+        span: f64,
+    },
+    /// More than 64 contacts (the sticking set is a bit mask).
+    #[error("{0} contacts: the continuous dry summary takes at most 64")]
+    TooManyContacts(usize),
+    /// The forward solve failed at a heading.
+    #[error("heading {heading} rad: {failure}")]
+    Solve {
+        /// φ (rad).
+        heading: f64,
+        /// What the solver said.
+        failure: SolveFailure,
+    },
+    /// The sticking set kept changing near a heading (more changes than the method follows).
+    #[error("the sticking set keeps changing near heading {heading} rad")]
+    Chattering {
+        /// φ (rad).
+        heading: f64,
+    },
+}
+
+/// A heading where the sticking set changes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Breakpoint {
+    /// φ (rad).
+    pub heading: f64,
+    /// The distance (rad) between the zeros of the sign function extrapolated from either
+    /// side: the accuracy of `heading` (about 1e-13; the goal is [`BREAK_TOL`]).
+    pub spread: f64,
+    /// Which contacts stick just before it.
+    pub before: Vec<bool>,
+    /// Which contacts stick just after it.
+    pub after: Vec<bool>,
+}
+
+/// Every summary metric over the headings φ ∈ [φ0, φ0 + span) at one speed and spin.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DryArc {
+    /// The metrics: peak = max_{φ, j} s_j(φ), mean = (1/(m · span)) ∫ Σ_j s_j dφ,
+    /// RMS² = (1/(m · span)) ∫ Σ_j s_j² dφ over the m driven contacts, the travel speed's
+    /// extrema and the largest heading error.
+    pub summary: ContinuousSummary,
+    /// The breakpoints in order.
+    pub breakpoints: Vec<Breakpoint>,
+    /// Headings (rad, to 1e-9) where a sliding contact's slip passes through zero without a
+    /// change of the sticking set: kinks of the metrics, cut at like breakpoints.
+    pub kinks: Vec<f64>,
+    /// Estimated bound on the quadrature error of `summary.mean_slip` (m/s): Σ |K15 − G7|.
+    pub mean_error: f64,
+    /// The same for the mean of s² (m²/s², the square of `summary.rms_slip`).
+    pub mean_square_error: f64,
+    /// Forward solves made.
+    pub solves: usize,
+    /// Solves answered by the cone program (the active-set answer was not certified).
+    pub fallbacks: usize,
+}
+
+/// The metrics over [from, from + span) (rad, 0 < span ≤ 2π) at travel speed `speed` (m/s) and
+/// spin `spin` (rad/s; not used under `free_spin`) for the `tangent` speeds under dry
+/// friction (see the module docs). For a layout with N-fold symmetry about z, span = 2π/N
+/// gives the metrics of the whole circle.
+pub fn over_arc(
+    kin: &Kinematics,
+    free_spin: bool,
+    speed: f64,
+    spin: f64,
+    from: f64,
+    span: f64,
+) -> Result<DryArc, DryCircleFailure> {
+    let turn = std::f64::consts::TAU;
+    let usable = speed > 0.0 && speed.is_finite() && span > 0.0 && span <= turn * (1.0 + 1e-15) && from.is_finite();
+    if !usable || !spin.is_finite() {
+        return Err(DryCircleFailure::NoInterval { speed, span });
+    }
+    let response = LinearResponse::new(kin, DrivePolicy::Tangent, free_spin);
+    let spin = if free_spin { 0.0 } else { spin };
+    let mut track = Track::new(kin, &response, speed, spin).ok_or(DryCircleFailure::TooManyContacts(kin.len()))?;
+    let mut changes = Vec::new();
+    let pieces = pieces::grid(&mut track, from, span, &mut changes)?;
+    let m = track.driven.len();
+    let grid = track.samples.len() as f64;
+    let sizes = track.samples.iter().fold((0.0, 0.0), |(s, q), x| (s + x.sum, q + x.sum_sq));
+    // The integrals' sizes for the tolerance, at least the solver's noise (its answers are
+    // certified to 1e-12 of the speeds) over the interval.
+    let noise = pieces::NOISE * speed * m as f64 * span;
+    let scale = ((sizes.0 / grid * span).max(noise), (sizes.1 / grid * span).max(noise * speed));
+    let tolerance = pieces::Tolerance::new(span, scale);
+    let mut done = pieces::integrate(&mut track, pieces, tolerance, &mut changes)?;
+    // Pieces shorter than the samples' spacing where a contact sticks briefly, and kinks where
+    // a slip passes zero: cut and integrated anew until none is found.
+    let mut order = extrema::ordered(&track, &done.iter().map(|d| d.0).collect::<Vec<_>>());
+    let mut kinks = Vec::new();
+    for _ in 0..MAX_HIDDEN {
+        let pieces: Vec<pieces::Piece> = done.iter().map(|d| d.0).collect();
+        let (p, parts) = match extrema::hidden(&mut track, &pieces, &order, speed)? {
+            None => break,
+            Some(extrema::Hidden::Set(p, node)) => (p, pieces::split(&mut track, &pieces[p], node, &mut changes)?),
+            Some(extrema::Hidden::Kink(p, node)) => {
+                kinks.push(track.samples[node].phi);
+                (p, pieces::at_kink(&track, &pieces[p], node))
+            }
+        };
+        let redone = pieces::integrate(&mut track, parts, tolerance, &mut changes)?;
+        done.splice(p..=p, redone);
+        order = extrema::ordered(&track, &done.iter().map(|d| d.0).collect::<Vec<_>>());
+    }
+    let pieces: Vec<pieces::Piece> = done.iter().map(|d| d.0).collect();
+    let integral = done.iter().fold(pieces::Integral::default(), |t, (_, i)| pieces::Integral {
+        sum: t.sum + i.sum,
+        sum_sq: t.sum_sq + i.sum_sq,
+        error: t.error + i.error,
+        error_sq: t.error_sq + i.error_sq,
+    });
+    let slips: Vec<Objective> = track.driven.iter().map(|&k| Objective::Slip(k)).collect();
+    let peak = if m > 0 { extrema::maximum(&mut track, &pieces, &order, &slips, speed)? } else { 0.0 };
+    let max_speed = extrema::maximum(&mut track, &pieces, &order, &[Objective::Speed], speed)?;
+    // A speed that vanishes at a kink extrapolates to just below 0 there.
+    let min_speed = (-extrema::maximum(&mut track, &pieces, &order, &[Objective::Slowness], speed)?).max(0.0);
+    let pi = std::f64::consts::PI;
+    let heading = extrema::maximum(&mut track, &pieces, &order, &[Objective::Heading], pi)?;
+    let per = 1.0 / (m.max(1) as f64 * span);
+    let (mean, mean_sq) = (integral.sum * per, (integral.sum_sq * per).max(0.0));
+    let summary = summary(m, speed, peak, mean, mean_sq.sqrt(), (min_speed, max_speed), heading.min(pi));
+    changes.sort_by(|a, b| a.at.total_cmp(&b.at));
+    let bits = |set: u64| (0..kin.len()).map(|i| set >> i & 1 == 1).collect::<Vec<bool>>();
+    let breakpoints = changes
+        .iter()
+        .map(|c| Breakpoint {
+            heading: c.at,
+            spread: c.spread,
+            before: bits(track.samples[c.left].set),
+            after: bits(track.samples[c.right].set),
+        })
+        .collect();
+    kinks.sort_by(f64::total_cmp);
+    Ok(DryArc {
+        summary,
+        breakpoints,
+        kinks,
+        mean_error: integral.error * per,
+        mean_square_error: integral.error_sq * per,
+        solves: track.solves,
+        fallbacks: track.fallbacks(),
+    })
+}
+
+/// The summary of m driven contacts at commanded speed |V| from its metrics (heading in rad).
+fn summary(
+    m: usize,
+    speed: f64,
+    peak: f64,
+    mean: f64,
+    rms: f64,
+    speeds: (f64, f64),
+    heading: f64,
+) -> ContinuousSummary {
+    let per = 1.0 / speed;
+    ContinuousSummary {
+        contacts: m,
+        peak_slip: peak,
+        mean_slip: mean,
+        rms_slip: rms,
+        peak_slip_ratio: peak * per,
+        mean_slip_ratio: mean * per,
+        rms_slip_ratio: rms * per,
+        min_speed: speeds.0,
+        max_speed: speeds.1,
+        min_transmission: speeds.0 * per,
+        max_transmission: speeds.1 * per,
+        max_heading_error: heading.to_degrees(),
+    }
+}
+
+/// The metrics of a command set that stands for the whole circle ([`Motions::circle`]: one
+/// speed |V| > 0, spins Ω_k at n_k commands each) over [from, from + span), spin by spin,
+/// combined as the sampled summary combines its commands:
+///
+///   peak = max_k peak_k,   mean = Σ n_k mean_k / Σ n_k,   RMS² = Σ n_k RMS_k² / Σ n_k,
+///
+/// and the extremes of the speeds and heading errors over every k. Under `spin: free` the spin
+/// asked for does not count (P z = 0): one interval stands for all.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DryCircle {
+    /// The combined metrics.
+    pub summary: ContinuousSummary,
+    /// Each spin (rad/s) with its interval's metrics.
+    pub arcs: Vec<(f64, DryArc)>,
+    /// Solves answered by the cone program, over every spin.
+    pub fallbacks: usize,
+}
+
+/// [`DryCircle`] over [from, from + span) for the commands `motions`; `None` where they do
+/// not stand for the circle.
+pub fn over_motions_arc(
+    kin: &Kinematics,
+    motions: &Motions,
+    from: f64,
+    span: f64,
+) -> Option<Result<DryCircle, DryCircleFailure>> {
+    let (speed, spins) = motions.circle()?;
+    let free: [(f64, usize); 1] = [(0.0, 1)];
+    let spins = if motions.free_spin { &free[..] } else { spins };
+    let mut arcs = Vec::with_capacity(spins.len());
+    for &(spin, _) in spins {
+        match over_arc(kin, motions.free_spin, speed, spin, from, span) {
+            Ok(arc) => arcs.push((spin, arc)),
+            Err(e) => return Some(Err(e)),
+        }
+    }
+    Some(Ok(combine(speed, spins, arcs)))
+}
+
+/// [`over_motions_arc`] over the whole circle [0, 2π).
+pub fn over_every_heading(kin: &Kinematics, motions: &Motions) -> Option<Result<DryCircle, DryCircleFailure>> {
+    over_motions_arc(kin, motions, 0.0, std::f64::consts::TAU)
+}
+
+/// The spins' metrics combined with weights n_k (see [`DryCircle`]).
+fn combine(speed: f64, spins: &[(f64, usize)], arcs: Vec<(f64, DryArc)>) -> DryCircle {
+    let count: f64 = spins.iter().map(|&(_, n)| n as f64).sum();
+    let (mut sum, mut sum_sq, mut fallbacks) = (0.0, 0.0, 0);
+    let (mut peak, mut lo, mut hi, mut heading) = (0.0f64, f64::INFINITY, 0.0f64, 0.0f64);
+    for ((_, n), (_, arc)) in spins.iter().zip(&arcs) {
+        let s = &arc.summary;
+        let n = *n as f64;
+        sum += n * s.mean_slip;
+        sum_sq += n * s.rms_slip * s.rms_slip;
+        peak = peak.max(s.peak_slip);
+        (lo, hi) = (lo.min(s.min_speed), hi.max(s.max_speed));
+        heading = heading.max(s.max_heading_error.to_radians());
+        fallbacks += arc.fallbacks;
+    }
+    let m = arcs.first().map_or(0, |(_, a)| a.summary.contacts);
+    let summary = summary(m, speed, peak, sum / count, (sum_sq / count).sqrt(), (lo, hi), heading);
+    DryCircle { summary, arcs, fallbacks }
+}
