@@ -347,8 +347,10 @@ fn symmetric_layouts_match_their_closed_forms() {
 }
 
 /// The summary stays over the samples (`exact: false`) where the circle does not apply: under
-/// `coulomb` and `creep`, for a sweep or a list of headings, and for explicit roller speeds;
-/// the same sweep of 360 headings that `all` runs then gives a peak at most the exact one.
+/// `coulomb` with the `exact` drive and `creep`, for a sweep or a list of headings, and for
+/// explicit roller speeds; the same sweep of 360 headings that `all` runs then gives a peak at
+/// most the exact one. (`coulomb` with the `tangent` drive is over every heading:
+/// tests/coulomb_circle.rs.)
 #[test]
 fn the_summary_says_when_it_is_sampled() {
     let layout = Layout::symmetric(0.1, 3, Roller::new(30f64.to_radians(), 30f64.to_radians(), 10f64.to_radians()));
@@ -357,9 +359,10 @@ fn the_summary_says_when_it_is_sampled() {
     for slip in [SlipModel::Coulomb, SlipModel::Creep(Creep::new(0.05).unwrap())] {
         for drive in [DrivePolicy::Tangent, DrivePolicy::Exact] {
             let model = Model { slip, drive };
+            let continuous = slip == SlipModel::Coulomb && drive == DrivePolicy::Tangent;
             let summary = summarize(&kin, &all, model).unwrap();
-            assert!(!summary.exact, "{model:?}: {summary:?}");
-            assert!(!spheredrive::Simulation::run(&kin, &all, model).unwrap().summary.exact, "{model:?}");
+            assert_eq!(summary.exact, continuous, "{model:?}: {summary:?}");
+            assert_eq!(spheredrive::Simulation::run(&kin, &all, model).unwrap().summary.exact, continuous, "{model:?}");
         }
     }
     let lsq = Model { slip: SlipModel::LeastSquares, drive: DrivePolicy::Exact };
