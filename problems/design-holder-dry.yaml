@@ -14,8 +14,10 @@
 # `min_transmission: 0.5` of the slip objectives rules that out; with `min_transmission: 0`
 # such a layout can win, and `optimize` warns about it.
 #
-# Under `coulomb`, `headings: all` samples 360 headings: the search can place the peak between
-# two samples (tilt 0.15° scores 0.5104 here, 0.5133 over 3600 headings; tilt 0 is 0.5130).
+# Under `coulomb` with the `tangent` drive, `headings: all` takes every metric over the whole
+# circle (docs/models.md, "Every heading under dry friction"): the peak sits where one roller
+# takes over sticking from the next, between any two of 360 samples, which put tilt 0.15° at
+# 0.5104; over every heading the optimum is tilt 0, peak 0.5130.
 name: Paper holder under dry friction, holding angle >= 20 degrees
 sphere: {radius: 0.1}
 model: {slip: coulomb, drive: tangent}

@@ -190,7 +190,9 @@ fn the_shipped_dry_holder_beats_a_grid_and_keeps_the_ball_moving() {
         .flat_map(|i| (-90..=90).map(move |t| (20.0 + 5.0 * i as f64, t as f64)))
         .map(|(e, t)| d.evaluate(&[f64::to_radians(e), f64::to_radians(t)]).cost())
         .fold(f64::INFINITY, f64::min);
-    assert!(r.best.objective <= grid + 1e-9, "search {} vs grid {grid}", r.best.objective);
+    // Over every heading the peak is V-shaped in the tilt at its optimum, tilt 0 (slope about
+    // 1 per rad), which the grid holds exactly and the search ends within ~3e-8 rad of.
+    assert!(r.best.objective <= grid + 1e-7, "search {} vs grid {grid}", r.best.objective);
     assert!(lowest_transmission(&d, &r.best) > 0.99, "the dry optimum follows the command");
     assert!((r.best.params[0].to_degrees() - 20.0).abs() < 1e-6, "holding at the lower bound");
 }

@@ -74,6 +74,7 @@
 //! heading) and `creep` stay on the sampled summary.
 
 mod extrema;
+mod locate;
 mod pieces;
 mod quadrature;
 mod track;
@@ -82,8 +83,8 @@ use crate::commands::Motions;
 use crate::metrics::continuous::ContinuousSummary;
 use crate::model::{DrivePolicy, Kinematics, LinearResponse, SolveFailure};
 use extrema::Objective;
+pub use locate::BREAK_TOL;
 pub use pieces::{CELLS_PER_TURN, QUAD_TOL};
-pub use track::BREAK_TOL;
 use track::Track;
 
 /// Most pieces hidden between samples that are searched for and cut out.

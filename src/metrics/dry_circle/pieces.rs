@@ -3,8 +3,9 @@
 //! Gauss–Kronrod panels, every node of which checks that the sticking set is the piece's.
 
 use super::DryCircleFailure;
+use super::locate::Change;
 use super::quadrature::{abscissae, rules};
-use super::track::{Change, Track};
+use super::track::Track;
 
 /// Grid cells per full turn (scaled down for a shorter interval, at least [`MIN_CELLS`]).
 pub const CELLS_PER_TURN: usize = 48;
