@@ -248,13 +248,33 @@ fn add(stats: &mut SlipStats, kin: &Kinematics, o: &Outcome) {
     stats.infeasible += usize::from(o.miss.is_some());
 }
 
+/// The summary over every heading under dry friction with the `tangent` drive, where the
+/// commands stand for the circle (`headings: all`, [`Summary::dry_every_heading`]).
+fn dry_every_heading(kin: &Kinematics, commands: &CommandSet, model: Model) -> Option<Summary> {
+    dry_over_fold(kin, commands, model, 1)
+}
+
+/// [`dry_every_heading`] from the first 1/`fold` of the circle ([`Summary::dry_over_fold`]),
+/// for a layout with `fold`-fold symmetry about z; `None` where the summary is not continuous.
+pub(crate) fn dry_over_fold(kin: &Kinematics, commands: &CommandSet, model: Model, fold: usize) -> Option<Summary> {
+    let dry_tangent = model.slip == SlipModel::Coulomb && model.drive == DrivePolicy::Tangent;
+    match commands {
+        CommandSet::Motions(motions) if dry_tangent => Summary::dry_over_fold(kin, motions, fold),
+        _ => None,
+    }
+}
+
 /// Summary metrics only, nothing stored (the optimiser's path). A linear law over wanted
-/// motions takes the column-wise path; everything else goes command by command.
+/// motions takes the column-wise path, dry friction with the `tangent` drive under
+/// `headings: all` the continuous one; everything else goes command by command.
 pub fn summarize(kin: &Kinematics, commands: &CommandSet, model: Model) -> Result<Summary, CommandFailure> {
     if let CommandSet::Motions(motions) = commands
         && let Some(response) = model.slip.linear_response(kin, model.drive, motions.free_spin)
     {
         return Ok(Summary::linear(kin, &response, motions));
+    }
+    if let Some(summary) = dry_every_heading(kin, commands, model) {
+        return Ok(summary);
     }
     let mut stats = SlipStats::default();
     stats.fallbacks = for_each_command(kin, commands, model, |o| add(&mut stats, kin, o))?;
@@ -333,7 +353,8 @@ impl Simulation {
             CommandSet::Motions(m) => model
                 .slip
                 .linear_response(kin, model.drive, m.free_spin)
-                .and_then(|response| Summary::every_heading(kin, &response, m)),
+                .and_then(|response| Summary::every_heading(kin, &response, m))
+                .or_else(|| dry_every_heading(kin, commands, model)),
             CommandSet::RollerSpeeds { .. } => None,
         };
         sim.summary = every_heading.unwrap_or_else(|| Summary::new(kin, &stats));

@@ -14,7 +14,7 @@ use super::{Design, Template};
 use crate::commands::{CommandSet, Motions};
 use crate::metrics::Summary;
 use crate::model::{Kinematics, SlipLaw};
-use crate::simulation::summarize;
+use crate::simulation::{dry_over_fold, summarize};
 
 impl Design {
     /// The search's cost of an N-fold symmetric design over the first 1/N of its headings
@@ -30,11 +30,16 @@ impl Design {
         if self.robust.is_some() {
             return None;
         }
+        let layout = self.layout(params);
+        let kin = Kinematics::new(&layout);
+        // Dry friction over every heading is continuous: its first 1/N of the circle.
+        if let Some(summary) = dry_over_fold(&kin, &self.commands, self.model, *count) {
+            return Some(self.score(layout, Some(summary)).cost());
+        }
         let mut spec = motions.spec()?;
         spec.headings = spec.headings.fundamental(*count)?;
         let reduced = CommandSet::Motions(Motions::from_spec(spec));
-        let layout = self.layout(params);
-        let summary = summarize(&Kinematics::new(&layout), &reduced, self.model).ok();
+        let summary = summarize(&kin, &reduced, self.model).ok();
         let summary = summary.map(|s| Summary { infeasible_commands: s.infeasible_commands * count, ..s });
         Some(self.score(layout, summary).cost())
     }
