@@ -21,7 +21,7 @@ fn solve(kin: &Kinematics, v: &[f64], warm: Option<&[bool]>) -> Result<Equilibri
 
 /// The certified solve (the active set, else the cone program) and whether it fell back.
 fn coulomb_certified(kin: &Kinematics, v: &[f64], warm: Option<&[bool]>) -> (Equilibrium, bool) {
-    let mut start = WarmStart { active: warm.map_or_else(Vec::new, <[bool]>::to_vec), fallbacks: 0 };
+    let mut start = WarmStart { active: warm.map_or_else(Vec::new, <[bool]>::to_vec), ..WarmStart::default() };
     let e = coulomb::solve_warm(kin, v, &mut start).unwrap();
     (e, start.fallbacks > 0)
 }
@@ -415,6 +415,40 @@ fn larger_layouts_match_clarabel() {
     assert!(fallbacks <= 6, "{fallbacks} fallbacks in 600 solves");
 }
 
+/// Starting points (`active_set::solve_from`: the previous answer of a sweep, an extrapolated
+/// one) change where the iteration starts, not what it returns: against the cold solve on
+/// random layouts of every family, with a guess near the answer, one far from it, one that is
+/// not finite and a wrong sticking set, the answer is certified and dissipates as little to
+/// 1e-12 of the dissipation's scale.
+#[test]
+fn starting_points_do_not_change_the_answer() {
+    let mut rng = StdRng::seed_from_u64(23);
+    let families = [Family::General, Family::Coincident, Family::GreatCircle, Family::PatternIv];
+    for k in 0..2000 {
+        let family = families[k % 4];
+        let layout = random_layout(&mut rng, family);
+        let v = random_speeds(&mut rng, &layout, family);
+        let kin = Kinematics::new(&layout);
+        let Ok(cold) = solve(&kin, &v, None) else { continue };
+        let scale: f64 = kin.contacts().iter().zip(&v).map(|(c, x)| c.weight * x.abs()).sum::<f64>().max(1e-300);
+        let near = cold.omega + Vector3::new(1e-3, -2e-3, 5e-4) * (1.0 + cold.omega.norm());
+        let far = Vector3::new(-3.0, 7.0, 11.0) * (10.0 * (1.0 + cold.omega.norm()));
+        let wrong: Vec<bool> = (0..layout.len()).map(|_| rng.random_bool(0.5)).collect();
+        for (guesses, set) in [
+            (vec![near], None),
+            (vec![far, near], None),
+            (vec![Vector3::new(f64::NAN, 0.0, 1.0)], None),
+            (vec![cold.omega], Some(&wrong)),
+        ] {
+            let mut active = set.cloned().unwrap_or_default();
+            let Ok(e) = active_set::solve_from(&kin, &v, &mut active, &guesses) else { continue };
+            assert_eq!(certify(&kin, &v, &e), Ok(()), "case {k}: {layout:?} {v:?}");
+            let (d, d0) = (dissipation(&kin, &v, &e.omega), dissipation(&kin, &v, &cold.omega));
+            assert!((d - d0).abs() <= 1e-12 * scale, "case {k}: dissipation {d} vs cold {d0}, {layout:?} {v:?}");
+        }
+    }
+}
+
 #[test]
 fn degenerate_inputs_get_certified_answers() {
     let r = |a: f64, e: f64, t: f64| Roller::new(a.to_radians(), e.to_radians(), t.to_radians());
@@ -514,8 +548,9 @@ fn an_uncertified_answer_falls_back_to_the_cone_program_and_is_counted() {
     let twice = CommandSet::RollerSpeeds { rollers: v.len(), speeds: v.iter().chain(&v).copied().collect() };
     let sim = Simulation::run(&kin, &twice, model).unwrap();
     assert_eq!(sim.summary.fallbacks, 1);
+    // The second command starts from the first's answer: its sticking set and its ω.
     let mut warm = clar.sticking.clone();
-    let second = active_set::solve(&kin, &v, &mut warm).unwrap();
+    let second = active_set::solve_from(&kin, &v, &mut warm, &[clar.omega]).unwrap();
     assert_eq!(certify(&kin, &v, &second), Ok(()));
     assert_eq!(sim.omega(1), second.omega);
     assert!(

@@ -326,14 +326,14 @@ pub fn over_every_heading(kin: &Kinematics, motions: &Motions) -> Option<Result<
 }
 
 /// Offsets (in grid cells) tried for the start of a period, in order.
-const PERIOD_STARTS: [f64; 4] = [0.0, 0.382, 0.618, 0.236];
+const PERIOD_STARTS: [f64; 4] = [0.382, 0.618, 0.236, 0.0];
 
 /// [`over_motions_arc`] over one period [φ0, φ0 + 2π/`fold`) of a layout that a turn by
 /// 2π/`fold` about z maps onto itself (`fold` = 1: the whole circle). Any period gives the
-/// metrics of the whole circle; φ0 = 0 unless a breakpoint lies at an end
-/// ([`DryArc::ends_clean`]), which symmetric layouts make likely (a contact that takes over
-/// sticking at the heading of its azimuth), and then the start moves by a fraction of a grid
-/// cell (0.382, 0.618, then 0.236 cells).
+/// metrics of the whole circle. φ0 is 0.382 of a grid cell, not 0, because symmetric layouts
+/// put breakpoints at round headings (at tilt 0 a roller takes over sticking at heading 0
+/// exactly); where a breakpoint still lies at an end ([`DryArc::ends_clean`]) the start moves
+/// on (0.618, 0.236, then 0 cells).
 pub fn over_period(kin: &Kinematics, motions: &Motions, fold: usize) -> Option<Result<DryCircle, DryCircleFailure>> {
     let span = std::f64::consts::TAU / fold.max(1) as f64;
     let cell = std::f64::consts::TAU / CELLS_PER_TURN as f64;

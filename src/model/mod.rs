@@ -118,10 +118,13 @@ pub struct Equilibrium {
 /// Under dry friction: the last answer's sticking set, from which the next solve starts (close
 /// headings share it), and how many answers came from the cone-program fallback. The other
 /// laws keep nothing.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct WarmStart {
     /// The last answer's sticking set, by contact; empty for a cold start.
     pub active: Vec<bool>,
+    /// The last answer's ω (rad/s): a second starting point for the next solve, taken where
+    /// it dissipates less than the least-squares ω (close headings have close answers).
+    pub omega: Option<Vector3<f64>>,
     /// Solves whose fast answer was not certified and came from the fallback instead.
     pub fallbacks: usize,
 }

@@ -3,6 +3,7 @@
 //! samples they give (the breakpoints between them are located in `locate`).
 
 use nalgebra::Vector3;
+use smallvec::SmallVec;
 
 use super::DryCircleFailure;
 use crate::model::{Equilibrium, Kinematics, LinearResponse, WarmStart, coulomb};
@@ -36,6 +37,8 @@ pub(super) struct Track<'a> {
     /// The contacts whose slip the metrics count (not supports).
     pub driven: Vec<usize>,
     pub samples: Vec<Sample>,
+    /// (φ, ω) of the last two certified solves, newest first.
+    recent: [Option<(f64, Vector3<f64>)>; 2],
     /// The slip speed s_c of every contact, one per contact and sample.
     pub slips: Vec<f64>,
     /// s_c / |V| (the slip in units of the commanded speed), the same way.
@@ -74,6 +77,7 @@ impl<'a> Track<'a> {
             unit: speed,
             driven,
             samples: Vec::new(),
+            recent: [None; 2],
             slips: Vec::new(),
             states: Vec::new(),
             forces: Vec::new(),
@@ -99,12 +103,29 @@ impl<'a> Track<'a> {
             self.warm.active.extend((0..self.v.len()).map(|i| set >> i & 1 == 1));
         }
         self.solves += 1;
-        if let Ok(e) = coulomb::active_set::solve(self.kin, &self.v, &mut self.warm.active) {
+        let guesses = self.guesses(phi);
+        if let Ok(e) = coulomb::active_set::solve_from(self.kin, &self.v, &mut self.warm.active, &guesses) {
+            self.recent = [Some((phi, e.omega)), self.recent[0]];
             return Ok(e);
         }
         self.warm.active.clear();
         coulomb::solve_warm(self.kin, &self.v, &mut self.warm)
             .map_err(|failure| DryCircleFailure::Solve { heading: phi, failure })
+    }
+
+    /// Starting points for the solve at φ from the last two answers: the last ω and the line
+    /// through both at φ (the solver starts from the one that dissipates least).
+    fn guesses(&self, phi: f64) -> SmallVec<[Vector3<f64>; 2]> {
+        let mut out = SmallVec::new();
+        if let Some((p1, w1)) = self.recent[0] {
+            out.push(w1);
+            if let Some((p0, w0)) = self.recent[1]
+                && p1 != p0
+            {
+                out.push(w1 + (w1 - w0) * ((phi - p1) / (p1 - p0)));
+            }
+        }
+        out
     }
 
     /// True when contact k exerts friction (it can stick).

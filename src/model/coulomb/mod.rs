@@ -49,18 +49,20 @@ pub fn solve(kin: &Kinematics, v: &[f64]) -> Result<Equilibrium, SolveFailure> {
     solve_warm(kin, v, &mut WarmStart::default())
 }
 
-/// [`solve`] warm-started from `warm`'s sticking set, which it replaces by the answer's; a
-/// fallback to the cone program adds one to `warm.fallbacks`.
+/// [`solve`] warm-started from `warm`'s sticking set and ω, which it replaces by the answer's;
+/// a fallback to the cone program adds one to `warm.fallbacks`.
 pub fn solve_warm(kin: &Kinematics, v: &[f64], warm: &mut WarmStart) -> Result<Equilibrium, SolveFailure> {
-    match active_set::solve(kin, v, &mut warm.active) {
-        Ok(e) => Ok(e),
+    let e = match active_set::solve_from(kin, v, &mut warm.active, warm.omega.as_slice()) {
+        Ok(e) => e,
         Err(_) => {
             warm.fallbacks += 1;
             let e = cone::solve(kin, v)?;
             warm.active.clone_from(&e.sticking);
-            Ok(e)
+            e
         }
-    }
+    };
+    warm.omega = Some(e.omega);
+    Ok(e)
 }
 #[cfg(test)]
 mod tests {

@@ -523,6 +523,18 @@ impl Solver<'_> {
 /// are returned ([`certify`](super::certificate::certify)); on `Err` the caller falls back
 /// to the cone program.
 pub fn solve(kin: &Kinematics, v: &[f64], active: &mut Vec<bool>) -> Result<Equilibrium, Uncertified> {
+    solve_from(kin, v, active, &[])
+}
+
+/// [`solve`] that also tries `guesses` (ω in rad/s: the previous answer of a sweep, or one
+/// extrapolated from the last two) as starting points: the iteration starts from whichever of
+/// them and the least-squares ω dissipates least. The answer is the same minimiser.
+pub fn solve_from(
+    kin: &Kinematics,
+    v: &[f64],
+    active: &mut Vec<bool>,
+    guesses: &[Vector3<f64>],
+) -> Result<Equilibrium, Uncertified> {
     let contacts = kin.contacts();
     let n = contacts.len();
     assert_eq!(v.len(), n, "one speed per contact");
@@ -565,6 +577,13 @@ pub fn solve(kin: &Kinematics, v: &[f64], active: &mut Vec<bool>) -> Result<Equi
     let project = |x: Vector3<f64>| free.iter().fold(x, |x, q| x - q * q.dot(&x));
     let u0 = project(kin.omega(v) * (r / vmax));
     let mut solver = Solver { terms, free, csum, u: u0, f: 0.0, iterations: 0, cached: None };
+    let mut least = solver.dissipation(&u0);
+    for g in guesses.iter().map(|g| project(g * (r / vmax))).filter(|g| g.iter().all(|x| x.is_finite())) {
+        let f = solver.dissipation(&g);
+        if f < least {
+            (least, solver.u) = (f, g);
+        }
+    }
     start(&mut solver, warm);
     solver.run()?;
     let omega = solver.u * (vmax / r);
