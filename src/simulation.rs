@@ -249,13 +249,9 @@ fn add(stats: &mut SlipStats, kin: &Kinematics, o: &Outcome) {
 }
 
 /// The summary over every heading under dry friction with the `tangent` drive, where the
-/// commands stand for the circle (`headings: all`, [`Summary::dry_every_heading`]).
-fn dry_every_heading(kin: &Kinematics, commands: &CommandSet, model: Model) -> Option<Summary> {
-    dry_over_fold(kin, commands, model, 1)
-}
-
-/// [`dry_every_heading`] from the first 1/`fold` of the circle ([`Summary::dry_over_fold`]),
-/// for a layout with `fold`-fold symmetry about z; `None` where the summary is not continuous.
+/// commands stand for the circle (`headings: all`), from one period of 2π/`fold`
+/// ([`Summary::dry_over_fold`]; `fold` = 1 for any layout, N for an N-fold symmetric one);
+/// `None` where the summary is not continuous.
 pub(crate) fn dry_over_fold(kin: &Kinematics, commands: &CommandSet, model: Model, fold: usize) -> Option<Summary> {
     let dry_tangent = model.slip == SlipModel::Coulomb && model.drive == DrivePolicy::Tangent;
     match commands {
@@ -273,7 +269,7 @@ pub fn summarize(kin: &Kinematics, commands: &CommandSet, model: Model) -> Resul
     {
         return Ok(Summary::linear(kin, &response, motions));
     }
-    if let Some(summary) = dry_every_heading(kin, commands, model) {
+    if let Some(summary) = dry_over_fold(kin, commands, model, 1) {
         return Ok(summary);
     }
     let mut stats = SlipStats::default();
@@ -354,7 +350,7 @@ impl Simulation {
                 .slip
                 .linear_response(kin, model.drive, m.free_spin)
                 .and_then(|response| Summary::every_heading(kin, &response, m))
-                .or_else(|| dry_every_heading(kin, commands, model)),
+                .or_else(|| dry_over_fold(kin, commands, model, 1)),
             CommandSet::RollerSpeeds { .. } => None,
         };
         sim.summary = every_heading.unwrap_or_else(|| Summary::new(kin, &stats));

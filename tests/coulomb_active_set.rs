@@ -424,12 +424,16 @@ fn larger_layouts_match_clarabel() {
 fn starting_points_do_not_change_the_answer() {
     let mut rng = StdRng::seed_from_u64(23);
     let families = [Family::General, Family::Coincident, Family::GreatCircle, Family::PatternIv];
+    let (mut checked, mut uncertified) = (0, 0);
     for k in 0..2000 {
         let family = families[k % 4];
         let layout = random_layout(&mut rng, family);
         let v = random_speeds(&mut rng, &layout, family);
         let kin = Kinematics::new(&layout);
-        let Ok(cold) = solve(&kin, &v, None) else { continue };
+        let Ok(cold) = solve(&kin, &v, None) else {
+            uncertified += 1;
+            continue;
+        };
         let scale: f64 = kin.contacts().iter().zip(&v).map(|(c, x)| c.weight * x.abs()).sum::<f64>().max(1e-300);
         let near = cold.omega + Vector3::new(1e-3, -2e-3, 5e-4) * (1.0 + cold.omega.norm());
         let far = Vector3::new(-3.0, 7.0, 11.0) * (10.0 * (1.0 + cold.omega.norm()));
@@ -441,12 +445,18 @@ fn starting_points_do_not_change_the_answer() {
             (vec![cold.omega], Some(&wrong)),
         ] {
             let mut active = set.cloned().unwrap_or_default();
-            let Ok(e) = active_set::solve_from(&kin, &v, &mut active, &guesses) else { continue };
+            let Ok(e) = active_set::solve_from(&kin, &v, &mut active, &guesses) else {
+                uncertified += 1;
+                continue;
+            };
+            checked += 1;
             assert_eq!(certify(&kin, &v, &e), Ok(()), "case {k}: {layout:?} {v:?}");
             let (d, d0) = (dissipation(&kin, &v, &e.omega), dissipation(&kin, &v, &cold.omega));
             assert!((d - d0).abs() <= 1e-12 * scale, "case {k}: dissipation {d} vs cold {d0}, {layout:?} {v:?}");
         }
     }
+    // Uncertified solves fall back to the cone program in use; they must stay rare here.
+    assert!(checked >= 7800 && uncertified <= 50, "{checked} checked, {uncertified} uncertified");
 }
 
 #[test]

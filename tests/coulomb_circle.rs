@@ -277,19 +277,23 @@ fn a_third_of_the_circle_gives_the_whole_of_a_three_fold_layout() {
     assert!(whole.solves < 400 && whole.fallbacks == 0, "{} solves, {} fallbacks", whole.solves, whole.fallbacks);
 }
 
-/// The holder at elevation 20° tilted 1e-7 rad: a breakpoint lies 3e-7 rad after heading 0,
-/// inside the solver's band there. An interval that starts at 0 cannot see it (its end sample
-/// moves past it and the peak is extrapolated from beyond it, 1e-7 too high, found by the
-/// design search as a false spike); a period (`over_period`) moves its start off it and gives
-/// the metrics of an interval that starts away from every breakpoint.
+/// The holder at elevation 20° tilted 1e-7 rad, turned so that a breakpoint lies 3e-7 rad
+/// after the heading where a period first starts (0.382 of a grid cell), inside the solver's
+/// band there. An interval that starts there cannot see it (its end sample moves past it and
+/// the peak is extrapolated from beyond it, 1e-7 too high: the design search found this as a
+/// false spike next to the dry holder's optimum); a period (`over_period`) moves its start on
+/// and gives the metrics of an interval that starts away from every breakpoint.
 #[test]
 fn a_breakpoint_at_the_start_of_a_period_is_stepped_around() {
-    let layout = Layout::symmetric(0.1, 3, Roller::new(30f64.to_radians(), 20f64.to_radians(), 1e-7));
+    let start = 0.382 * TAU / dry_circle::CELLS_PER_TURN as f64;
+    let turned = 30f64.to_radians() + start;
+    let layout = Layout::symmetric(0.1, 3, Roller::new(turned, 20f64.to_radians(), 1e-7));
     let kin = Kinematics::new(&layout);
-    let at_zero = dry_circle::over_arc(&kin, false, 1.0, 0.0, 0.0, TAU).unwrap();
-    assert!(!at_zero.ends_clean, "the breakpoint at the start is seen as one");
-    let away = dry_circle::over_arc(&kin, false, 1.0, 0.0, 0.3, TAU).unwrap();
+    let there = dry_circle::over_arc(&kin, false, 1.0, 0.0, start, TAU).unwrap();
+    assert!(!there.ends_clean, "the breakpoint at the start is seen as one");
+    let away = dry_circle::over_arc(&kin, false, 1.0, 0.0, start + 0.3, TAU).unwrap();
     assert!(away.ends_clean);
+    assert!(there.summary.peak_slip > away.summary.peak_slip + 5e-8, "the start's extrapolation is off");
     let CommandSet::Motions(motions) = all_headings(Spin::Fixed(0.0)) else { unreachable!() };
     for fold in [1, 3] {
         let period = dry_circle::over_period(&kin, &motions, fold).unwrap().unwrap();
@@ -301,7 +305,7 @@ fn a_breakpoint_at_the_start_of_a_period_is_stepped_around() {
             ("rms", p.rms_slip, a.rms_slip),
             ("min speed", p.min_speed, a.min_speed),
         ] {
-            assert!((x - y).abs() <= 1e-10, "fold {fold}, {name}: period {x} vs from 0.3 rad {y}");
+            assert!((x - y).abs() <= 1e-10, "fold {fold}, {name}: period {x} vs from {start} + 0.3 rad {y}");
         }
     }
 }
@@ -332,8 +336,9 @@ fn the_summaries_use_the_continuous_path_only_where_it_applies() {
     let all = all_headings(Spin::Fixed(0.0));
     let dry = summarize(&kin, &all, DRY).unwrap();
     assert!(dry.exact && dry.fallbacks == 0);
+    // Another start of the circle gives the same metrics, to the quadrature's tolerance.
     let arc = dry_circle::over_arc(&kin, false, 1.0, 0.0, 0.0, TAU).unwrap();
-    assert_eq!(dry.peak_slip, arc.summary.peak_slip);
+    assert!((dry.peak_slip - arc.summary.peak_slip).abs() <= 1e-10, "{} vs {}", dry.peak_slip, arc.summary.peak_slip);
     // `simulate` reports the same summary and keeps its 360 samples.
     let sim = Simulation::run(&kin, &all, DRY).unwrap();
     assert_eq!(sim.summary, dry);
@@ -360,15 +365,26 @@ fn the_summaries_use_the_continuous_path_only_where_it_applies() {
 fn spin_lists_and_free_spin_combine_like_the_sampled_summary() {
     let kin = Kinematics::new(&tilted_pattern_iv());
     let spins = [-2.0, 0.0, 3.0];
-    let listed = summarize(&kin, &all_headings(Spin::List(spins.to_vec())), DRY).unwrap();
+    let list = all_headings(Spin::List(spins.to_vec()));
+    let listed = summarize(&kin, &list, DRY).unwrap();
+    // Each spin over the whole circle from heading 0, combined as the sampled summary combines
+    // commands. The summary's period starts elsewhere: equal to the method's accuracy (a peak
+    // at a breakpoint is extrapolated from samples beside it, here to about 2e-10).
     let arcs: Vec<DryArc> =
         spins.iter().map(|&w| dry_circle::over_arc(&kin, false, 1.0, w, 0.0, TAU).unwrap()).collect();
     let peak = arcs.iter().map(|a| a.summary.peak_slip).fold(0.0, f64::max);
     let mean = arcs.iter().map(|a| a.summary.mean_slip).sum::<f64>() / 3.0;
     let rms = (arcs.iter().map(|a| a.summary.rms_slip.powi(2)).sum::<f64>() / 3.0).sqrt();
     let min_speed = arcs.iter().map(|a| a.summary.min_speed).fold(f64::INFINITY, f64::min);
-    assert!(listed.exact && listed.peak_slip == peak && listed.min_speed == min_speed);
-    assert!((listed.mean_slip - mean).abs() < 1e-15 && (listed.rms_slip - rms).abs() < 1e-15);
+    assert!(listed.exact);
+    for (name, x, y) in [
+        ("peak", listed.peak_slip, peak),
+        ("min speed", listed.min_speed, min_speed),
+        ("mean", listed.mean_slip, mean),
+        ("rms", listed.rms_slip, rms),
+    ] {
+        assert!((x - y).abs() <= 1e-9, "{name}: {x} vs {y}");
+    }
     // Free spin: one circle whatever spin is asked for, against its sampled sweep.
     let free = summarize(&kin, &all_headings(Spin::Free), DRY).unwrap();
     assert!(free.exact);

@@ -32,11 +32,12 @@
 //!    each step aimed two band widths short of the estimated zero, brackets the change to
 //!    eight band widths (bisection as the safeguard), and the zero of the quadratic through
 //!    three clean samples on either side (a band width apart) locates it; the two one-sided
-//!    zeros agree to about |g‴| (10 δ)³/|g′| ≈ 1e-13 rad ([`Breakpoint::spread`] reports it,
-//!    the goal is [`BREAK_TOL`] = 1e-12 rad). About 7 solves per breakpoint.
+//!    zeros agree to about |g‴| (10 δ)³/|g′| ([`Breakpoint::spread`] reports it; on the
+//!    random layouts of tests/coulomb_circle.rs median 1.7e-13 rad, 77 % within the goal
+//!    [`BREAK_TOL`] = 1e-12 rad, all within 1e-10). About 13 solves per breakpoint.
 //! 3. **Mean and RMS.** On each piece, ∫ Σ_j s_j dφ and ∫ Σ_j s_j² dφ (s_j = ‖Π_j ζ_j‖ over the
 //!    driven contacts) by adaptive 15-point Gauss–Kronrod panels, bisected until
-//!    |K15 − G7| ≤ [`QUAD_TOL`] = 1e-12 of the integral (from the grid) in proportion to the
+//!    |K15 − G7| ≤ [`QUAD_TOL`] = 1e-10 of the integral (from the grid) in proportion to the
 //!    panel's width; the sum of the |K15 − G7| is reported ([`DryArc::mean_error`],
 //!    [`DryArc::mean_square_error`]). |K15 − G7| is the error of the 7-point Gauss rule; for
 //!    an integrand analytic on the piece the K15 value kept is far more accurate (degree 22
@@ -126,7 +127,8 @@ pub struct Breakpoint {
     /// φ (rad).
     pub heading: f64,
     /// The distance (rad) between the zeros of the sign function extrapolated from either
-    /// side: the accuracy of `heading` (about 1e-13; the goal is [`BREAK_TOL`]).
+    /// side: the accuracy of `heading` (median about 2e-13; the goal is [`BREAK_TOL`], not
+    /// always met: up to 1e-10).
     pub spread: f64,
     /// Which contacts stick just before it.
     pub before: Vec<bool>,
@@ -154,8 +156,9 @@ pub struct DryArc {
     pub solves: usize,
     /// Solves answered by the cone program (the active-set answer was not certified).
     pub fallbacks: usize,
-    /// Both ends of the interval were solved cleanly where they lie. False where a
-    /// breakpoint lies within the solver's band of an end (about 1e-5 rad): the grid's end
+    /// Both ends of the interval were solved cleanly where they lie (certified by the
+    /// active-set solver). False where a breakpoint lies within the solver's band of an end
+    /// (about 1e-5 rad), or an end's answer came from the cone program: the grid's end
     /// sample moves inwards past it, and the metrics between that end and the breakpoint are
     /// extrapolated from beyond it (off by up to the slope of the slips times the band).
     /// [`over_period`] moves its interval off such a breakpoint.
@@ -320,11 +323,6 @@ pub fn over_motions_arc(
     Some(Ok(combine(speed, spins, arcs)))
 }
 
-/// [`over_motions_arc`] over the whole circle ([`over_period`] with `fold` = 1).
-pub fn over_every_heading(kin: &Kinematics, motions: &Motions) -> Option<Result<DryCircle, DryCircleFailure>> {
-    over_period(kin, motions, 1)
-}
-
 /// Offsets (in grid cells) tried for the start of a period, in order.
 const PERIOD_STARTS: [f64; 4] = [0.382, 0.618, 0.236, 0.0];
 
@@ -333,20 +331,20 @@ const PERIOD_STARTS: [f64; 4] = [0.382, 0.618, 0.236, 0.0];
 /// metrics of the whole circle. φ0 is 0.382 of a grid cell, not 0, because symmetric layouts
 /// put breakpoints at round headings (at tilt 0 a roller takes over sticking at heading 0
 /// exactly); where a breakpoint still lies at an end ([`DryArc::ends_clean`]) the start moves
-/// on (0.618, 0.236, then 0 cells).
+/// on (0.618, 0.236, then 0 cells). Where no start is clean, the first answer found counts
+/// (else the last failure).
 pub fn over_period(kin: &Kinematics, motions: &Motions, fold: usize) -> Option<Result<DryCircle, DryCircleFailure>> {
     let span = std::f64::consts::TAU / fold.max(1) as f64;
     let cell = std::f64::consts::TAU / CELLS_PER_TURN as f64;
-    let mut result = None;
+    let (mut first, mut failure) = (None, None);
     for offset in PERIOD_STARTS {
-        let circle = over_motions_arc(kin, motions, offset * cell, span)?;
-        let clean = circle.as_ref().is_ok_and(|c| c.arcs.iter().all(|(_, a)| a.ends_clean));
-        result = Some(circle);
-        if clean {
-            break;
+        match over_motions_arc(kin, motions, offset * cell, span)? {
+            Ok(c) if c.arcs.iter().all(|(_, a)| a.ends_clean) => return Some(Ok(c)),
+            Ok(c) => first = first.or(Some(c)),
+            Err(e) => failure = Some(e),
         }
     }
-    result
+    first.map(Ok).or(failure.map(Err))
 }
 
 /// The spins' metrics combined with weights n_k (see [`DryCircle`]).

@@ -230,7 +230,7 @@ pub struct Summary {
     /// and came from the cone program instead (docs/models.md, "Coulomb"); 0 for the other laws.
     pub fallbacks: usize,
     /// True when every metric above is taken over every heading exactly
-    /// ([`Summary::every_heading`], [`Summary::dry_every_heading`]); false when over the
+    /// ([`Summary::every_heading`], [`Summary::dry_over_fold`]); false when over the
     /// commands as sampled.
     pub exact: bool,
 }
@@ -289,16 +289,12 @@ impl Summary {
     /// ([`Motions::circle`]): every metric over the whole circle of headings, piece by piece
     /// between the headings where the sticking set changes ([`dry_circle`], docs/models.md,
     /// "Every heading under dry friction"), `exact: true`, `fallbacks` counting its solves
-    /// answered by the cone program. The caller checks the model. `None` where the commands
-    /// do not stand for the circle or the method does not apply (more than 64 contacts) or
-    /// fails (a solve or a sticking set that keeps changing): the commands are then sampled.
-    pub fn dry_every_heading(kin: &Kinematics, motions: &Motions) -> Option<Self> {
-        Summary::dry_over_fold(kin, motions, 1)
-    }
-
-    /// [`Summary::dry_every_heading`] over one 1/`fold` of the circle ([`dry_circle::over_period`]): the
-    /// whole circle's metrics for a layout that a turn by 2π/fold about z maps onto itself
-    /// (docs/models.md, "Design optimisation"); `fallbacks` counts this interval's solves.
+    /// answered by the cone program. Taken over one period of 2π/`fold` (`fold` = 1: the
+    /// whole circle; [`dry_circle::over_period`]), which gives the whole circle's metrics for
+    /// a layout that a turn by 2π/fold about z maps onto itself (docs/models.md, "Design
+    /// optimisation"). The caller checks the model. `None` where the commands do not stand
+    /// for the circle or the method does not apply (more than 64 contacts) or fails (a solve
+    /// or a sticking set that keeps changing): the commands are then sampled.
     pub fn dry_over_fold(kin: &Kinematics, motions: &Motions, fold: usize) -> Option<Self> {
         let c = dry_circle::over_period(kin, motions, fold)?.ok()?;
         Some(Summary::over_circle(kin, &c.summary, 0, c.fallbacks))

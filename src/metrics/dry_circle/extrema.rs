@@ -117,8 +117,10 @@ pub(super) fn maximum(
     scale: f64,
 ) -> Result<f64, DryCircleFailure> {
     let mut best = f64::NEG_INFINITY;
+    // Samples beside a breakpoint near an end of the interval may lie just outside it.
+    let (from, to) = (pieces.first().map_or(0.0, |p| p.a), pieces.last().map_or(0.0, |p| p.b));
     for &o in objectives {
-        for i in 0..track.samples.len() {
+        for i in (0..track.samples.len()).filter(|&i| (from..=to).contains(&track.samples[i].phi)) {
             best = best.max(o.sampled(track, i));
         }
     }
@@ -301,8 +303,8 @@ const SMALL: f64 = 1e-4;
 
 /// Kinks inside the pieces: at every local minimum of a sliding contact's slip whose parabola
 /// dips below half its sampled value, or that is below [`SMALL`] |V|, the slip is minimised by Brent's method (to 1e-9 rad);
-/// a minimiser where the set is another (and clean) is a hidden piece, one where the slip is
-/// below [`KINK`] |V| a kink.
+/// a minimiser where the set is another (and clean) is a hidden piece, else one where the
+/// slip is below [`KINK`] |V| a kink.
 pub(super) fn hidden(
     track: &mut Track,
     pieces: &[Piece],
@@ -328,11 +330,12 @@ pub(super) fn hidden(
             if !inside {
                 continue;
             }
-            if -least <= KINK * unit {
-                return Ok(Some(Hidden::Kink(p, i)));
-            }
+            // A contact that sticks briefly has a slip of about 0 there too: the set decides.
             if s.clean && s.set != set {
                 return Ok(Some(Hidden::Set(p, i)));
+            }
+            if -least <= KINK * unit {
+                return Ok(Some(Hidden::Kink(p, i)));
             }
         }
     }

@@ -101,12 +101,22 @@ fn merge(track: &Track, changes: &mut Vec<Change>, first: usize) {
 /// [a, b] cut at `changes` (in order), with samples `left` and `right` at its ends.
 fn cut(track: &Track, a: f64, b: f64, left: usize, right: usize, changes: &[Change]) -> Vec<Piece> {
     let mut pieces = Vec::with_capacity(changes.len() + 1);
-    let (mut start, mut first) = (a, left);
+    let (mut start, mut first, mut last) = (a, left, right);
     for c in changes {
+        // A change located just outside [a, b] (from samples beside an end) cuts nothing:
+        // before a, the interval starts with the set after it; after b, it ends before it.
+        if c.at <= start {
+            first = c.right;
+            continue;
+        }
+        if c.at >= b {
+            last = c.left;
+            break;
+        }
         pieces.push(Piece { a: start, b: c.at, set: track.samples[first].set, left: first, right: c.left });
         (start, first) = (c.at, c.right);
     }
-    pieces.push(Piece { a: start, b, set: track.samples[first].set, left: first, right });
+    pieces.push(Piece { a: start, b, set: track.samples[first].set, left: first, right: last });
     pieces
 }
 

@@ -109,8 +109,11 @@ impl<'a> Track<'a> {
             return Ok(e);
         }
         self.warm.active.clear();
-        coulomb::solve_warm(self.kin, &self.v, &mut self.warm)
-            .map_err(|failure| DryCircleFailure::Solve { heading: phi, failure })
+        self.warm.omega = self.recent[0].map(|(_, w)| w);
+        let e = coulomb::solve_warm(self.kin, &self.v, &mut self.warm)
+            .map_err(|failure| DryCircleFailure::Solve { heading: phi, failure })?;
+        self.recent = [Some((phi, e.omega)), self.recent[0]];
+        Ok(e)
     }
 
     /// Starting points for the solve at φ from the last two answers: the last ω and the line
