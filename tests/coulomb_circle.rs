@@ -310,6 +310,41 @@ fn a_breakpoint_at_the_start_of_a_period_is_stepped_around() {
     }
 }
 
+/// The design search scores an N-fold symmetric layout over one period of 360°/N
+/// (`over_period`): on random symmetric layouts of 3-5 rollers or omniwheels, at spin 0, a
+/// spin and free spin, its metrics are those of the whole circle from another start, to the
+/// method's accuracy (extrema 1e-7, mean and RMS 1e-9).
+#[test]
+fn one_period_of_a_symmetric_layout_gives_the_whole_circle() {
+    let mut rng = StdRng::seed_from_u64(5);
+    for k in 0..LAYOUTS {
+        let n = 3 + (k % 3) as usize;
+        let kind = if k % 4 == 3 { ContactKind::Omni } else { ContactKind::Roller };
+        let roller = Roller::new(rng.random_range(-PI..PI), rng.random_range(0.1..1.2), rng.random_range(-1.5..1.5))
+            .with_kind(kind);
+        let kin = Kinematics::new(&Layout::symmetric(0.1, n, roller));
+        for spin in [Spin::Fixed(0.0), Spin::Fixed(1.5), Spin::Free] {
+            let free = spin == Spin::Free;
+            let w = if let Spin::Fixed(w) = spin { w } else { 0.0 };
+            let CommandSet::Motions(motions) = all_headings(spin.clone()) else { unreachable!() };
+            let period = dry_circle::over_period(&kin, &motions, n).unwrap().unwrap().summary;
+            let whole = dry_circle::over_arc(&kin, free, 1.0, w, 0.3, TAU).unwrap().summary;
+            // Extrema to the method's accuracy, 1e-7 (a peak at a breakpoint is extrapolated
+            // from the samples beside it: with 20 breakpoints and spin, to about 4e-8).
+            for (name, x, y, tol) in [
+                ("peak", period.peak_slip, whole.peak_slip, 1e-7),
+                ("mean", period.mean_slip, whole.mean_slip, 1e-9),
+                ("rms", period.rms_slip, whole.rms_slip, 1e-9),
+                ("min speed", period.min_speed, whole.min_speed, 1e-7),
+                ("max speed", period.max_speed, whole.max_speed, 1e-7),
+                ("heading", period.max_heading_error, whole.max_heading_error, 1e-7),
+            ] {
+                assert!((x - y).abs() <= tol * y.abs().max(1.0), "layout {k} ({n}, {spin:?}), {name}: {x} vs {y}");
+            }
+        }
+    }
+}
+
 fn all_headings(spin: Spin) -> CommandSet {
     CommandSet::Motions(Motions::from_spec(MotionSpec { speed: 1.0, spin, headings: Headings::All }))
 }
