@@ -76,7 +76,8 @@ struct Candidate {
     gain: f64,
 }
 
-/// The kept samples of each piece (its set, within its interval), sorted by heading, without
+/// The kept samples of each piece (clean, with its set, within its interval: a cone-program
+/// answer, good to about 1e-8, would spoil the extrapolations), sorted by heading, without
 /// samples closer than [`MIN_GAP`] to their predecessor (the ends are kept).
 pub(super) fn ordered(track: &Track, pieces: &[Piece]) -> Vec<Vec<usize>> {
     let mut all: Vec<usize> = (0..track.samples.len()).collect();
@@ -87,7 +88,7 @@ pub(super) fn ordered(track: &Track, pieces: &[Piece]) -> Vec<Vec<usize>> {
             let mut kept: Vec<usize> = Vec::new();
             for &i in &all {
                 let s = &track.samples[i];
-                if s.set != p.set || s.phi < p.a || s.phi > p.b {
+                if !s.clean || s.set != p.set || s.phi < p.a || s.phi > p.b {
                     continue;
                 }
                 match kept.last_mut() {
