@@ -312,8 +312,10 @@ fn a_breakpoint_at_the_start_of_a_period_is_stepped_around() {
 
 /// The design search scores an N-fold symmetric layout over one period of 360°/N
 /// (`over_period`): on random symmetric layouts of 3-5 rollers or omniwheels, at spin 0, a
-/// spin and free spin, its metrics are those of the whole circle from another start, to the
-/// method's accuracy (extrema 1e-7, mean and RMS 1e-9).
+/// spin and free spin, its metrics are those of the whole circle from another start, to
+/// 1e-9 (the heading error to 1e-7: where it reaches 180° it is a cusp, which Brent's method
+/// locates to 1e-9 rad, and the angle there is off by as much). (Before the extrema took clean samples only, a cone-program answer at a breakpoint
+/// set the peak of 5 rollers at spin 1.5 to 4e-8 differently from different starts.)
 #[test]
 fn one_period_of_a_symmetric_layout_gives_the_whole_circle() {
     let mut rng = StdRng::seed_from_u64(5);
@@ -329,14 +331,12 @@ fn one_period_of_a_symmetric_layout_gives_the_whole_circle() {
             let CommandSet::Motions(motions) = all_headings(spin.clone()) else { unreachable!() };
             let period = dry_circle::over_period(&kin, &motions, n).unwrap().unwrap().summary;
             let whole = dry_circle::over_arc(&kin, free, 1.0, w, 0.3, TAU).unwrap().summary;
-            // Extrema to the method's accuracy, 1e-7 (a peak at a breakpoint is extrapolated
-            // from the samples beside it: with 20 breakpoints and spin, to about 4e-8).
             for (name, x, y, tol) in [
-                ("peak", period.peak_slip, whole.peak_slip, 1e-7),
+                ("peak", period.peak_slip, whole.peak_slip, 1e-9),
                 ("mean", period.mean_slip, whole.mean_slip, 1e-9),
                 ("rms", period.rms_slip, whole.rms_slip, 1e-9),
-                ("min speed", period.min_speed, whole.min_speed, 1e-7),
-                ("max speed", period.max_speed, whole.max_speed, 1e-7),
+                ("min speed", period.min_speed, whole.min_speed, 1e-9),
+                ("max speed", period.max_speed, whole.max_speed, 1e-9),
                 ("heading", period.max_heading_error, whole.max_heading_error, 1e-7),
             ] {
                 assert!((x - y).abs() <= tol * y.abs().max(1.0), "layout {k} ({n}, {spin:?}), {name}: {x} vs {y}");

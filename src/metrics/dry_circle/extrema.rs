@@ -118,10 +118,13 @@ pub(super) fn maximum(
     scale: f64,
 ) -> Result<f64, DryCircleFailure> {
     let mut best = f64::NEG_INFINITY;
-    // Samples beside a breakpoint near an end of the interval may lie just outside it.
+    // Clean samples inside the interval (beside a breakpoint near an end of the interval some
+    // lie just outside it; the cone program's answers, within the band of a breakpoint, are
+    // good to about 1e-8 only, and the pieces' ends are extrapolated to the breakpoint).
     let (from, to) = (pieces.first().map_or(0.0, |p| p.a), pieces.last().map_or(0.0, |p| p.b));
+    let inside = |s: &super::track::Sample| s.clean && (from..=to).contains(&s.phi);
     for &o in objectives {
-        for i in (0..track.samples.len()).filter(|&i| (from..=to).contains(&track.samples[i].phi)) {
+        for i in (0..track.samples.len()).filter(|&i| inside(&track.samples[i])) {
             best = best.max(o.sampled(track, i));
         }
     }
