@@ -73,15 +73,44 @@ pub struct ContactFrame {
 impl ContactFrame {
     /// Builds the frame from θ1, θ2, ψ in radians (eqs. 5-7).
     pub fn new(azimuth: f64, elevation: f64, tilt: f64) -> Self {
-        let (s1, c1) = azimuth.sin_cos();
-        let (s2, c2) = elevation.sin_cos();
-        let (sp, cp) = tilt.sin_cos();
+        ContactFrame::of_sines(azimuth.sin_cos(), elevation.sin_cos(), tilt.sin_cos())
+    }
+
+    /// The frame from (sin, cos) of θ1, θ2 and ψ (eqs. 5-7).
+    #[inline]
+    pub fn of_sines((s1, c1): (f64, f64), (s2, c2): (f64, f64), (sp, cp): (f64, f64)) -> Self {
         let normal = Vector3::new(c2 * c1, c2 * s1, s2);
         let east = Vector3::new(-s1, c1, 0.0);
         let north = Vector3::new(-s2 * c1, -s2 * s1, c2);
         let axis = east * cp + north * sp;
         let surface = normal.cross(&axis);
         ContactFrame { normal, east, north, axis, surface }
+    }
+}
+
+/// The frames of `rollers`, in order, each [`Roller::frame`] bit for bit; the sine and cosine
+/// of an elevation θ2 or tilt ψ equal to the previous contact's are reused (symmetric layouts
+/// share both), so N contacts of one ring cost N + 2 `sin_cos` instead of 3N.
+pub fn frames(rollers: &[Roller]) -> impl Iterator<Item = ContactFrame> + '_ {
+    let mut elevation = SharedSinCos::default();
+    let mut tilt = SharedSinCos::default();
+    rollers.iter().map(move |r| ContactFrame::of_sines(r.azimuth.sin_cos(), elevation.of(r.elevation), tilt.of(r.tilt)))
+}
+
+/// The last angle whose sine and cosine were taken, and those.
+#[derive(Default)]
+struct SharedSinCos {
+    last: Option<(u64, (f64, f64))>,
+}
+
+impl SharedSinCos {
+    /// (sin x, cos x), taken again only when x differs (bitwise) from the last angle.
+    #[inline]
+    fn of(&mut self, x: f64) -> (f64, f64) {
+        match self.last {
+            Some((bits, sc)) if bits == x.to_bits() => sc,
+            _ => self.last.insert((x.to_bits(), x.sin_cos())).1,
+        }
     }
 }
 
@@ -195,6 +224,21 @@ mod tests {
         // ψ = 0 ⇒ η = X and e = q̂ × X = Y.
         let f = ContactFrame::new(0.4, 0.5, 0.0);
         assert!((f.surface - f.north).norm() < 1e-15);
+    }
+
+    #[test]
+    fn shared_frames_are_the_frames() {
+        let mut rollers: Vec<Roller> = symmetric_rollers(5, Roller::new(0.3, 0.5, -0.2)).collect();
+        rollers.push(Roller::new(1.0, -0.0, 0.0));
+        rollers.push(Roller::new(1.0, 0.0, -0.0));
+        rollers.push(Roller::new(2.0, 0.5, 0.1));
+        let shared: Vec<ContactFrame> = frames(&rollers).collect();
+        let one: Vec<ContactFrame> = rollers.iter().map(Roller::frame).collect();
+        for (a, b) in shared.iter().zip(&one) {
+            for (x, y) in [(a.normal, b.normal), (a.east, b.east), (a.north, b.north), (a.axis, b.axis)] {
+                assert!(x.iter().zip(&y).all(|(p, q)| p.to_bits() == q.to_bits()), "{a:?} vs {b:?}");
+            }
+        }
     }
 
     #[test]

@@ -34,9 +34,10 @@ pub struct Contact {
 }
 
 impl Contact {
-    /// The contact of `roller` on a sphere of radius `radius`.
-    pub fn new(roller: &Roller, radius: f64) -> Self {
-        let frame = roller.frame();
+    /// The contact of `roller`, whose frame is `frame` ([`Roller::frame`] or
+    /// [`crate::geometry::frames`]), on a sphere of radius `radius`.
+    #[inline]
+    pub fn new(roller: &Roller, frame: ContactFrame, radius: f64) -> Self {
         Contact { frame, kind: roller.kind, weight: roller.weight, point: frame.normal * radius }
     }
 

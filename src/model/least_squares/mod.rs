@@ -15,7 +15,7 @@ use rayon::prelude::*;
 pub use linear::{FEASIBILITY_TOL, LinearResponse};
 
 use super::{Contact, DrivePolicy, Forward, Hold, Infeasibility, SlipLaw, SolveFailure};
-use crate::geometry::{Layout, Roller};
+use crate::geometry::{Layout, Roller, frames};
 use crate::inline::{Directions, PerContact, Rows};
 use crate::linalg::{self, Svd, gram_pseudo_inverse, well_conditioned};
 
@@ -69,7 +69,7 @@ impl Kinematics {
         let Kinematics { contacts, columns, undetermined, gram, stacked, .. } = self;
         self.radius = r;
         contacts.clear();
-        contacts.extend(rollers.iter().map(|roller| Contact::new(roller, r)));
+        contacts.extend(rollers.iter().zip(frames(rollers)).map(|(roller, f)| Contact::new(roller, f, r)));
         *gram = contacts.iter().fold(Matrix3::zeros(), |g, c| g + c.gram());
         columns.clear();
         undetermined.clear();
