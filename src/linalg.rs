@@ -163,13 +163,18 @@ fn signed_direction(u: &Vector3<f64>) -> Vector3<f64> {
 /// (AᵀA)⁺ and the null space of A for a stack of rows: the closed-form inverse of the Gram
 /// matrix where it is [`well_conditioned`], else the SVD with the rank rule.
 pub fn gram_pseudo_inverse(rows: &[Vector3<f64>]) -> (Matrix3<f64>, Directions) {
-    let g = gram(rows);
-    if well_conditioned(&g)
+    gram_pseudo_inverse_of(&gram(rows), || Svd::of_rows(rows))
+}
+
+/// [`gram_pseudo_inverse`] from the Gram matrix g = AᵀA, with `svd` giving the SVD of A where
+/// g is not [`well_conditioned`] (only then are the rows needed).
+pub fn gram_pseudo_inverse_of(g: &Matrix3<f64>, svd: impl FnOnce() -> Svd) -> (Matrix3<f64>, Directions) {
+    if well_conditioned(g)
         && let Some(inv) = g.try_inverse()
     {
         return (inv, Directions::new());
     }
-    let svd = Svd::of_rows(rows);
+    let svd = svd();
     (svd.gram_pseudo_inverse(), svd.null_space())
 }
 

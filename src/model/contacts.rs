@@ -94,12 +94,6 @@ impl Contact {
         if self.has_lateral() { e * e.transpose() * self.weight } else { Matrix3::zeros() }
     }
 
-    /// The contact's share of G / r² = Σ c_i (η_i η_iᵀ + e_i e_iᵀ) (omni: η_i η_iᵀ only):
-    /// the curvature of c_i ‖Π_i ζ_i‖² in ω.
-    pub fn gram(&self) -> Matrix3<f64> {
-        self.drive_gram() + self.lateral_gram()
-    }
-
     /// The direction e_i of the lateral slip row r⟨e_i, ω⟩, for a constraint roller.
     #[inline]
     pub fn lateral_direction(&self) -> Option<Vector3<f64>> {

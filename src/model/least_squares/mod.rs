@@ -17,7 +17,7 @@ pub use linear::{FEASIBILITY_TOL, LinearResponse};
 use super::{Contact, DrivePolicy, Forward, Hold, Infeasibility, SlipLaw, SolveFailure};
 use crate::geometry::{Layout, Roller, frames};
 use crate::inline::{Directions, PerContact, Rows};
-use crate::linalg::{self, Svd, gram_pseudo_inverse, well_conditioned};
+use crate::linalg::{self, Svd, gram_pseudo_inverse_of, well_conditioned};
 
 /// A layout prepared for the slip laws: its contacts, the layout matrix K and what the
 /// stacked least-squares system says about the layout (rank, undetermined directions).
@@ -29,8 +29,12 @@ pub struct Kinematics {
     columns: Vec<Vector3<f64>>,
     /// Directions of ω on which no contact exerts friction torque (null space of A).
     undetermined: Directions,
-    /// G / r² = AᵀA of the stacked system.
+    /// G / r² = AᵀA of the stacked system, D + E.
     gram: Matrix3<f64>,
+    /// D = Σ c_i η_i η_iᵀ over the driven contacts.
+    drive_gram: Matrix3<f64>,
+    /// E = Σ c_i e_i e_iᵀ over the constraint rollers.
+    lateral_gram: Matrix3<f64>,
     /// The singular values of A (/ r) and its row count, where the SVD was taken.
     stacked: Option<([f64; 3], usize)>,
 }
@@ -54,6 +58,8 @@ impl Kinematics {
             columns: Vec::new(),
             undetermined: Directions::new(),
             gram: Matrix3::zeros(),
+            drive_gram: Matrix3::zeros(),
+            lateral_gram: Matrix3::zeros(),
             stacked: None,
         };
         kin.rebuild(radius, rollers);
@@ -66,11 +72,14 @@ impl Kinematics {
     /// stack of rows goes to the heap).
     pub fn rebuild(&mut self, radius: f64, rollers: &[Roller]) {
         let r = radius;
-        let Kinematics { contacts, columns, undetermined, gram, stacked, .. } = self;
+        let Kinematics { contacts, columns, undetermined, gram, drive_gram, lateral_gram, stacked, .. } = self;
         self.radius = r;
         contacts.clear();
         contacts.extend(rollers.iter().zip(frames(rollers)).map(|(roller, f)| Contact::new(roller, f, r)));
-        *gram = contacts.iter().fold(Matrix3::zeros(), |g, c| g + c.gram());
+        let zero = Matrix3::zeros();
+        (*drive_gram, *lateral_gram) =
+            contacts.iter().fold((zero, zero), |(d, e), c| (d + c.drive_gram(), e + c.lateral_gram()));
+        *gram = *drive_gram + *lateral_gram;
         columns.clear();
         undetermined.clear();
         *stacked = None;
@@ -249,13 +258,15 @@ impl Kinematics {
 
     /// E D⁺ (symmetric factors, so (D⁺E)ᵀ) with D = Σ c_i η_i η_iᵀ (driven contacts) and
     /// E = Σ c_i e_i e_iᵀ (rollers): the change of the tangent speeds that makes the drive
-    /// torques balance the lateral friction of the rollers at ω = ω_d. D⁺ comes from the
-    /// stack of rows √c_i η_iᵀ under the library's rank rule.
+    /// torques balance the lateral friction of the rollers at ω = ω_d. D⁺ is the closed-form
+    /// inverse where D is well conditioned, else it comes from the stack of rows √c_i η_iᵀ
+    /// under the library's rank rule.
     fn exact_correction(&self) -> Matrix3<f64> {
-        let drive: Rows =
-            self.contacts.iter().filter(|c| c.is_driven()).map(|c| c.frame.axis * c.weight.sqrt()).collect();
-        let e = self.contacts.iter().fold(Matrix3::zeros(), |m, c| m + c.lateral_gram());
-        e * gram_pseudo_inverse(&drive).0
+        let svd = || {
+            let drive = self.contacts.iter().filter(|c| c.is_driven()).map(|c| c.frame.axis * c.weight.sqrt());
+            Svd::of_rows(&drive.collect::<Rows>())
+        };
+        self.lateral_gram * gram_pseudo_inverse_of(&self.drive_gram, svd).0
     }
 }
 
