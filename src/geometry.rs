@@ -73,7 +73,7 @@ pub struct ContactFrame {
 impl ContactFrame {
     /// Builds the frame from θ1, θ2, ψ in radians (eqs. 5-7).
     pub fn new(azimuth: f64, elevation: f64, tilt: f64) -> Self {
-        ContactFrame::of_sines(azimuth.sin_cos(), elevation.sin_cos(), tilt.sin_cos())
+        ContactFrame::of_sines(libm::sincos(azimuth), libm::sincos(elevation), libm::sincos(tilt))
     }
 
     /// The frame from (sin, cos) of θ1, θ2 and ψ (eqs. 5-7).
@@ -94,7 +94,9 @@ impl ContactFrame {
 pub fn frames(rollers: &[Roller]) -> impl Iterator<Item = ContactFrame> + '_ {
     let mut elevation = SharedSinCos::default();
     let mut tilt = SharedSinCos::default();
-    rollers.iter().map(move |r| ContactFrame::of_sines(r.azimuth.sin_cos(), elevation.of(r.elevation), tilt.of(r.tilt)))
+    rollers
+        .iter()
+        .map(move |r| ContactFrame::of_sines(libm::sincos(r.azimuth), elevation.of(r.elevation), tilt.of(r.tilt)))
 }
 
 /// The last angle whose sine and cosine were taken, and those.
@@ -109,7 +111,7 @@ impl SharedSinCos {
     fn of(&mut self, x: f64) -> (f64, f64) {
         match self.last {
             Some((bits, sc)) if bits == x.to_bits() => sc,
-            _ => self.last.insert((x.to_bits(), x.sin_cos())).1,
+            _ => self.last.insert((x.to_bits(), libm::sincos(x))).1,
         }
     }
 }
