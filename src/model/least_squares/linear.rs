@@ -59,24 +59,29 @@ impl LinearResponse {
         let r = kin.radius();
         kin.speed_rows_into(drive, &mut self.speeds);
         let omega = kin.columns().iter().zip(&self.speeds).fold(Matrix3::zeros(), |m, (k, h)| m + k * h.transpose());
+        // −r [q̂]× M = −[q̂]× (r M), column by column.
+        let scaled = omega * r;
         let slip = |(c, h): (&Contact, &Vector3<f64>)| {
             let (q, e) = (c.frame.normal, c.frame.surface);
-            c.frictional_map(&(-q.cross_matrix() * omega * r - e * h.transpose()))
+            let turn = Matrix3::from_columns(&[0, 1, 2].map(|j| scaled.column(j).cross(&q)));
+            c.frictional_map(&(turn - e * h.transpose()))
         };
         self.slips.clear();
         self.slips.extend(kin.contacts().iter().zip(&self.speeds).map(slip));
         self.slipping.clear();
         self.slipping.extend(kin.contacts().iter().enumerate().filter(|(_, c)| c.is_driven()).map(|(i, _)| i));
         let miss = (drive == DrivePolicy::Exact).then(|| omega - Matrix3::identity());
-        let target = if free_spin { spin_choice(kin, &self.slips, miss.as_ref()) } else { Matrix3::identity() };
-        if free_spin {
-            self.speeds.iter_mut().for_each(|h| *h = target.transpose() * *h);
-            self.slips.iter_mut().for_each(|s| *s *= target);
-        }
         self.radius = r;
+        self.free_spin = free_spin;
+        if !free_spin {
+            (self.omega, self.target, self.miss) = (omega, Matrix3::identity(), miss);
+            return;
+        }
+        let target = spin_choice(kin, &self.slips, miss.as_ref());
+        self.speeds.iter_mut().for_each(|h| *h = target.transpose() * *h);
+        self.slips.iter_mut().for_each(|s| *s *= target);
         self.omega = omega * target;
         self.target = target;
-        self.free_spin = free_spin;
         self.miss = miss.map(|m| m * target);
     }
 
@@ -108,21 +113,25 @@ impl LinearResponse {
     }
 
     /// Sphere radius r (m).
+    #[inline]
     pub fn radius(&self) -> f64 {
         self.radius
     }
 
     /// M P: ω = M P ω_d.
+    #[inline]
     pub fn omega_map(&self) -> &Matrix3<f64> {
         &self.omega
     }
 
     /// S_i P of contact i: Π_i ζ_i = S_i P ω_d (zero for supports).
+    #[inline]
     pub fn slip_map(&self, i: usize) -> &Matrix3<f64> {
         &self.slips[i]
     }
 
     /// Indices of the contacts that can slip (not supports), whose slips the metrics count.
+    #[inline]
     pub fn slipping(&self) -> &[usize] {
         &self.slipping
     }
