@@ -59,12 +59,9 @@ impl LinearResponse {
         let r = kin.radius();
         kin.speed_rows_into(drive, &mut self.speeds);
         let omega = kin.columns().iter().zip(&self.speeds).fold(Matrix3::zeros(), |m, (k, h)| m + k * h.transpose());
-        // −r [q̂]× M = −[q̂]× (r M), column by column.
-        let scaled = omega * r;
         let slip = |(c, h): (&Contact, &Vector3<f64>)| {
             let (q, e) = (c.frame.normal, c.frame.surface);
-            let turn = Matrix3::from_columns(&[0, 1, 2].map(|j| scaled.column(j).cross(&q)));
-            c.frictional_map(&(turn - e * h.transpose()))
+            c.frictional_map(&(-q.cross_matrix() * omega * r - e * h.transpose()))
         };
         self.slips.clear();
         self.slips.extend(kin.contacts().iter().zip(&self.speeds).map(slip));
