@@ -9,6 +9,7 @@ use nalgebra::{Complex, Matrix2, Vector2};
 use super::circle::{Trig2, circle_max, circle_min, norm2, roots, stationary};
 
 /// min_φ ‖B u + c‖, max_φ ‖B u + c‖ and the largest heading error (radians).
+#[inline]
 pub fn travel_extrema(travel: &Matrix2<f64>, offset: &Vector2<f64>) -> (f64, f64, f64) {
     let (alpha, beta, gamma) = complex_form(travel, offset);
     // Without an offset, or one at rounding level next to a V far from zero (‖V‖ moves by at
