@@ -71,7 +71,8 @@ pub struct ContactFrame {
 }
 
 impl ContactFrame {
-    /// Builds the frame from θ1, θ2, ψ in radians (eqs. 5-7).
+    /// Builds the frame from θ1, θ2, ψ in radians (eqs. 5-7). Sines and cosines come from
+    /// `libm::sincos` (FreeBSD msun, < 1 ulp), faster here than the system's `sin_cos`.
     pub fn new(azimuth: f64, elevation: f64, tilt: f64) -> Self {
         ContactFrame::of_sines(libm::sincos(azimuth), libm::sincos(elevation), libm::sincos(tilt))
     }
