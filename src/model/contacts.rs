@@ -34,9 +34,10 @@ pub struct Contact {
 }
 
 impl Contact {
-    /// The contact of `roller` on a sphere of radius `radius`.
-    pub fn new(roller: &Roller, radius: f64) -> Self {
-        let frame = roller.frame();
+    /// The contact of `roller`, whose frame is `frame` ([`Roller::frame`] or
+    /// [`crate::geometry::frames`]), on a sphere of radius `radius`.
+    #[inline]
+    pub fn new(roller: &Roller, frame: ContactFrame, radius: f64) -> Self {
         Contact { frame, kind: roller.kind, weight: roller.weight, point: frame.normal * radius }
     }
 
@@ -91,12 +92,6 @@ impl Contact {
     pub fn lateral_gram(&self) -> Matrix3<f64> {
         let e = &self.frame.surface;
         if self.has_lateral() { e * e.transpose() * self.weight } else { Matrix3::zeros() }
-    }
-
-    /// The contact's share of G / r² = Σ c_i (η_i η_iᵀ + e_i e_iᵀ) (omni: η_i η_iᵀ only):
-    /// the curvature of c_i ‖Π_i ζ_i‖² in ω.
-    pub fn gram(&self) -> Matrix3<f64> {
-        self.drive_gram() + self.lateral_gram()
     }
 
     /// The direction e_i of the lateral slip row r⟨e_i, ω⟩, for a constraint roller.
