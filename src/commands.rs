@@ -214,6 +214,14 @@ impl Motions {
         Some((speed, &self.spins))
     }
 
+    /// [`Motions::circle`] with the circles to evaluate: under `spin: free` the spin asked for
+    /// does not count (P z = 0), so one circle (spin 0, weight 1) stands for all.
+    pub fn circle_spins(&self) -> Option<(f64, &[(f64, usize)])> {
+        const FREE: &[(f64, usize)] = &[(0.0, 1)];
+        let (speed, spins) = self.circle()?;
+        Some((speed, if self.free_spin { FREE } else { spins }))
+    }
+
     /// The motions of a problem file's `commands:`: every heading at the first spin, then every
     /// heading at the next (free spin starts at spin 0).
     pub fn from_spec(spec: MotionSpec) -> Self {

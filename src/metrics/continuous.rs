@@ -139,6 +139,28 @@ pub struct ContinuousSummary {
 }
 
 impl ContinuousSummary {
+    /// The summary of `contacts` slipping contacts at commanded speed |V| = `speed` from its
+    /// metrics: slips (m/s), the travel speed's extrema (m/s) and the heading error (rad);
+    /// the ratios are the slips and speeds over |V|.
+    pub fn new(contacts: usize, speed: f64, slips: [f64; 3], speeds: (f64, f64), heading: f64) -> Self {
+        let [peak, mean, rms] = slips;
+        let per_speed = 1.0 / speed;
+        ContinuousSummary {
+            contacts,
+            peak_slip: peak,
+            mean_slip: mean,
+            rms_slip: rms,
+            peak_slip_ratio: peak * per_speed,
+            mean_slip_ratio: mean * per_speed,
+            rms_slip_ratio: rms * per_speed,
+            min_speed: speeds.0,
+            max_speed: speeds.1,
+            min_transmission: speeds.0 * per_speed,
+            max_transmission: speeds.1 * per_speed,
+            max_heading_error: heading.to_degrees(),
+        }
+    }
+
     /// The peak, mean and RMS slip ratios, `None` without slipping contacts (where a summary
     /// reports no ratio).
     pub fn slip_ratios(&self) -> Option<[f64; 3]> {
@@ -203,21 +225,7 @@ where
     }
     let per_contact = 1.0 / contacts.max(1) as f64;
     let (mean, rms) = (sum * per_contact, (sum_sq * per_contact).sqrt());
-    let per_speed = 1.0 / speed;
-    Some(ContinuousSummary {
-        contacts,
-        peak_slip: peak,
-        mean_slip: mean,
-        rms_slip: rms,
-        peak_slip_ratio: peak * per_speed,
-        mean_slip_ratio: mean * per_speed,
-        rms_slip_ratio: rms * per_speed,
-        min_speed,
-        max_speed,
-        min_transmission: min_speed * per_speed,
-        max_transmission: max_speed * per_speed,
-        max_heading_error: heading.to_degrees(),
-    })
+    Some(ContinuousSummary::new(contacts, speed, [peak, mean, rms], (min_speed, max_speed), heading))
 }
 
 /// The slip maps (A_i, b_i) of the slipping contacts of `response` over the circle of headings
@@ -303,14 +311,32 @@ pub fn max_heading_error(travel: &Matrix2<f64>, offset: &Vector2<f64>) -> f64 {
 /// asked for does not count (P z = 0), so one circle stands for all. `None` where the commands
 /// do not stand for the circle.
 pub fn over_every_heading(response: &LinearResponse, motions: &Motions) -> Option<ContinuousSummary> {
-    let (speed, spins) = motions.circle()?;
-    let free: [(f64, usize); 1] = [(0.0, 1)];
-    let spins = if motions.free_spin { &free[..] } else { spins };
-    let mut total: Option<(ContinuousSummary, f64, f64)> = None;
+    let (speed, spins) = motions.circle_spins()?;
+    let mut total = SpinCombination::default();
     for &(spin, n) in spins {
-        let s = response_summary(response, speed, spin)?;
+        total.add(response_summary(response, speed, spin)?, n);
+    }
+    total.finish(speed)
+}
+
+/// Summaries over the circle at several spins combined as the sampled summary combines its
+/// commands, each spin weighted by its n_k commands: peak = max_k peak_k,
+/// mean = Σ n_k mean_k / Σ n_k, RMS² = Σ n_k RMS_k² / Σ n_k, and the extremes of the speeds
+/// and heading errors. One spin's summary is kept as it is.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SpinCombination {
+    /// The summary so far (its extrema), Σ n_k mean_k and Σ n_k RMS_k².
+    total: Option<(ContinuousSummary, f64, f64)>,
+    /// Σ n_k, and the number of spins added.
+    count: f64,
+    spins: usize,
+}
+
+impl SpinCombination {
+    /// Adds the summary of a spin with `n` commands.
+    pub fn add(&mut self, s: ContinuousSummary, n: usize) {
         let n = n as f64;
-        total = Some(match total {
+        self.total = Some(match self.total {
             None => (s, n * s.mean_slip, n * s.rms_slip * s.rms_slip),
             Some((t, sum, sum_sq)) => (
                 ContinuousSummary {
@@ -324,21 +350,26 @@ pub fn over_every_heading(response: &LinearResponse, motions: &Motions) -> Optio
                 sum_sq + n * s.rms_slip * s.rms_slip,
             ),
         });
+        self.count += n;
+        self.spins += 1;
     }
-    let (t, sum, sum_sq) = total?;
-    if spins.len() == 1 {
-        return Some(t);
+
+    /// The combined summary at commanded speed `speed`; `None` if no spin was added.
+    pub fn finish(self, speed: f64) -> Option<ContinuousSummary> {
+        let (t, sum, sum_sq) = self.total?;
+        if self.spins == 1 {
+            return Some(t);
+        }
+        let (mean, rms, per_speed) = (sum / self.count, (sum_sq / self.count).sqrt(), 1.0 / speed);
+        Some(ContinuousSummary {
+            mean_slip: mean,
+            rms_slip: rms,
+            peak_slip_ratio: t.peak_slip * per_speed,
+            mean_slip_ratio: mean * per_speed,
+            rms_slip_ratio: rms * per_speed,
+            min_transmission: t.min_speed * per_speed,
+            max_transmission: t.max_speed * per_speed,
+            ..t
+        })
     }
-    let count = spins.iter().map(|&(_, n)| n as f64).sum::<f64>();
-    let (mean, rms, per_speed) = (sum / count, (sum_sq / count).sqrt(), 1.0 / speed);
-    Some(ContinuousSummary {
-        mean_slip: mean,
-        rms_slip: rms,
-        peak_slip_ratio: t.peak_slip * per_speed,
-        mean_slip_ratio: mean * per_speed,
-        rms_slip_ratio: rms * per_speed,
-        min_transmission: t.min_speed * per_speed,
-        max_transmission: t.max_speed * per_speed,
-        ..t
-    })
 }

@@ -81,7 +81,7 @@ mod quadrature;
 mod track;
 
 use crate::commands::Motions;
-use crate::metrics::continuous::ContinuousSummary;
+use crate::metrics::continuous::{ContinuousSummary, SpinCombination};
 use crate::model::{DrivePolicy, Kinematics, LinearResponse, SolveFailure};
 use extrema::Objective;
 pub use locate::BREAK_TOL;
@@ -200,10 +200,11 @@ pub fn over_arc(
     let mut done = pieces::integrate(&mut track, pieces, tolerance, &mut changes)?;
     // Pieces shorter than the samples' spacing where a contact sticks briefly, and kinks where
     // a slip passes zero: cut and integrated anew until none is found.
-    let mut order = extrema::ordered(&track, &done.iter().map(|d| d.0).collect::<Vec<_>>());
+    let pieces_of = |done: &[(pieces::Piece, pieces::Integral)]| done.iter().map(|d| d.0).collect::<Vec<_>>();
+    let mut pieces = pieces_of(&done);
+    let mut order = extrema::ordered(&track, &pieces);
     let mut kinks = Vec::new();
     for _ in 0..MAX_HIDDEN {
-        let pieces: Vec<pieces::Piece> = done.iter().map(|d| d.0).collect();
         let (p, parts) = match extrema::hidden(&mut track, &pieces, &order, speed)? {
             None => break,
             Some(extrema::Hidden::Set(p, node)) => (p, pieces::split(&mut track, &pieces[p], node, &mut changes)?),
@@ -214,9 +215,9 @@ pub fn over_arc(
         };
         let redone = pieces::integrate(&mut track, parts, tolerance, &mut changes)?;
         done.splice(p..=p, redone);
-        order = extrema::ordered(&track, &done.iter().map(|d| d.0).collect::<Vec<_>>());
+        pieces = pieces_of(&done);
+        order = extrema::ordered(&track, &pieces);
     }
-    let pieces: Vec<pieces::Piece> = done.iter().map(|d| d.0).collect();
     let integral = done.iter().fold(pieces::Integral::default(), |t, (_, i)| pieces::Integral {
         sum: t.sum + i.sum,
         sum_sq: t.sum_sq + i.sum_sq,
@@ -232,7 +233,8 @@ pub fn over_arc(
     let heading = extrema::maximum(&mut track, &pieces, &order, &[Objective::Heading], pi)?;
     let per = 1.0 / (m.max(1) as f64 * span);
     let (mean, mean_sq) = (integral.sum * per, (integral.sum_sq * per).max(0.0));
-    let summary = summary(m, speed, peak, mean, mean_sq.sqrt(), (min_speed, max_speed), heading.min(pi));
+    let slips = [peak, mean, mean_sq.sqrt()];
+    let summary = ContinuousSummary::new(m, speed, slips, (min_speed, max_speed), heading.min(pi));
     changes.sort_by(|a, b| a.at.total_cmp(&b.at));
     let bits = |set: u64| (0..kin.len()).map(|i| set >> i & 1 == 1).collect::<Vec<bool>>();
     let breakpoints = changes
@@ -255,33 +257,6 @@ pub fn over_arc(
         fallbacks: track.fallbacks(),
         ends_clean,
     })
-}
-
-/// The summary of m driven contacts at commanded speed |V| from its metrics (heading in rad).
-fn summary(
-    m: usize,
-    speed: f64,
-    peak: f64,
-    mean: f64,
-    rms: f64,
-    speeds: (f64, f64),
-    heading: f64,
-) -> ContinuousSummary {
-    let per = 1.0 / speed;
-    ContinuousSummary {
-        contacts: m,
-        peak_slip: peak,
-        mean_slip: mean,
-        rms_slip: rms,
-        peak_slip_ratio: peak * per,
-        mean_slip_ratio: mean * per,
-        rms_slip_ratio: rms * per,
-        min_speed: speeds.0,
-        max_speed: speeds.1,
-        min_transmission: speeds.0 * per,
-        max_transmission: speeds.1 * per,
-        max_heading_error: heading.to_degrees(),
-    }
 }
 
 /// The metrics of a command set that stands for the whole circle ([`Motions::circle`]: one
@@ -310,9 +285,7 @@ pub fn over_motions_arc(
     from: f64,
     span: f64,
 ) -> Option<Result<DryCircle, DryCircleFailure>> {
-    let (speed, spins) = motions.circle()?;
-    let free: [(f64, usize); 1] = [(0.0, 1)];
-    let spins = if motions.free_spin { &free[..] } else { spins };
+    let (speed, spins) = motions.circle_spins()?;
     let mut arcs = Vec::with_capacity(spins.len());
     for &(spin, _) in spins {
         match over_arc(kin, motions.free_spin, speed, spin, from, span) {
@@ -320,7 +293,7 @@ pub fn over_motions_arc(
             Err(e) => return Some(Err(e)),
         }
     }
-    Some(Ok(combine(speed, spins, arcs)))
+    combine(speed, spins, arcs).map(Ok)
 }
 
 /// Offsets (in grid cells) tried for the start of a period, in order.
@@ -347,22 +320,12 @@ pub fn over_period(kin: &Kinematics, motions: &Motions, fold: usize) -> Option<R
     first.map(Ok).or(failure.map(Err))
 }
 
-/// The spins' metrics combined with weights n_k (see [`DryCircle`]).
-fn combine(speed: f64, spins: &[(f64, usize)], arcs: Vec<(f64, DryArc)>) -> DryCircle {
-    let count: f64 = spins.iter().map(|&(_, n)| n as f64).sum();
-    let (mut sum, mut sum_sq, mut fallbacks) = (0.0, 0.0, 0);
-    let (mut peak, mut lo, mut hi, mut heading) = (0.0f64, f64::INFINITY, 0.0f64, 0.0f64);
+/// The spins' metrics combined with weights n_k (see [`DryCircle`], [`SpinCombination`]).
+fn combine(speed: f64, spins: &[(f64, usize)], arcs: Vec<(f64, DryArc)>) -> Option<DryCircle> {
+    let mut total = SpinCombination::default();
     for ((_, n), (_, arc)) in spins.iter().zip(&arcs) {
-        let s = &arc.summary;
-        let n = *n as f64;
-        sum += n * s.mean_slip;
-        sum_sq += n * s.rms_slip * s.rms_slip;
-        peak = peak.max(s.peak_slip);
-        (lo, hi) = (lo.min(s.min_speed), hi.max(s.max_speed));
-        heading = heading.max(s.max_heading_error.to_radians());
-        fallbacks += arc.fallbacks;
+        total.add(arc.summary, *n);
     }
-    let m = arcs.first().map_or(0, |(_, a)| a.summary.contacts);
-    let summary = summary(m, speed, peak, sum / count, (sum_sq / count).sqrt(), (lo, hi), heading);
-    DryCircle { summary, arcs, fallbacks }
+    let fallbacks = arcs.iter().map(|(_, a)| a.fallbacks).sum();
+    Some(DryCircle { summary: total.finish(speed)?, arcs, fallbacks })
 }
