@@ -253,9 +253,8 @@ fn add(stats: &mut SlipStats, kin: &Kinematics, o: &Outcome) {
 /// ([`Summary::dry_over_fold`]; `fold` = 1 for any layout, N for an N-fold symmetric one);
 /// `None` where the summary is not continuous.
 pub(crate) fn dry_over_fold(kin: &Kinematics, commands: &CommandSet, model: Model, fold: usize) -> Option<Summary> {
-    let dry_tangent = model.slip == SlipModel::Coulomb && model.drive == DrivePolicy::Tangent;
     match commands {
-        CommandSet::Motions(motions) if dry_tangent => Summary::dry_over_fold(kin, motions, fold),
+        CommandSet::Motions(motions) if model.is_dry_tangent() => Summary::dry_over_fold(kin, motions, fold),
         _ => None,
     }
 }

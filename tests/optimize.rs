@@ -196,6 +196,65 @@ fn the_shipped_dry_holder_beats_a_grid_and_keeps_the_ball_moving() {
     assert!((r.best.params[0].to_degrees() - 20.0).abs() < 1e-6, "holding at the lower bound");
 }
 
+/// Under dry friction over every heading, the cost against a searcher's best
+/// (`Design::cost_below`, src/design/dry.rs) is the cost itself where that is below the best,
+/// and otherwise a value between the best and the cost: along random walks of the shipped dry
+/// holder's parameters (a particle's moves, its memo carried along), for bests just above,
+/// just below and far from the cost. The early stop must happen for the check to mean
+/// anything.
+#[test]
+fn a_dry_cost_against_a_best_is_the_cost_or_a_bound_that_reaches_the_best() {
+    use rand::{Rng, SeedableRng};
+    use spheredrive::design::Memo;
+    let text =
+        std::fs::read_to_string(format!("{}/problems/design-holder-dry.yaml", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let d = design(&text);
+    let bounds = d.bounds();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(23);
+    let (mut stopped, mut checked) = (0, 0);
+    for _ in 0..6 {
+        let mut memo = Memo::default();
+        let mut x: Vec<f64> = bounds.iter().map(|(lo, hi)| rng.random_range(*lo..=*hi)).collect();
+        for step in 0..20 {
+            let scale = 0.3 * 0.7f64.powi(step);
+            for (v, (lo, hi)) in x.iter_mut().zip(&bounds) {
+                *v = (*v + scale * (hi - lo) * rng.random_range(-1.0..1.0)).clamp(*lo, *hi);
+            }
+            let cost = d.cost(&x);
+            for best in [cost + 1e-9, cost - 1e-9, cost - 1e-4, cost - 0.05, cost + 0.05] {
+                let got = d.cost_below(&x, best, &mut memo.clone());
+                if got < best {
+                    assert_eq!(got.to_bits(), cost.to_bits(), "at {x:?}, best {best}: {got} vs {cost}");
+                } else {
+                    assert!(got <= cost, "at {x:?}, best {best}: bound {got} above the cost {cost}");
+                    stopped += usize::from(got != cost);
+                }
+                checked += 1;
+            }
+            // The particle's own cost against its best: the memo moves on.
+            d.cost_below(&x, f64::INFINITY, &mut memo);
+        }
+    }
+    assert!(stopped * 10 > checked, "{stopped} of {checked} costs stopped early");
+}
+
+/// The swarm with the early stop gives the swarm of the full costs, bit for bit, on the shipped
+/// dry holder (a shorter run): the same best position and cost.
+#[test]
+fn the_dry_holders_swarm_is_the_same_with_the_early_stop() {
+    use rand::SeedableRng;
+    use spheredrive::design::Memo;
+    use spheredrive::design::swarm::particle_swarm;
+    let text =
+        std::fs::read_to_string(format!("{}/problems/design-holder-dry.yaml", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let d = design(&text);
+    let bounds = d.bounds();
+    let rng = || rand::rngs::StdRng::seed_from_u64(1);
+    let full = particle_swarm(&bounds, 24, 30, rng(), |x, _, _: &mut ()| d.cost(x)).unwrap();
+    let early = particle_swarm(&bounds, 24, 30, rng(), |x, best, memo: &mut Memo| d.cost_below(x, best, memo)).unwrap();
+    assert_eq!(full, early);
+}
+
 /// The search's allocation-free cost (`Design::cost`) is the cost of the full evaluation, bit
 /// for bit under least squares, on every shipped design problem and on variants of the free holder that take each
 /// branch (spin list, free spin, tangent, infeasible commands, separation and holding

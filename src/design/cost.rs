@@ -12,7 +12,7 @@
 
 use std::cell::RefCell;
 
-use super::{Design, Objective, penalised};
+use super::{Design, Memo, Objective, penalised};
 use crate::commands::CommandSet;
 use crate::geometry::Roller;
 use crate::metrics::continuous::over_every_heading;
@@ -42,10 +42,23 @@ thread_local! {
 impl Design {
     /// What the search minimises at `params`: [`Design::evaluate`]`(params).cost()`, without
     /// building the evaluation where the summary comes from a linear response (see the module
-    /// docs); for other N-fold symmetric designs over 1/N of the headings
-    /// (`symmetry.rs`, equal up to rounding); through [`Design::evaluate`] otherwise.
+    /// docs); under dry friction over every heading from one continuous period (`dry.rs`);
+    /// for other N-fold symmetric designs over 1/N of the headings (`symmetry.rs`, equal up
+    /// to rounding); through [`Design::evaluate`] otherwise.
     pub fn cost(&self, params: &[f64]) -> f64 {
-        let fast = if self.model.slip.is_linear() { self.linear_cost(params) } else { self.symmetric_cost(params) };
+        self.cost_below(params, f64::INFINITY, &mut Memo::default())
+    }
+
+    /// The cost of `params` for a searcher whose best so far is `best`: exactly
+    /// [`Design::cost`] where that is below `best`, else a value between `best` and it (under
+    /// dry friction over every heading a lower bound that reaches `best`, `dry.rs`; the cost
+    /// itself otherwise). `memo` is what this searcher's last cost left (`dry.rs`).
+    pub fn cost_below(&self, params: &[f64], best: f64, memo: &mut Memo) -> f64 {
+        let fast = if self.model.slip.is_linear() {
+            self.linear_cost(params)
+        } else {
+            self.dry_cost(params, best, memo).or_else(|| self.symmetric_cost(params))
+        };
         fast.unwrap_or_else(|| self.evaluate(params).cost())
     }
 

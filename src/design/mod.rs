@@ -7,8 +7,10 @@
 //! is also scored over its tolerance box ([`robust`]).
 
 mod cost;
+mod dry;
 pub mod robust;
 pub mod search;
+pub mod swarm;
 mod symmetry;
 
 use std::fmt;
@@ -24,6 +26,7 @@ use crate::metrics::{SlipStats, Summary};
 use crate::model::{Kinematics, Model};
 use crate::names::{Keyword, keywords};
 use crate::simulation::summarize;
+pub use dry::Memo;
 pub use robust::Robust;
 
 /// An angle of the template (radians): fixed, or free within [lo, hi].

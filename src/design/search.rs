@@ -6,14 +6,14 @@
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use argmin::core::{CostFunction, Error, Executor, State};
+use argmin::core::{CostFunction, Error, Executor, State, TerminationReason};
 use argmin::solver::neldermead::NelderMead;
-use argmin::solver::particleswarm::ParticleSwarm;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 
-use super::{Design, Evaluation, Method, SettingsError};
+use super::swarm::particle_swarm;
+use super::{Design, Evaluation, Memo, Method, SettingsError};
 
 /// How many distinct candidates a result keeps.
 pub const CANDIDATES: usize = 5;
@@ -44,20 +44,28 @@ struct Cost<'a> {
     log: &'a Mutex<Vec<f64>>,
 }
 
+impl Cost<'_> {
+    /// The cost of `params` for a searcher whose best so far is `best`
+    /// ([`Design::cost_below`]), counted and logged.
+    fn below(&self, params: &[f64], best: f64, memo: &mut Memo) -> f64 {
+        let n = self.evaluations.fetch_add(1, Ordering::Relaxed) + 1;
+        if n.is_multiple_of(256) {
+            (self.progress)(n);
+        }
+        let c = self.design.cost_below(params, best, memo);
+        if let Ok(mut log) = self.log.lock() {
+            log.push(c);
+        }
+        c
+    }
+}
+
 impl CostFunction for Cost<'_> {
     type Param = Vec<f64>;
     type Output = f64;
 
     fn cost(&self, params: &Vec<f64>) -> Result<f64, Error> {
-        let n = self.evaluations.fetch_add(1, Ordering::Relaxed) + 1;
-        if n.is_multiple_of(256) {
-            (self.progress)(n);
-        }
-        let c = self.design.cost(params);
-        if let Ok(mut log) = self.log.lock() {
-            log.push(c);
-        }
-        Ok(c)
+        Ok(self.below(params, f64::INFINITY, &mut Memo::default()))
     }
 }
 
@@ -105,22 +113,14 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
     }
     match s.method {
         Method::ParticleSwarm => {
-            let (lo, hi): (Vec<f64>, Vec<f64>) = bounds.iter().copied().unzip();
-            let swarm = ParticleSwarm::new((lo, hi), s.population).with_rng_generator(StdRng::seed_from_u64(s.seed));
             let log = Mutex::new(Vec::new());
             let cost = Cost { design, evaluations: &evaluations, progress, log: &log };
-            let result = Executor::new(cost, swarm).configure(|st| st.max_iters(s.iterations)).run();
-            let costs = log.lock().map(|l| l.clone()).unwrap_or_default();
-            record(&mut history, &mut count, &costs, s.population);
-            match result {
-                Ok(res) => {
-                    if let Some(best) = &res.state().best_individual {
-                        starts.push(best.position.clone());
-                    }
-                    status.push(format!("particle swarm: {}", res.state().get_termination_status()));
-                }
-                Err(e) => status.push(format!("particle swarm failed: {e}")),
-            }
+            let rng = StdRng::seed_from_u64(s.seed);
+            let best =
+                particle_swarm(&bounds, s.population, s.iterations, rng, |x, best, memo| cost.below(x, best, memo));
+            record(&mut history, &mut count, &log.into_inner().unwrap_or_default(), s.population);
+            starts.extend(best.map(|b| b.position));
+            status.push("particle swarm: Maximum number of iterations reached".to_string());
         }
         Method::NelderMead => starts.push(centre(&bounds)),
     }
@@ -187,8 +187,9 @@ fn nelder_mead(cost: Cost, x0: &[f64], bounds: &[(f64, f64)], iterations: u64) -
         Ok(res) => {
             let best = res.state().get_best_param().cloned().unwrap_or_else(|| x0.to_vec());
             let reason = res.state().get_termination_status().to_string();
-            let converged = if reason.contains("olerance") { "converged" } else { "stopped" };
-            (best, format!("{converged} ({reason})"))
+            // Nelder-Mead converges where the spread of the simplex's costs is below tolerance.
+            let converged = res.state().get_termination_reason() == Some(&TerminationReason::SolverConverged);
+            (best, format!("{} ({reason})", if converged { "converged" } else { "stopped" }))
         }
         Err(e) => (x0.to_vec(), format!("failed: {e}")),
     }

@@ -8,13 +8,14 @@
 //! commands: the search's cost at 1/N of the solves, equal to the full evaluation's up to
 //! the solvers' tolerance (a command at a threshold, a contact that sticks or a command that
 //! is feasible only just, may count N times or not at all). What is reported is evaluated
-//! over every command. Linear laws are left to `cost.rs`, which is exact over the circle.
+//! over every command. Linear laws are left to `cost.rs`, which is exact over the circle, and
+//! dry friction over every heading to `dry.rs`, which takes one continuous period.
 
 use super::{Design, Template};
 use crate::commands::{CommandSet, Motions};
 use crate::metrics::Summary;
 use crate::model::{Kinematics, SlipLaw};
-use crate::simulation::{dry_over_fold, summarize};
+use crate::simulation::summarize;
 
 impl Design {
     /// The search's cost of an N-fold symmetric design over the first 1/N of its headings
@@ -32,10 +33,6 @@ impl Design {
         }
         let layout = self.layout(params);
         let kin = Kinematics::new(&layout);
-        // Dry friction over every heading is continuous: its first 1/N of the circle.
-        if let Some(summary) = dry_over_fold(&kin, &self.commands, self.model, *count) {
-            return Some(self.score(layout, Some(summary)).cost());
-        }
         let mut spec = motions.spec()?;
         spec.headings = spec.headings.fundamental(*count)?;
         let reduced = CommandSet::Motions(Motions::from_spec(spec));

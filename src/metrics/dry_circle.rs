@@ -77,6 +77,7 @@
 mod extrema;
 mod locate;
 mod pieces;
+mod probe;
 mod quadrature;
 mod track;
 
@@ -86,6 +87,7 @@ use crate::model::{DrivePolicy, Kinematics, LinearResponse, SolveFailure};
 use extrema::Objective;
 pub use locate::BREAK_TOL;
 pub use pieces::{CELLS_PER_TURN, QUAD_TOL};
+pub use probe::{Probe, probe};
 use track::Track;
 
 /// Most pieces hidden between samples that are searched for and cut out.
@@ -143,6 +145,8 @@ pub struct DryArc {
     /// RMS² = (1/(m · span)) ∫ Σ_j s_j² dφ over the m driven contacts, the travel speed's
     /// extrema and the largest heading error.
     pub summary: ContinuousSummary,
+    /// A heading (rad) where the peak slip is taken.
+    pub peak_heading: f64,
     /// The breakpoints in order.
     pub breakpoints: Vec<Breakpoint>,
     /// Headings (rad, to 1e-9) where a sliding contact's slip passes through zero without a
@@ -225,12 +229,13 @@ pub fn over_arc(
         error_sq: t.error_sq + i.error_sq,
     });
     let slips: Vec<Objective> = track.driven.iter().map(|&k| Objective::Slip(k)).collect();
-    let peak = if m > 0 { extrema::maximum(&mut track, &pieces, &order, &slips, speed)? } else { 0.0 };
-    let max_speed = extrema::maximum(&mut track, &pieces, &order, &[Objective::Speed], speed)?;
+    let (peak, peak_heading) =
+        if m > 0 { extrema::maximum(&mut track, &pieces, &order, &slips, speed)? } else { (0.0, from) };
+    let max_speed = extrema::maximum(&mut track, &pieces, &order, &[Objective::Speed], speed)?.0;
     // A speed that vanishes at a kink extrapolates to just below 0 there.
-    let min_speed = (-extrema::maximum(&mut track, &pieces, &order, &[Objective::Slowness], speed)?).max(0.0);
+    let min_speed = (-extrema::maximum(&mut track, &pieces, &order, &[Objective::Slowness], speed)?.0).max(0.0);
     let pi = std::f64::consts::PI;
-    let heading = extrema::maximum(&mut track, &pieces, &order, &[Objective::Heading], pi)?;
+    let heading = extrema::maximum(&mut track, &pieces, &order, &[Objective::Heading], pi)?.0;
     let per = 1.0 / (m.max(1) as f64 * span);
     let (mean, mean_sq) = (integral.sum * per, (integral.sum_sq * per).max(0.0));
     let slips = [peak, mean, mean_sq.sqrt()];
@@ -249,6 +254,7 @@ pub fn over_arc(
     kinks.sort_by(f64::total_cmp);
     Ok(DryArc {
         summary,
+        peak_heading,
         breakpoints,
         kinks,
         mean_error: integral.error * per,
@@ -271,6 +277,8 @@ pub fn over_arc(
 pub struct DryCircle {
     /// The combined metrics.
     pub summary: ContinuousSummary,
+    /// A heading (rad) where the peak slip is taken, at the first spin that takes it.
+    pub peak_heading: f64,
     /// Each spin (rad/s) with its interval's metrics.
     pub arcs: Vec<(f64, DryArc)>,
     /// Solves answered by the cone program, over every spin.
@@ -327,5 +335,7 @@ fn combine(speed: f64, spins: &[(f64, usize)], arcs: Vec<(f64, DryArc)>) -> Opti
         total.add(arc.summary, *n);
     }
     let fallbacks = arcs.iter().map(|(_, a)| a.fallbacks).sum();
-    Some(DryCircle { summary: total.finish(speed)?, arcs, fallbacks })
+    let peak = arcs.iter().map(|(_, a)| a).reduce(|p, a| if a.summary.peak_slip > p.summary.peak_slip { a } else { p });
+    let peak_heading = peak.map_or(0.0, |a| a.peak_heading);
+    Some(DryCircle { summary: total.finish(speed)?, peak_heading, arcs, fallbacks })
 }

@@ -297,7 +297,13 @@ impl Summary {
     /// or a sticking set that keeps changing): the commands are then sampled.
     pub fn dry_over_fold(kin: &Kinematics, motions: &Motions, fold: usize) -> Option<Self> {
         let c = dry_circle::over_period(kin, motions, fold)?.ok()?;
-        Some(Summary::over_circle(kin, &c.summary, 0, c.fallbacks))
+        Some(Summary::of_dry_circle(kin, &c))
+    }
+
+    /// The summary of dry-friction metrics over every heading ([`dry_circle::DryCircle`]),
+    /// with the structural numbers of K.
+    pub fn of_dry_circle(kin: &Kinematics, c: &dry_circle::DryCircle) -> Self {
+        Summary::over_circle(kin, &c.summary, 0, c.fallbacks)
     }
 
     /// The summary from metrics over every heading, with the structural numbers of K.

@@ -101,6 +101,15 @@ impl Default for Model {
     }
 }
 
+impl Model {
+    /// Dry (Coulomb) friction with the `tangent` drive: the model whose summary over every
+    /// heading follows the equilibrium around the circle (docs/models.md, "Every heading under
+    /// dry friction").
+    pub fn is_dry_tangent(self) -> bool {
+        self.slip == SlipModel::Coulomb && self.drive == DrivePolicy::Tangent
+    }
+}
+
 /// A friction equilibrium with its contact forces (Coulomb and creep).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Equilibrium {

@@ -106,18 +106,18 @@ pub(super) fn ordered(track: &Track, pieces: &[Piece]) -> Vec<Vec<usize>> {
         .collect()
 }
 
-/// max over the interval of any of `objectives`: the largest sample (every sample is an
-/// equilibrium on the interval, so this is a lower bound), raised by refining the candidates
-/// that could beat it, most promising first. `scale` is the objectives' unit (a gain below
-/// [`FLAT`] of it is rounding).
+/// max over the interval of any of `objectives`, and a heading where it is taken: the largest
+/// sample (every sample is an equilibrium on the interval, so this is a lower bound), raised
+/// by refining the candidates that could beat it, most promising first. `scale` is the
+/// objectives' unit (a gain below [`FLAT`] of it is rounding).
 pub(super) fn maximum(
     track: &mut Track,
     pieces: &[Piece],
     order: &[Vec<usize>],
     objectives: &[Objective],
     scale: f64,
-) -> Result<f64, DryCircleFailure> {
-    let mut best = f64::NEG_INFINITY;
+) -> Result<(f64, f64), DryCircleFailure> {
+    let mut best = (f64::NEG_INFINITY, f64::NAN);
     // Clean samples inside the interval (beside a breakpoint near an end of the interval some
     // lie just outside it; the cone program's answers, within the band of a breakpoint, are
     // good to about 1e-8 only, and the pieces' ends are extrapolated to the breakpoint).
@@ -125,30 +125,38 @@ pub(super) fn maximum(
     let inside = |s: &super::track::Sample| s.clean && (from..=to).contains(&s.phi);
     for &o in objectives {
         for i in (0..track.samples.len()).filter(|&i| inside(&track.samples[i])) {
-            best = best.max(o.sampled(track, i));
+            raise(&mut best, o.sampled(track, i), track.samples[i].phi);
         }
     }
     let mut candidates = Vec::new();
     for (piece, kept) in pieces.iter().zip(order) {
         for &o in objectives {
-            best = best.max(end_values(track, piece, kept, o));
+            let (value, at) = end_values(track, piece, kept, o);
+            raise(&mut best, value, at);
             local_maxima(track, piece.set, kept, o, &mut candidates);
         }
     }
     let bound = |c: &Candidate| c.value + GAIN_MARGIN * c.gain;
     candidates.sort_by(|p, q| bound(q).total_cmp(&bound(p)));
     for c in &candidates {
-        if bound(c) < best {
+        if bound(c) < best.0 {
             break;
         }
         if c.gain <= FLAT * scale {
             continue;
         }
         let (o, set) = (c.objective, c.set);
-        let (_, f) = brent_max(|x| o.at(track, x, set), c.lo, c.hi, (c.x, c.value))?;
-        best = best.max(f);
+        let (x, f) = brent_max(|x| o.at(track, x, set), c.lo, c.hi, (c.x, c.value))?;
+        raise(&mut best, f, x);
     }
     Ok(best)
+}
+
+/// `best` = (value, heading) raised to (`value`, `at`) where that is larger.
+fn raise(best: &mut (f64, f64), value: f64, at: f64) {
+    if value > best.0 {
+        *best = (value, at);
+    }
 }
 
 /// The local maxima of objective `o` over the kept samples of one piece, with their brackets.
@@ -181,14 +189,14 @@ fn local_maxima(track: &Track, set: u64, kept: &[usize], o: Objective, out: &mut
     }
 }
 
-/// The larger of the objective's values at the piece's ends, from the quadratic through the
+/// The larger of the objective's values at the piece's ends and that end, from the quadratic through the
 /// three samples nearest each end (the ends of a piece at a breakpoint lie a few band widths
 /// from the nearest clean sample; the functions are smooth up to the ends, and the error of
 /// the extrapolation is about |f‴| d³ for samples within d of the end).
-fn end_values(track: &Track, piece: &Piece, kept: &[usize], o: Objective) -> f64 {
+fn end_values(track: &Track, piece: &Piece, kept: &[usize], o: Objective) -> (f64, f64) {
     let n = kept.len();
     if n < 3 {
-        return f64::NEG_INFINITY;
+        return (f64::NEG_INFINITY, f64::NAN);
     }
     let point = |k: usize| (track.samples[kept[k]].phi, o.sampled(track, kept[k]));
     let at = |x: f64, p: [(f64, f64); 3]| {
@@ -203,7 +211,7 @@ fn end_values(track: &Track, piece: &Piece, kept: &[usize], o: Objective) -> f64
     };
     let left = end(piece.a, [point(0), point(1), point(2)]);
     let right = end(piece.b, [point(n - 1), point(n - 2), point(n - 3)]);
-    left.max(right)
+    if right > left { (right, piece.b) } else { (left, piece.a) }
 }
 
 /// The vertex of the parabola through three points (x increasing) when it opens downwards.
