@@ -153,9 +153,11 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
         polish.push_str(&format!(", {other} failed"));
     }
     status.push(polish);
-    let mut found: Vec<Evaluation> = runs.iter().map(|(x, _)| design.evaluate(x)).collect();
-    found.extend(starts.iter().map(|x| design.evaluate(x)));
-    let candidates: Vec<Evaluation> = distinct_best(found).iter().map(|e| design.as_reported(e)).collect();
+    // Each evaluation is over every command (under dry friction a whole circle): in parallel,
+    // gathered in order.
+    let ends = runs.iter().map(|(x, _)| x).chain(&starts).collect::<Vec<_>>();
+    let found: Vec<Evaluation> = ends.par_iter().map(|x| design.evaluate(x)).collect();
+    let candidates: Vec<Evaluation> = distinct_best(found).par_iter().map(|e| design.as_reported(e)).collect();
     Ok(DesignResult {
         best: candidates.first().cloned().unwrap_or_else(|| design.evaluate(&centre(&bounds))),
         candidates,
