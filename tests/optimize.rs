@@ -180,9 +180,7 @@ fn the_condition_objective_has_no_default_transmission() {
 
 #[test]
 fn the_shipped_dry_holder_beats_a_grid_and_keeps_the_ball_moving() {
-    let text =
-        std::fs::read_to_string(format!("{}/problems/design-holder-dry.yaml", env!("CARGO_MANIFEST_DIR"))).unwrap();
-    let d = design(&text);
+    let d = shipped("design-holder-dry.yaml");
     let r = optimize(&d, &|_| {}).unwrap();
     assert!(r.best.feasible());
     // Brute force: elevations 20..60 by 5°, tilts −90..90 by 1°, the same commands, model and
@@ -196,43 +194,61 @@ fn the_shipped_dry_holder_beats_a_grid_and_keeps_the_ball_moving() {
     assert!((r.best.params[0].to_degrees() - 20.0).abs() < 1e-6, "holding at the lower bound");
 }
 
+/// A shipped problem file's design.
+fn shipped(name: &str) -> Design {
+    design(&std::fs::read_to_string(format!("{}/problems/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap())
+}
+
 /// Under dry friction over every heading, the cost against a searcher's best
 /// (`Design::cost_below`, src/design/dry.rs) is the cost itself where that is below the best,
-/// and otherwise a value between the best and the cost: along random walks of the shipped dry
-/// holder's parameters (a particle's moves, its memo carried along), for bests just above,
-/// just below and far from the cost. The early stop must happen for the check to mean
-/// anything.
+/// and otherwise a value between the best and the cost: along random walks of the parameters
+/// (a particle's moves, its memo carried along), for bests just above, just below and far
+/// from the cost. On the shipped dry holder and variants: a spin list, free spin, a binding
+/// transmission, the `rms-slip` objective, and three rollers without symmetry (one period =
+/// the whole circle). The early stop must happen for the check to mean anything.
 #[test]
 fn a_dry_cost_against_a_best_is_the_cost_or_a_bound_that_reaches_the_best() {
     use rand::{Rng, SeedableRng};
     use spheredrive::design::Memo;
     let text =
         std::fs::read_to_string(format!("{}/problems/design-holder-dry.yaml", env!("CARGO_MANIFEST_DIR"))).unwrap();
-    let d = design(&text);
-    let bounds = d.bounds();
+    let headings = "  headings: all\n";
+    let three = "design:\n  rollers:\n    - {azimuth: 30, elevation: 20, tilt: [-90, 90]}\n    - {azimuth: 150, elevation: [20, 40], tilt: [-90, 90]}\n    - {azimuth: 270, elevation: 20, tilt: [-90, 90]}\n  solver:";
+    let variants = [
+        text.clone(),
+        text.replace(headings, "  headings: all\n  spin: [-3, 0, 3]\n"),
+        text.replace(headings, "  headings: all\n  spin: free\n"),
+        text.replace("holding: [20, 60]", "holding: [20, 60]\n    min_transmission: 0.999"),
+        text.replace("objective: peak-slip", "objective: rms-slip"),
+        format!("{}{three}{}", &text[..text.find("design:").unwrap()], &text[text.find("  solver:").unwrap() + 9..]),
+    ];
     let mut rng = rand::rngs::StdRng::seed_from_u64(23);
     let (mut stopped, mut checked) = (0, 0);
-    for _ in 0..6 {
-        let mut memo = Memo::default();
-        let mut x: Vec<f64> = bounds.iter().map(|(lo, hi)| rng.random_range(*lo..=*hi)).collect();
-        for step in 0..20 {
-            let scale = 0.3 * 0.7f64.powi(step);
-            for (v, (lo, hi)) in x.iter_mut().zip(&bounds) {
-                *v = (*v + scale * (hi - lo) * rng.random_range(-1.0..1.0)).clamp(*lo, *hi);
-            }
-            let cost = d.cost(&x);
-            for best in [cost + 1e-9, cost - 1e-9, cost - 1e-4, cost - 0.05, cost + 0.05] {
-                let got = d.cost_below(&x, best, &mut memo.clone());
-                if got < best {
-                    assert_eq!(got.to_bits(), cost.to_bits(), "at {x:?}, best {best}: {got} vs {cost}");
-                } else {
-                    assert!(got <= cost, "at {x:?}, best {best}: bound {got} above the cost {cost}");
-                    stopped += usize::from(got != cost);
+    for (v, text) in variants.iter().enumerate() {
+        let d = design(text);
+        let bounds = d.bounds();
+        for _ in 0..3 {
+            let mut memo = Memo::default();
+            let mut x: Vec<f64> = bounds.iter().map(|(lo, hi)| rng.random_range(*lo..=*hi)).collect();
+            for step in 0..12 {
+                let scale = 0.3 * 0.6f64.powi(step);
+                for (p, (lo, hi)) in x.iter_mut().zip(&bounds) {
+                    *p = (*p + scale * (hi - lo) * rng.random_range(-1.0..1.0)).clamp(*lo, *hi);
                 }
-                checked += 1;
+                let cost = d.cost(&x);
+                for best in [cost + 1e-9, cost - 1e-9, cost - 1e-4, cost - 0.05, cost + 0.05] {
+                    let got = d.cost_below(&x, best, &mut memo.clone());
+                    if got < best {
+                        assert_eq!(got.to_bits(), cost.to_bits(), "variant {v} at {x:?}, best {best}: {got} vs {cost}");
+                    } else {
+                        assert!(got <= cost, "variant {v} at {x:?}, best {best}: bound {got} above the cost {cost}");
+                        stopped += usize::from(got != cost);
+                    }
+                    checked += 1;
+                }
+                // The particle's own cost against its best: the memo moves on.
+                d.cost_below(&x, f64::INFINITY, &mut memo);
             }
-            // The particle's own cost against its best: the memo moves on.
-            d.cost_below(&x, f64::INFINITY, &mut memo);
         }
     }
     assert!(stopped * 10 > checked, "{stopped} of {checked} costs stopped early");
@@ -245,9 +261,7 @@ fn the_dry_holders_swarm_is_the_same_with_the_early_stop() {
     use rand::SeedableRng;
     use spheredrive::design::Memo;
     use spheredrive::design::swarm::particle_swarm;
-    let text =
-        std::fs::read_to_string(format!("{}/problems/design-holder-dry.yaml", env!("CARGO_MANIFEST_DIR"))).unwrap();
-    let d = design(&text);
+    let d = shipped("design-holder-dry.yaml");
     let bounds = d.bounds();
     let rng = || rand::rngs::StdRng::seed_from_u64(1);
     let full = particle_swarm(&bounds, 24, 30, rng(), |x, _, _: &mut ()| d.cost(x)).unwrap();

@@ -24,7 +24,7 @@ impl CostFunction for Rastrigin {
     }
 }
 
-/// Boxes of 1-4 parameters, one of them degenerate (lo = hi) and one reversed in size.
+/// Boxes of 1-4 parameters of different widths, one range degenerate (lo = hi).
 fn boxes() -> Vec<Vec<(f64, f64)>> {
     vec![
         vec![(-5.12, 5.12)],

@@ -52,7 +52,10 @@ impl Design {
     /// The cost of `params` for a searcher whose best so far is `best`: exactly
     /// [`Design::cost`] where that is below `best`, else a value between `best` and it (under
     /// dry friction over every heading a lower bound that reaches `best`, `dry.rs`; the cost
-    /// itself otherwise). `memo` is what this searcher's last cost left (`dry.rs`).
+    /// itself otherwise). `memo` is what this searcher's last cost left (`dry.rs`). One
+    /// exception: the bound is that of the continuous summary, so where that would fail for
+    /// this layout (a failed solve or a chattering sticking set; never met in 9,000 random
+    /// layouts) and the cost would come from sampling instead, the bound may exceed it.
     pub fn cost_below(&self, params: &[f64], best: f64, memo: &mut Memo) -> f64 {
         let fast = if self.model.slip.is_linear() {
             self.linear_cost(params)

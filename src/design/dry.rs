@@ -14,7 +14,8 @@
 //! RMS) are bounded below by 0 only. Where the bound reaches the particle's best it is the
 //! cost returned; else the period is taken in full. The bound holds for the continuous
 //! summary; a layout whose continuous summary fails (a solve or a chattering sticking set)
-//! is scored by sampling, which the probe does not bound.
+//! is scored by sampling, which the probe does not bound (none of 9,000 random layouts of a
+//! review did; after a particle's period fails, its next cost is taken in full).
 //!
 //! The headings probed are where the particle's last full periods took their peak ([`Memo`]):
 //! a particle moves by less and less, and its peak with it. On the shipped dry holder this
@@ -28,7 +29,7 @@
 use smallvec::SmallVec;
 
 use super::{Design, INFEASIBLE, Objective, Template};
-use crate::commands::CommandSet;
+use crate::commands::{CommandSet, Motions};
 use crate::geometry::Layout;
 use crate::metrics::Summary;
 use crate::metrics::dry_circle::{Probe, over_period, probe};
@@ -38,22 +39,30 @@ use crate::model::Kinematics;
 /// much to its safe side (the certificate holds slips to about 1e-12 of |V|).
 pub const NOISE: f64 = 1e-9;
 
-/// Peak headings this far apart (rad) are different maxima, both worth probing.
+/// Peak headings this far apart (rad, along the period) are different maxima, both worth
+/// probing.
 const APART: f64 = 0.1;
 
 /// What a searcher's costs remember from one position to the next: the headings (rad) where
 /// its last full periods under dry friction took their peak slip, the last one and the last
-/// one before it at least [`APART`] from it (a layout near a symmetric one has two maxima of
-/// nearly equal height, and its peak moves between them).
+/// one before it at least [`APART`] from it along the period (a layout near a symmetric one
+/// has two maxima of nearly equal height, and its peak moves between them); and whether its
+/// last period failed (the cost then came from sampling, which the probe does not bound, so
+/// the next cost is taken in full).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Memo {
     peaks: [Option<f64>; 2],
+    failed: bool,
 }
 
 impl Memo {
-    /// Remembers the peak heading of a full period.
-    fn keep(&mut self, heading: f64) {
-        if self.peaks[0].is_some_and(|h| (h - heading).abs() > APART) {
+    /// Remembers the peak heading of a full period of length `period` (rad).
+    fn keep(&mut self, heading: f64, period: f64) {
+        let apart = |h: f64| {
+            let d = (h - heading).rem_euclid(period);
+            d.min(period - d) > APART
+        };
+        if self.peaks[0].is_some_and(apart) {
             self.peaks[1] = self.peaks[0];
         }
         self.peaks[0] = Some(heading);
@@ -78,35 +87,45 @@ impl Design {
         let layout = self.layout(params);
         let kin = Kinematics::new(&layout);
         if best.is_finite()
-            && let Some(bound) = self.lower_bound(&layout, &kin, speed, memo, best)
+            && !memo.failed
+            && let Some(bound) = self.probed_bound(&layout, &kin, motions, speed, memo, best)
             && bound >= best
         {
             return Some(bound);
         }
-        let circle = over_period(&kin, motions, fold)?.ok()?;
-        memo.keep(circle.peak_heading);
+        let circle = over_period(&kin, motions, fold).and_then(Result::ok);
+        memo.failed = circle.is_none();
+        let circle = circle?;
+        memo.keep(circle.peak_heading, std::f64::consts::TAU / fold.max(1) as f64);
         let summary = Summary::of_dry_circle(&kin, &circle);
         Some(self.score(layout, Some(summary)).cost())
     }
 
     /// The lower bound of the module docs from the remembered peak headings, stopping at the
     /// first that reaches `best`; `None` before the first full period or where a solve fails.
-    fn lower_bound(&self, layout: &Layout, kin: &Kinematics, speed: f64, memo: &Memo, best: f64) -> Option<f64> {
-        let CommandSet::Motions(motions) = &self.commands else { return None };
+    fn probed_bound(
+        &self,
+        layout: &Layout,
+        kin: &Kinematics,
+        motions: &Motions,
+        speed: f64,
+        memo: &Memo,
+        best: f64,
+    ) -> Option<f64> {
         let headings: SmallVec<[f64; 2]> = memo.peaks.iter().flatten().copied().collect();
         if headings.is_empty() {
             return None;
         }
         let contacts = kin.contacts();
         let geometric = self.geometric_violation(&layout.rollers, |i| contacts[i].frame.normal);
-        let bound = |p: &Probe| self.lower_cost(p, geometric, speed);
+        let bound = |p: &Probe| self.bound_of_probe(p, geometric, speed);
         let seen = probe(kin, motions, &headings, |p| bound(p) >= best)?;
         Some(bound(&seen))
     }
 
-    /// The lower bound of the cost from a probe (module docs), with the geometric violation
-    /// `geometric` and the commanded speed |V| = `speed`.
-    fn lower_cost(&self, seen: &Probe, geometric: f64, speed: f64) -> f64 {
+    /// The lower bound of the cost from what a probe saw (module docs), with the geometric
+    /// violation `geometric` and the commanded speed |V| = `speed`.
+    fn bound_of_probe(&self, seen: &Probe, geometric: f64, speed: f64) -> f64 {
         let transmission = (seen.min_speed + NOISE * speed) / speed;
         let violation = self.motion_violation(0, Some(transmission)) + geometric;
         if violation > 0.0 {

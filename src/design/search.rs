@@ -1,5 +1,6 @@
-//! The search (docs/models.md, "Design optimisation"): argmin's particle swarm over the parameter box, polished by
-//! Nelder-Mead runs from the swarm's best and from seeded random starts, in parallel (rayon).
+//! The search (docs/models.md, "Design optimisation"): a particle swarm over the parameter box
+//! ([`super::swarm`]), polished by argmin's Nelder-Mead from the swarm's best and from seeded
+//! random starts, in parallel (rayon).
 //! Every random choice comes from the seed, and results are gathered in a fixed order, so the
 //! same design and seed give the same answer.
 
@@ -35,7 +36,7 @@ pub struct DesignResult {
     pub history: Vec<(usize, f64)>,
 }
 
-/// The objective as argmin sees it, counting evaluations and reporting progress.
+/// The objective as the searches see it, counting evaluations and reporting progress.
 struct Cost<'a> {
     design: &'a Design,
     evaluations: &'a AtomicUsize,
@@ -120,13 +121,15 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
                 particle_swarm(&bounds, s.population, s.iterations, rng, |x, best, memo| cost.below(x, best, memo));
             record(&mut history, &mut count, &log.into_inner().unwrap_or_default(), s.population);
             starts.extend(best.map(|b| b.position));
+            // The swarm runs all its generations; the words are argmin's (`MaxItersReached`).
             status.push("particle swarm: Maximum number of iterations reached".to_string());
         }
         Method::NelderMead => starts.push(centre(&bounds)),
     }
     starts.extend((0..s.restarts).map(|_| bounds.iter().map(|(lo, hi)| rng.random_range(*lo..=*hi)).collect()));
     if starts.is_empty() {
-        // The swarm failed and no restarts were asked for: polish from the box's centre.
+        // The swarm found no cost that is a number and no restarts were asked for: polish
+        // from the box's centre.
         starts.push(centre(&bounds));
     }
     let logs: Vec<Mutex<Vec<f64>>> = starts.iter().map(|_| Mutex::new(Vec::new())).collect();

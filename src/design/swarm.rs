@@ -13,7 +13,7 @@
 //! is below its best (strictly), and the swarm's best only with a particle's best, so a
 //! cost known only to be at least the particle's best moves every particle the same way as
 //! the exact cost: the same draws in the same order from the seeded generator, the same
-//! particles, the same answer. tests/optimize.rs checks this against argmin's swarm.
+//! particles, the same answer. tests/swarm.rs checks this against argmin's swarm.
 
 use rand::Rng;
 use rand::rngs::StdRng;
@@ -76,7 +76,8 @@ fn within(rng: &mut StdRng, (lo, hi): (f64, f64)) -> f64 {
 /// its last cost) is `memo`: it must return the exact cost where that is below `best`, and
 /// may return any value between `best` and the exact cost otherwise. The particles of a
 /// generation are scored in parallel; the order of the results is fixed. `None` without
-/// particles or parameters.
+/// particles or parameters, or where the best cost is not a number (every cost NaN; argmin's
+/// executor then records no best either).
 pub fn particle_swarm<M: Default + Send>(
     bounds: &[(f64, f64)],
     population: usize,
@@ -104,7 +105,7 @@ pub fn particle_swarm<M: Default + Send>(
             }
         }
     }
-    Some(best)
+    (!best.cost.is_nan()).then_some(best)
 }
 
 /// The first generation: positions uniform in the box, then velocities uniform in

@@ -189,10 +189,11 @@ fn local_maxima(track: &Track, set: u64, kept: &[usize], o: Objective, out: &mut
     }
 }
 
-/// The larger of the objective's values at the piece's ends and that end, from the quadratic through the
-/// three samples nearest each end (the ends of a piece at a breakpoint lie a few band widths
-/// from the nearest clean sample; the functions are smooth up to the ends, and the error of
-/// the extrapolation is about |f‴| d³ for samples within d of the end).
+/// The larger of the objective's values at the piece's two ends, and the end (heading) where
+/// it is taken, from the quadratic through the three samples nearest each end (the ends of a
+/// piece at a breakpoint lie a few band widths from the nearest clean sample; the functions
+/// are smooth up to the ends, and the error of the extrapolation is about |f‴| d³ for
+/// samples within d of the end).
 fn end_values(track: &Track, piece: &Piece, kept: &[usize], o: Objective) -> (f64, f64) {
     let n = kept.len();
     if n < 3 {

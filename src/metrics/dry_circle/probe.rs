@@ -15,10 +15,6 @@ pub struct Probe {
     pub peak_slip: f64,
     /// The least travel speed seen (m/s; ∞ before the first): ≥ the least speed.
     pub min_speed: f64,
-    /// Which of the headings gave `peak_slip` (its index in the list).
-    pub peak_at: usize,
-    /// Headings solved (per spin).
-    pub solves: usize,
 }
 
 /// Solves `headings` (rad) in order, under dry friction with the `tangent` drive at the
@@ -34,22 +30,18 @@ pub fn probe(
 ) -> Option<Probe> {
     let (speed, spins) = motions.circle_spins()?;
     let response = LinearResponse::new(kin, DrivePolicy::Tangent, motions.free_spin);
-    let mut seen = Probe { peak_slip: 0.0, min_speed: f64::INFINITY, peak_at: 0, solves: 0 };
+    let mut seen = Probe { peak_slip: 0.0, min_speed: f64::INFINITY };
     for &(spin, _) in spins {
         let spin = if motions.free_spin { 0.0 } else { spin };
         let mut track = Track::new(kin, &response, speed, spin)?;
-        for (k, &phi) in headings.iter().enumerate() {
+        for &phi in headings {
             let i = track.sample(phi, None).ok()?;
-            seen.solves += 1;
             if !track.samples[i].clean {
                 continue;
             }
             let n = track.contacts();
             let slips = &track.slips[i * n..(i + 1) * n];
-            let slip = track.driven.iter().fold(0.0f64, |m, &j| m.max(slips[j]));
-            if slip > seen.peak_slip {
-                (seen.peak_slip, seen.peak_at) = (slip, k);
-            }
+            seen.peak_slip = track.driven.iter().fold(seen.peak_slip, |m, &j| m.max(slips[j]));
             seen.min_speed = seen.min_speed.min(track.samples[i].speed);
             if enough(&seen) {
                 return Some(seen);
