@@ -11,7 +11,8 @@ use criterion::{Criterion, Throughput, criterion_main};
 use nalgebra::{Matrix2, Matrix3x2, Vector2, Vector3};
 use spheredrive::commands::{Headings, MotionSpec, Motions, Spin};
 use spheredrive::metrics::continuous::{continuous_summary, response_summary, slip_circle, slip_maps, travel_map};
-use spheredrive::model::LinearResponse;
+use spheredrive::model::contacts::contacts_of;
+use spheredrive::model::{CircleResponse, LinearResponse};
 use spheredrive::simulation::summarize;
 use spheredrive::{CommandSet, DrivePolicy, Kinematics, Layout, Model, Roller, SlipModel};
 
@@ -25,7 +26,7 @@ type Maps = (Vec<(Matrix3x2<f64>, Vector3<f64>)>, Matrix2<f64>, Vector2<f64>);
 
 fn maps(n: usize, drive: DrivePolicy, spin: f64) -> Maps {
     let kin = Kinematics::new(&layout(n));
-    let response = LinearResponse::new(&kin, drive, false);
+    let response = CircleResponse::new(&kin, drive, false);
     let (b, c) = travel_map(&response, 1.0, spin);
     (slip_maps(&response, 1.0, spin).collect(), b, c)
 }
@@ -60,14 +61,16 @@ fn from_angles<M: Measurement + 'static>(c: &mut Criterion<M>) {
         (8, 0.0, "continuous summary, 8 rollers"),
         (3, 2.0, "continuous summary, 3 rollers, spin 2 rad/s"),
     ] {
-        // As the design loop does it: K and the response rebuilt in place, no allocation.
+        // As the design loop does it (D is regular): the contacts and the response rebuilt in
+        // place without K, no allocation.
         let layout = layout(n);
-        let mut kin = Kinematics::new(&layout);
-        let mut response = LinearResponse::new(&kin, DrivePolicy::Exact, false);
+        let mut response = CircleResponse::new(&Kinematics::new(&layout), DrivePolicy::Exact, false);
+        let mut contacts = Vec::new();
         c.bench_function(name, |b| {
             b.iter(|| {
-                kin.rebuild(layout.radius, black_box(&layout.rollers));
-                response.rebuild(&kin, DrivePolicy::Exact, false);
+                contacts.clear();
+                contacts.extend(contacts_of(layout.radius, black_box(&layout.rollers)));
+                assert!(response.rebuild_exact(layout.radius, &contacts, false));
                 response_summary(&response, 1.0, spin)
             })
         });
@@ -76,7 +79,7 @@ fn from_angles<M: Measurement + 'static>(c: &mut Criterion<M>) {
     c.bench_function("continuous summary, 3 rollers, fresh K and response", |b| {
         b.iter(|| {
             let kin = Kinematics::new(black_box(&layout));
-            let response = LinearResponse::new(&kin, DrivePolicy::Exact, false);
+            let response = CircleResponse::new(&kin, DrivePolicy::Exact, false);
             response_summary(&response, 1.0, 0.0)
         })
     });
@@ -88,9 +91,21 @@ fn from_angles<M: Measurement + 'static>(c: &mut Criterion<M>) {
             response.rebuild(&kin, DrivePolicy::Exact, false);
         })
     });
+    let mut circle = CircleResponse::new(&kin, DrivePolicy::Exact, false);
+    let mut contacts = Vec::new();
+    c.bench_function("contacts + circle response rebuilt in place, 3 rollers, exact", |b| {
+        b.iter(|| {
+            contacts.clear();
+            contacts.extend(contacts_of(layout.radius, black_box(&layout.rollers)));
+            circle.rebuild_exact(layout.radius, &contacts, false)
+        })
+    });
+    c.bench_function("K rebuilt in place, 3 rollers", |b| {
+        b.iter(|| kin.rebuild(layout.radius, black_box(&layout.rollers)))
+    });
     let kin = Kinematics::new(&layout);
-    let response = LinearResponse::new(&kin, DrivePolicy::Exact, false);
-    c.bench_function("continuous summary from the linear response, 3 rollers, exact", |b| {
+    let response = CircleResponse::new(&kin, DrivePolicy::Exact, false);
+    c.bench_function("continuous summary from the circle response, 3 rollers, exact", |b| {
         b.iter(|| response_summary(black_box(&response), 1.0, 0.0))
     });
     // The whole summary as the optimiser gets it (with rank, conditions, no-slip dimension and

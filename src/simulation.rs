@@ -8,7 +8,8 @@ use crate::commands::{CommandSet, WantedMotion};
 use crate::geometry::degrees_in_circle;
 use crate::metrics::{SlipExtrema, SlipStats, Summary};
 use crate::model::{
-    DrivePolicy, Forward, Infeasibility, Kinematics, LinearResponse, Model, SlipLaw, SlipModel, SolveFailure, WarmStart,
+    CircleResponse, DrivePolicy, Forward, Infeasibility, Kinematics, LinearResponse, Model, SlipLaw, SlipModel,
+    SolveFailure, WarmStart,
 };
 
 /// What one command did.
@@ -265,9 +266,10 @@ pub(crate) fn dry_over_fold(kin: &Kinematics, commands: &CommandSet, model: Mode
 /// `headings: all` the continuous one; everything else goes command by command.
 pub fn summarize(kin: &Kinematics, commands: &CommandSet, model: Model) -> Result<Summary, CommandFailure> {
     if let CommandSet::Motions(motions) = commands
-        && let Some(response) = model.slip.linear_response(kin, model.drive, motions.free_spin)
+        && model.slip.is_linear()
     {
-        return Ok(Summary::linear(kin, &response, motions));
+        let response = || model.slip.linear_response(kin, model.drive, motions.free_spin).expect("a linear law");
+        return Ok(Summary::linear(kin, model.drive, response, motions));
     }
     if let Some(summary) = dry_over_fold(kin, commands, model, 1) {
         return Ok(summary);
@@ -346,11 +348,13 @@ impl Simulation {
         stats.fallbacks = fallbacks;
         // Under `headings: all` the summary is over every heading (docs/models.md).
         let every_heading = match commands {
-            CommandSet::Motions(m) => model
-                .slip
-                .linear_response(kin, model.drive, m.free_spin)
-                .and_then(|response| Summary::every_heading(kin, &response, m))
-                .or_else(|| dry_over_fold(kin, commands, model, 1)),
+            CommandSet::Motions(m) => {
+                let circle = model.slip.is_linear() && m.circle().is_some();
+                circle
+                    .then(|| CircleResponse::new(kin, model.drive, m.free_spin))
+                    .and_then(|c| Summary::every_heading(kin, &c, m))
+                    .or_else(|| dry_over_fold(kin, commands, model, 1))
+            }
             CommandSet::RollerSpeeds { .. } => None,
         };
         sim.summary = every_heading.unwrap_or_else(|| Summary::new(kin, &stats));

@@ -10,7 +10,7 @@ use rand::{Rng, SeedableRng};
 use spheredrive::commands::{Headings, MotionSpec, Motions, Spin};
 use spheredrive::metrics::Summary;
 use spheredrive::metrics::continuous::{ContinuousSummary, mean_with_bound, response_summary, slip_maps};
-use spheredrive::model::{Creep, LinearResponse};
+use spheredrive::model::{CircleResponse, Creep};
 use spheredrive::simulation::{CommandEvaluator, summarize};
 use spheredrive::{CommandSet, ContactKind, DrivePolicy, Kinematics, Layout, Model, Roller, SlipModel, WantedMotion};
 
@@ -116,6 +116,19 @@ struct Worst {
 const EXTREMA: f64 = 1e-9;
 const RMS: f64 = 1e-12;
 
+/// Slips at rounding level: below this fraction of the slip scale |V| + r|Ω| a slip is
+/// rounding noise (a layout that can follow every heading without slip has slips of 1e-16
+/// on the per-command path), so slips compare to it absolutely.
+const SLIP_FLOOR: f64 = 1e-13;
+
+/// Relative rounding of the per-command speeds that the exact extrema may cross.
+const SAMPLE_NOISE: f64 = 1e-12;
+
+/// |a − b| ≤ tol |b| + floor.
+fn near(a: f64, b: f64, tol: f64, floor: f64) -> bool {
+    (a - b).abs() <= tol * b.abs() + floor
+}
+
 /// Sweeps `headings` headings and checks every metric of the continuous summary against them:
 /// extrema at least (at most) every sample and within [`EXTREMA`] of the best one refined on
 /// the per-command path (at 10⁶ headings the peak and the maximum speed also of the best
@@ -123,7 +136,7 @@ const RMS: f64 = 1e-12;
 /// one), the RMS to [`RMS`] (the samples of a trigonometric polynomial of degree 2 average it
 /// exactly), the mean to `mean_tol`.
 fn check(kin: &Kinematics, config: Config, headings: usize, mean_tol: f64, worst: &mut Worst, label: &str) {
-    let response = LinearResponse::new(kin, config.drive, config.free_spin);
+    let response = CircleResponse::new(kin, config.drive, config.free_spin);
     let exact: ContinuousSummary =
         response_summary(&response, config.speed, config.spin).expect("the speed is positive");
     same_as_the_summary(kin, config, &exact, label);
@@ -152,17 +165,22 @@ fn check(kin: &Kinematics, config: Config, headings: usize, mean_tol: f64, worst
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-300);
 
     let slip_scale = exact.peak_slip.max(1e-300);
+    let floor = SLIP_FLOOR * (config.speed + kin.radius() * config.spin.abs());
     let refined = sweep.refine(at_peak, step, |s| s.peak).max(peak);
-    assert!(exact.peak_slip >= peak * (1.0 - 1e-14), "{label}: peak {} < sample {peak}", exact.peak_slip);
-    assert!(rel(exact.peak_slip, refined) <= EXTREMA, "{label}: peak {} vs {refined}", exact.peak_slip);
+    assert!(exact.peak_slip >= peak * (1.0 - 1e-14) - floor, "{label}: peak {} < sample {peak}", exact.peak_slip);
+    assert!(near(exact.peak_slip, refined, EXTREMA, floor), "{label}: peak {} vs {refined}", exact.peak_slip);
     if headings >= 1_000_000 {
-        assert!(exact.peak_slip <= peak + EXTREMA * slip_scale, "{label}: peak {} vs sample {peak}", exact.peak_slip);
+        let bound = peak + EXTREMA * slip_scale + floor;
+        assert!(exact.peak_slip <= bound, "{label}: peak {} vs sample {peak}", exact.peak_slip);
     }
     worst.peak = worst.peak.max((exact.peak_slip - refined).abs() / slip_scale);
 
     let speed_scale = exact.max_speed.max(1e-300);
     let refined = sweep.refine(at_max, step, |s| s.speed).max(max_speed);
-    assert!(exact.max_speed >= max_speed * (1.0 - 1e-14), "{label}: max speed {} < {max_speed}", exact.max_speed);
+    // The per-command samples carry the rounding of K, H and D⁺ (up to 1e-13 relative on
+    // these random layouts); under the exact drive with D regular ‖V‖ = |V| exactly.
+    let noise = SAMPLE_NOISE;
+    assert!(exact.max_speed >= max_speed * (1.0 - noise), "{label}: max speed {} < {max_speed}", exact.max_speed);
     assert!(rel(exact.max_speed, refined) <= EXTREMA, "{label}: max speed {} vs {refined}", exact.max_speed);
     if headings >= 1_000_000 {
         assert!(exact.max_speed <= max_speed + EXTREMA * speed_scale, "{label}: max speed {}", exact.max_speed);
@@ -170,7 +188,7 @@ fn check(kin: &Kinematics, config: Config, headings: usize, mean_tol: f64, worst
     worst.max_speed = worst.max_speed.max(rel(exact.max_speed, refined));
     // ‖V‖ has a kink where the sphere stops: compare on the scale of the speeds.
     let refined = (-sweep.refine(at_min, step, |s| -s.speed)).min(min_speed);
-    assert!(exact.min_speed <= min_speed + 1e-14 * speed_scale, "{label}: min speed {} > {min_speed}", exact.min_speed);
+    assert!(exact.min_speed <= min_speed + noise * speed_scale, "{label}: min speed {} > {min_speed}", exact.min_speed);
     let err = (exact.min_speed - refined).abs() / speed_scale;
     assert!(err <= EXTREMA, "{label}: min speed {} vs refined {refined} (sampled {min_speed})", exact.min_speed);
     worst.min_speed = worst.min_speed.max(err);
@@ -192,8 +210,8 @@ fn check(kin: &Kinematics, config: Config, headings: usize, mean_tol: f64, worst
     if samples > 0 {
         let n = samples as f64;
         let (mean, rms) = (sum.total() / n, (sum_sq.total() / n).sqrt());
-        assert!(rel(exact.rms_slip, rms) <= RMS, "{label}: rms {} vs {rms}", exact.rms_slip);
-        assert!(rel(exact.mean_slip, mean) <= mean_tol, "{label}: mean {} vs {mean}", exact.mean_slip);
+        assert!(near(exact.rms_slip, rms, RMS, floor), "{label}: rms {} vs {rms}", exact.rms_slip);
+        assert!(near(exact.mean_slip, mean, mean_tol, floor), "{label}: mean {} vs {mean}", exact.mean_slip);
         worst.rms = worst.rms.max(rel(exact.rms_slip, rms));
         worst.mean = worst.mean.max(rel(exact.mean_slip, mean));
     } else {
@@ -328,7 +346,7 @@ fn symmetric_layouts_match_their_closed_forms() {
                 let layout = Layout::symmetric(0.1, n, Roller::new(azimuth.to_radians(), theta2.to_radians(), 0.0));
                 let kin = Kinematics::new(&layout);
                 let tangent =
-                    response_summary(&LinearResponse::new(&kin, DrivePolicy::Tangent, false), 1.0, 0.0).unwrap();
+                    response_summary(&CircleResponse::new(&kin, DrivePolicy::Tangent, false), 1.0, 0.0).unwrap();
                 let d = 1.0 + s * s;
                 let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
                 assert!(close(tangent.peak_slip, s / d), "θ2 {theta2} N {n}: {tangent:?}");
@@ -338,7 +356,7 @@ fn symmetric_layouts_match_their_closed_forms() {
                 for x in [tangent.mean_slip, tangent.rms_slip] {
                     assert!(x >= s * s / d - 1e-12 && x <= s / d + 1e-12, "{tangent:?}");
                 }
-                let exact = response_summary(&LinearResponse::new(&kin, DrivePolicy::Exact, false), 1.0, 0.0).unwrap();
+                let exact = response_summary(&CircleResponse::new(&kin, DrivePolicy::Exact, false), 1.0, 0.0).unwrap();
                 assert!(close(exact.peak_slip, s), "θ2 {theta2} N {n}: {exact:?}");
                 assert!(close(exact.min_speed, 1.0) && close(exact.max_speed, 1.0), "{exact:?}");
             }
@@ -416,20 +434,23 @@ fn a_list_of_spins_is_each_spin_over_every_heading() {
             }
         }
         let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-300);
+        let floor = SLIP_FLOOR * (speed + kin.radius() * 4.0);
         assert!(
-            summary.peak_slip >= peak * (1.0 - 1e-14) && rel(summary.peak_slip, peak) <= 1e-9,
+            summary.peak_slip >= peak * (1.0 - 1e-14) - floor && near(summary.peak_slip, peak, 1e-9, floor),
             "{label}: {summary:?} vs {peak}"
         );
-        assert!(summary.max_speed >= max_speed * (1.0 - 1e-14) && rel(summary.max_speed, max_speed) <= 1e-9, "{label}");
-        assert!(summary.min_speed <= min_speed + 1e-14 * max_speed, "{label}: {summary:?} vs {min_speed}");
+        let (hi, lo) = (max_speed * (1.0 - SAMPLE_NOISE), min_speed + SAMPLE_NOISE * max_speed);
+        assert!(summary.max_speed >= hi && rel(summary.max_speed, max_speed) <= 1e-9, "{label}");
+        assert!(summary.min_speed <= lo, "{label}: {summary:?} vs {min_speed}");
         assert!(
             summary.max_heading_error.unwrap().to_radians() >= heading - 1e-12,
             "{label}: {summary:?} vs {heading}"
         );
         if samples > 0 {
             let n = samples as f64;
-            assert!(rel(summary.rms_slip, (sum_sq.total() / n).sqrt()) <= RMS, "{label}: {summary:?}");
-            assert!(rel(summary.mean_slip, sum.total() / n) <= 1e-9, "{label}: {summary:?} vs {}", sum.total() / n);
+            assert!(near(summary.rms_slip, (sum_sq.total() / n).sqrt(), RMS, floor), "{label}: {summary:?}");
+            let mean = sum.total() / n;
+            assert!(near(summary.mean_slip, mean, 1e-9, floor), "{label}: {summary:?} vs {mean}");
         }
     }
 }

@@ -155,9 +155,12 @@ proptest! {
         let exact_peak = with(36, true);
         let dense = with(36_000, false);
         let (e, d) = (exact_peak.peak_slip, dense.peak_slip);
-        prop_assert!(e >= d * (1.0 - 1e-12) && e <= d * (1.0 + 1e-6) + 1e-15, "exact {} vs dense {}", e, d);
+        // Slips below 1e-12 |V| are rounding (a layout that follows every heading without
+        // slip), where the two paths round differently.
+        let floor = 1e-12 * speed;
+        prop_assert!(e >= d * (1.0 - 1e-12) - floor && e <= d * (1.0 + 1e-6) + floor, "exact {} vs dense {}", e, d);
         let (er, dr) = (exact_peak.peak_slip_ratio.unwrap(), dense.peak_slip_ratio.unwrap());
-        prop_assert!((er - e / speed).abs() <= 1e-12 * (1.0 + er) && er >= dr * (1.0 - 1e-12));
+        prop_assert!((er - e / speed).abs() <= 1e-12 * (1.0 + er) && er >= dr * (1.0 - 1e-12) - 1e-12);
         // simulate's per-command path reports the same exact peak.
         let CommandSet::Motions(mut m) = CommandSet::sweep(speed, 0.0, 0.0, 360.0, 36) else { unreachable!() };
         m.free_spin = free;

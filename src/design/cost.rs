@@ -15,23 +15,33 @@ use std::cell::RefCell;
 use super::{Design, Objective, penalised};
 use crate::commands::CommandSet;
 use crate::geometry::Roller;
+use crate::inline::INLINE_CONTACTS;
 use crate::metrics::continuous::over_every_heading;
 use crate::metrics::infeasible_over_circle;
 use crate::metrics::lanes::linear_stats;
-use crate::model::{DrivePolicy, Kinematics, LinearResponse, SlipLaw};
+use crate::model::contacts::contacts_of;
+use crate::model::{CircleResponse, Contact, DrivePolicy, Kinematics, LinearResponse, SlipLaw};
 
 /// One thread's storage for the design loop.
 struct Scratch {
     rollers: Vec<Roller>,
+    /// The contacts, where the circle response is built without K.
+    contacts: Vec<Contact>,
     kin: Kinematics,
     response: LinearResponse,
+    circle: CircleResponse,
 }
 
 impl Scratch {
+    /// Storage sized for [`INLINE_CONTACTS`] contacts on both paths (with and without K), so
+    /// that neither allocates later, whichever the first evaluations take.
     fn new() -> Self {
-        let kin = Kinematics::of_rollers(1.0, &[]);
+        let rollers = [Roller::new(0.0, 0.0, 0.0); INLINE_CONTACTS];
+        let kin = Kinematics::of_rollers(1.0, &rollers);
         let response = LinearResponse::new(&kin, DrivePolicy::Tangent, false);
-        Scratch { rollers: Vec::new(), kin, response }
+        let circle = CircleResponse::new(&kin, DrivePolicy::Tangent, false);
+        let contacts = Vec::with_capacity(INLINE_CONTACTS);
+        Scratch { rollers: Vec::with_capacity(INLINE_CONTACTS), contacts, kin, response, circle }
     }
 }
 
@@ -65,21 +75,38 @@ impl Design {
             let mut s = scratch.try_borrow_mut().ok()?;
             let s = &mut *s;
             self.rollers_into(params, &mut s.rollers);
-            s.kin.rebuild(self.radius, &s.rollers);
-            let linear =
-                self.model.slip.rebuild_linear_response(&s.kin, self.model.drive, motions.free_spin, &mut s.response);
-            if !linear {
-                return None;
+            // Under `exact` over the circle, without K where D is regular.
+            let (drive, free_spin) = (self.model.drive, motions.free_spin);
+            let fused = drive == DrivePolicy::Exact && motions.circle().is_some() && {
+                s.contacts.clear();
+                s.contacts.extend(contacts_of(self.radius, &s.rollers));
+                s.circle.rebuild_exact(self.radius, &s.contacts, free_spin)
+            };
+            if !fused {
+                s.kin.rebuild(self.radius, &s.rollers);
             }
-            let circle = over_every_heading(&s.response, motions).and_then(|c| {
-                let infeasible = infeasible_over_circle(&s.response, motions)?;
+            let circle = motions.circle().and_then(|_| {
+                if !fused {
+                    s.circle.rebuild(&s.kin, drive, free_spin);
+                }
+                let c = over_every_heading(&s.circle, motions)?;
+                let infeasible = infeasible_over_circle(&s.circle, motions)?;
                 Some((self.objective.of_circle(&c), infeasible, Some(c.min_transmission)))
             });
-            let (objective, infeasible, transmission) = circle.unwrap_or_else(|| {
-                let stats = linear_stats(&s.response, motions);
-                (self.objective.of_stats(&stats), stats.infeasible, stats.min_transmission())
-            });
-            let contacts = s.kin.contacts();
+            let (objective, infeasible, transmission) = match circle {
+                Some(circle) => circle,
+                None => {
+                    if fused {
+                        s.kin.rebuild(self.radius, &s.rollers);
+                    }
+                    if !self.model.slip.rebuild_linear_response(&s.kin, drive, free_spin, &mut s.response) {
+                        return None;
+                    }
+                    let stats = linear_stats(&s.response, motions);
+                    (self.objective.of_stats(&stats), stats.infeasible, stats.min_transmission())
+                }
+            };
+            let contacts = if fused { &s.contacts } else { s.kin.contacts() };
             let violation = self.motion_violation(infeasible, transmission)
                 + self.geometric_violation(&s.rollers, |i| contacts[i].frame.normal);
             Some(penalised(objective?, violation))

@@ -104,7 +104,7 @@ mod travel;
 use nalgebra::{Matrix2, Matrix3x2, Vector2, Vector3};
 
 use crate::commands::Motions;
-use crate::model::LinearResponse;
+use crate::model::CircleResponse;
 use circle::{Trig2, axes_squared, circle_max};
 use mean::{EllipseLanes, mean_affine, slip_detail};
 pub use travel::travel_extrema;
@@ -195,68 +195,139 @@ where
         return None;
     }
     // First, so that its chain of square roots and a division overlaps the slips' work.
-    let (min_speed, max_speed, heading) = travel_extrema(travel, offset);
-    let (mut contacts, mut peak, mut sum, mut sum_sq) = (0usize, 0.0f64, 0.0, 0.0);
-    // Contacts without an odd harmonic (no spin) go through the AGM side by side.
-    let mut lanes = EllipseLanes::new();
+    let travel = travel_extrema(travel, offset);
+    let mut totals = Totals::new();
     for (a, b) in slips {
-        contacts += 1;
-        let t = Trig2::of_affine3(&a, &b);
-        sum_sq += t.c0;
+        totals.add(&a, &b);
+    }
+    Some(totals.finish(speed, travel))
+}
+
+/// The slips' peak, sums of means and mean squares over the contacts added; contacts
+/// without an odd harmonic (no spin) go through the [`EllipseLanes`] side by side.
+struct Totals {
+    contacts: usize,
+    peak: f64,
+    sum: f64,
+    sum_sq: f64,
+    lanes: EllipseLanes,
+}
+
+impl Totals {
+    fn new() -> Self {
+        Totals { contacts: 0, peak: 0.0, sum: 0.0, sum_sq: 0.0, lanes: EllipseLanes::new() }
+    }
+
+    /// Adds a contact whose slip is A u + b.
+    fn add(&mut self, a: &Matrix3x2<f64>, b: &Vector3<f64>) {
+        self.contacts += 1;
+        let t = Trig2::of_affine3(a, b);
+        self.sum_sq += t.c0;
         if t.c0 <= 0.0 {
-            continue;
+            return;
         }
         if t.a1 == 0.0 && t.b1 == 0.0 {
-            if lanes.push(&t, &a, &b) {
-                let (p, s) = lanes.flush();
-                peak = peak.max(p);
-                sum += s;
+            if self.lanes.push(&t, a, b) {
+                self.flush();
             }
         } else {
             let fmax = circle_max(&t).value;
-            peak = peak.max(fmax.sqrt());
-            sum += mean_affine(&a, &b, &t, fmax).value;
+            self.peak = self.peak.max(fmax.sqrt());
+            self.sum += mean_affine(a, b, &t, fmax).value;
         }
     }
-    if lanes.n > 0 {
-        let (p, s) = lanes.flush();
-        peak = peak.max(p);
-        sum += s;
+
+    /// Adds a contact whose slip (in its own tangent frame) is A u + b, A 2×2. Without b,
+    /// A u = α e^{iφ} + β e^{−iφ} with α = ((a11 + a22) + i(a21 − a12))/2,
+    /// β = ((a11 − a22) + i(a21 + a12))/2, the mean square is |α|² + |β|² and the ellipse
+    /// goes to the lanes as it is.
+    #[inline]
+    fn add_plane(&mut self, a: &Matrix2<f64>, b: &Vector2<f64>) {
+        if *b != Vector2::zeros() {
+            let rows = |i: usize| [a[(i, 0)], a[(i, 1)]];
+            let [x, y] = [rows(0), rows(1)];
+            let a3 = Matrix3x2::new(x[0], x[1], y[0], y[1], 0.0, 0.0);
+            return self.add(&a3, &Vector3::new(b.x, b.y, 0.0));
+        }
+        self.contacts += 1;
+        let (p, q, r, s) = (a[(0, 0)], a[(0, 1)], a[(1, 0)], a[(1, 1)]);
+        let (aa, bb) = (0.25 * ((p + s).powi(2) + (r - q).powi(2)), 0.25 * ((p - s).powi(2) + (r + q).powi(2)));
+        self.sum_sq += aa + bb;
+        if aa + bb > 0.0 && self.lanes.push_complex(aa, bb, (p * s - q * r).abs()) {
+            self.flush();
+        }
     }
-    let per_contact = 1.0 / contacts.max(1) as f64;
-    let (mean, rms) = (sum * per_contact, (sum_sq * per_contact).sqrt());
-    Some(ContinuousSummary::new(contacts, speed, [peak, mean, rms], (min_speed, max_speed), heading))
+
+    fn flush(&mut self) {
+        let (p, s) = self.lanes.flush();
+        self.peak = self.peak.max(p);
+        self.sum += s;
+    }
+
+    /// The summary at commanded speed |V| = `speed` with the travel's (min speed, max speed,
+    /// heading error).
+    fn finish(mut self, speed: f64, travel: (f64, f64, f64)) -> ContinuousSummary {
+        if self.lanes.n > 0 {
+            self.flush();
+        }
+        let per_contact = 1.0 / self.contacts.max(1) as f64;
+        let (mean, rms) = (self.sum * per_contact, (self.sum_sq * per_contact).sqrt());
+        let (min_speed, max_speed, heading) = travel;
+        ContinuousSummary::new(self.contacts, speed, [self.peak, mean, rms], (min_speed, max_speed), heading)
+    }
 }
 
-/// The slip maps (A_i, b_i) of the slipping contacts of `response` over the circle of headings
-/// at travel speed `speed` (m/s) and spin `spin` (rad/s; ignored under `spin: free`).
+/// The slip maps of the slipping contacts of `response` over the circle of headings at travel
+/// speed `speed` (m/s) and spin `spin` (rad/s; ignored under `spin: free`), each in its
+/// contact's tangent frame (drive, lateral): (d_i, l_i) = A_i u + b_i with
+/// A_i = (|V|/r) [g_d g_l]ᵀ R and b_i = Ω [g_d g_l]ᵀ z.
+pub fn plane_maps(
+    response: &CircleResponse,
+    speed: f64,
+    spin: f64,
+) -> impl Iterator<Item = (Matrix2<f64>, Vector2<f64>)> + '_ {
+    let k = speed / response.radius();
+    response.rows().iter().map(move |[d, l]| {
+        // [g_d g_l]ᵀ R u = [g_d g_l]ᵀ (−u_y, u_x, 0).
+        let a = Matrix2::new(d.y * k, d.x * -k, l.y * k, l.x * -k);
+        (a, Vector2::new(d.z, l.z) * spin)
+    })
+}
+
+/// [`plane_maps`] as 3×2 maps into ℝ³ (a third row of zeros), for [`continuous_summary`].
 pub fn slip_maps(
-    response: &LinearResponse,
+    response: &CircleResponse,
     speed: f64,
     spin: f64,
 ) -> impl Iterator<Item = (Matrix3x2<f64>, Vector3<f64>)> + '_ {
-    let k = speed / response.radius();
-    response.slipping().iter().map(move |&i| {
-        let s = response.slip_map(i);
-        // S R u = S (−u_y, u_x, 0): columns S e_y and −S e_x.
-        let a = Matrix3x2::from_columns(&[s.column(1) * k, s.column(0) * -k]);
-        (a, s.column(2) * spin)
+    plane_maps(response, speed, spin).map(|(a, b)| {
+        let a3 = Matrix3x2::new(a[(0, 0)], a[(0, 1)], a[(1, 0)], a[(1, 1)], 0.0, 0.0);
+        (a3, Vector3::new(b.x, b.y, 0.0))
     })
 }
 
 /// The travel map V = B u + c of `response` at travel speed `speed` and spin `spin`:
 /// B = |V| T M R, c = r Ω T M z with T (x, y, z) = (y, −x).
-pub fn travel_map(response: &LinearResponse, speed: f64, spin: f64) -> (Matrix2<f64>, Vector2<f64>) {
+pub fn travel_map(response: &CircleResponse, speed: f64, spin: f64) -> (Matrix2<f64>, Vector2<f64>) {
     let m = response.omega_map();
     let b = Matrix2::new(m[(1, 1)], -m[(1, 0)], -m[(0, 1)], m[(0, 0)]) * speed;
     let c = Vector2::new(m[(1, 2)], -m[(0, 2)]) * (response.radius() * spin);
     (b, c)
 }
 
-/// [`continuous_summary`] of a layout's linear response at one speed and spin.
-pub fn response_summary(response: &LinearResponse, speed: f64, spin: f64) -> Option<ContinuousSummary> {
+/// The summary over every heading of a layout's response at one speed and spin: what
+/// [`continuous_summary`] gives for [`slip_maps`] and [`travel_map`], from the 2×2 maps.
+pub fn response_summary(response: &CircleResponse, speed: f64, spin: f64) -> Option<ContinuousSummary> {
+    if !(speed > 0.0 && speed.is_finite()) {
+        return None;
+    }
     let (b, c) = travel_map(response, speed, spin);
-    continuous_summary(slip_maps(response, speed, spin), &b, &c, speed)
+    let travel = travel_extrema(&b, &c);
+    let mut totals = Totals::new();
+    for (a, b) in plane_maps(response, speed, spin) {
+        totals.add_plane(&a, &b);
+    }
+    Some(totals.finish(speed, travel))
 }
 
 /// Peak, mean and mean square of ‖A u + b‖ over the unit circle (see the module docs).
@@ -310,7 +381,7 @@ pub fn max_heading_error(travel: &Matrix2<f64>, offset: &Vector2<f64>) -> f64 {
 /// and extremes of the speeds and the heading error over every k. Under `spin: free` the spin
 /// asked for does not count (P z = 0), so one circle stands for all. `None` where the commands
 /// do not stand for the circle.
-pub fn over_every_heading(response: &LinearResponse, motions: &Motions) -> Option<ContinuousSummary> {
+pub fn over_every_heading(response: &CircleResponse, motions: &Motions) -> Option<ContinuousSummary> {
     let (speed, spins) = motions.circle_spins()?;
     let mut total = SpinCombination::default();
     for &(spin, n) in spins {

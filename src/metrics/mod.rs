@@ -12,7 +12,7 @@ use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 
 use crate::commands::{Motions, WantedMotion};
-use crate::model::{self, Kinematics, LinearResponse};
+use crate::model::{self, CircleResponse, DrivePolicy, Kinematics, LinearResponse};
 use crate::noslip::no_slip_dimension;
 
 /// Sums of slip samples ‖Π_i ζ_i‖ (or slip ratios): count, Σ s, Σ s², max s².
@@ -268,9 +268,16 @@ impl Summary {
 
     /// The summary of a linear response over wanted motions: over every heading where the
     /// commands stand for the circle ([`Summary::every_heading`]), else column-wise.
-    pub fn linear(kin: &Kinematics, response: &LinearResponse, motions: &Motions) -> Self {
-        Summary::every_heading(kin, response, motions)
-            .unwrap_or_else(|| Summary::new(kin, &lanes::linear_stats(response, motions)))
+    /// `drive` is the policy behind `response`, which is built only for the column-wise case.
+    pub fn linear(
+        kin: &Kinematics,
+        drive: DrivePolicy,
+        response: impl FnOnce() -> LinearResponse,
+        motions: &Motions,
+    ) -> Self {
+        let circle = || CircleResponse::new(kin, drive, motions.free_spin);
+        let every = motions.circle().and_then(|_| Summary::every_heading(kin, &circle(), motions));
+        every.unwrap_or_else(|| Summary::new(kin, &lanes::linear_stats(&response(), motions)))
     }
 
     /// Under `headings: all` with one speed > 0 ([`Motions::circle`]): every slip, speed and
@@ -279,7 +286,7 @@ impl Summary {
     /// counts the listed commands: none when ‖(M − I) P‖_F ‖ω_d‖ ≤ tol · |V|/r bounds every
     /// miss, else command by command ([`lanes::infeasible`]). `None` where the commands do not
     /// stand for the circle.
-    pub fn every_heading(kin: &Kinematics, response: &LinearResponse, motions: &Motions) -> Option<Self> {
+    pub fn every_heading(kin: &Kinematics, response: &CircleResponse, motions: &Motions) -> Option<Self> {
         let c = continuous::over_every_heading(response, motions)?;
         let infeasible = infeasible_over_circle(response, motions)?;
         Some(Summary::over_circle(kin, &c, infeasible, 0))
@@ -330,13 +337,16 @@ impl Summary {
 /// How many of the listed commands of a circle ([`Motions::circle`]) `response` cannot
 /// produce: none when ‖(M − I) P‖_F ‖ω_d‖ ≤ tol · |V|/r bounds every miss, else command by
 /// command ([`lanes::infeasible`]); 0 under `tangent`. `None` where the commands are not a circle.
-pub fn infeasible_over_circle(response: &LinearResponse, motions: &Motions) -> Option<usize> {
+pub fn infeasible_over_circle(response: &CircleResponse, motions: &Motions) -> Option<usize> {
     let (speed, spins) = motions.circle()?;
     let Some(miss) = response.miss_map() else { return Some(0) };
     let travel = speed / response.radius();
     let spin = if motions.free_spin { 0.0 } else { spins.iter().fold(0.0f64, |m, s| m.max(s.0.abs())) };
     let bound = miss.norm() * travel.hypot(spin);
-    Some(if bound <= 0.5 * model::FEASIBILITY_TOL * travel { 0 } else { lanes::infeasible(response, motions) })
+    if bound <= 0.5 * model::FEASIBILITY_TOL * travel {
+        return Some(0);
+    }
+    Some(motions.iter().filter(|m| response.miss(&m.omega(response.radius())).is_some()).count())
 }
 
 /// Where one contact's slip speed is smallest and largest over a heading sweep (paper §3).

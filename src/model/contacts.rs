@@ -5,7 +5,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::geometry::{ContactFrame, ContactKind, Roller};
+use crate::geometry::{ContactFrame, ContactKind, Roller, frames};
 
 impl ContactKind {
     /// True when friction acts along the roller's surface direction e_i, so that a roller
@@ -99,4 +99,17 @@ impl Contact {
     pub fn lateral_direction(&self) -> Option<Vector3<f64>> {
         self.has_lateral().then_some(self.frame.surface)
     }
+}
+
+/// The contacts of `rollers` on a sphere of radius `radius`, in order, with the frames of
+/// [`frames`].
+pub fn contacts_of(radius: f64, rollers: &[Roller]) -> impl Iterator<Item = Contact> + '_ {
+    rollers.iter().zip(frames(rollers)).map(move |(roller, f)| Contact::new(roller, f, radius))
+}
+
+/// D = Σ c_i η_i η_iᵀ over the driven contacts and E = Σ c_i e_i e_iᵀ over the constraint
+/// rollers (G / r² = D + E, docs/models.md, "Least squares"), summed in layout order.
+pub fn grams(contacts: &[Contact]) -> (Matrix3<f64>, Matrix3<f64>) {
+    let zero = Matrix3::zeros();
+    contacts.iter().fold((zero, zero), |(d, e), c| (d + c.drive_gram(), e + c.lateral_gram()))
 }

@@ -24,7 +24,7 @@ pub use contacts::Contact;
 pub use coulomb::Coulomb;
 pub use creep::{Creep, InvalidCreepSpeed};
 pub use least_squares::LeastSquares;
-pub use least_squares::{FEASIBILITY_TOL, Kinematics, LinearResponse};
+pub use least_squares::{CircleResponse, FEASIBILITY_TOL, Kinematics, LinearResponse};
 
 use crate::names::{Keyword, keywords};
 

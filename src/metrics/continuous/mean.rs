@@ -91,54 +91,69 @@ pub(super) fn ellipse_mean(a: f64, b: f64) -> f64 {
 /// Lanes of [`EllipseLanes`].
 pub(super) const LANES: usize = 8;
 
-/// Up to [`LANES`] contacts whose slip has no odd harmonic, so that their square roots and AGM
-/// steps run side by side: independent lanes that the processor overlaps and vectorises, where
-/// one contact alone is a chain of dependent square roots.
+/// Up to [`LANES`] contacts whose slip has no odd harmonic, so that their square roots and
+/// series run side by side: independent lanes that the processor overlaps and vectorises.
+/// Each holds its ellipse ‖A u‖ (semi-axes s1 ≥ s2) in the complex form of a 2×2 map,
+/// A u ≅ α e^{iφ} + β e^{−iφ}: |α|² = ((s1 + s2)/2)², |β|² = ((s1 − s2)/2)² and s1 s2.
 pub(super) struct EllipseLanes {
     pub(super) n: usize,
-    /// ½(‖A e_x‖² + ‖A e_y‖²), ½(‖A e_x‖² − ‖A e_y‖²), ⟨A e_x, A e_y⟩, ‖A e_x × A e_y‖², ‖b‖².
-    mid: [f64; LANES],
-    diff: [f64; LANES],
-    off: [f64; LANES],
-    cross: [f64; LANES],
-    bb: [f64; LANES],
+    /// |α|² ≥ |β|² and s1 s2 = |α|² − |β|² (= |det A| for a 2×2 A).
+    alpha: [f64; LANES],
+    beta: [f64; LANES],
+    product: [f64; LANES],
 }
 
 impl EllipseLanes {
     /// Empty lanes hold a circle of radius 1 (computed alongside, not counted).
     pub(super) fn new() -> Self {
-        let (one, zero) = ([1.0; LANES], [0.0; LANES]);
-        EllipseLanes { n: 0, mid: one, diff: zero, off: zero, cross: one, bb: zero }
+        EllipseLanes { n: 0, alpha: [1.0; LANES], beta: [0.0; LANES], product: [1.0; LANES] }
     }
 
-    /// Adds a contact (`t` = ‖A u + b‖² without odd harmonic); true when the lanes are full.
+    /// Adds the ellipse ‖A u + b‖, b ⟂ A, of a contact (`t` = ‖A u + b‖² without odd
+    /// harmonic, A 3×2); true when the lanes are full.
     #[inline]
     pub(super) fn push(&mut self, t: &Trig2, a: &Matrix3x2<f64>, b: &Vector3<f64>) -> bool {
-        let (l, bb) = (self.n, b.norm_squared());
-        (self.mid[l], self.diff[l], self.off[l]) = (t.c0 - bb, t.a2, t.b2);
-        self.cross[l] = a.column(0).cross(&a.column(1)).norm_squared();
-        self.bb[l] = bb;
+        let bb = b.norm_squared();
+        let cross = a.column(0).cross(&a.column(1)).norm_squared();
+        self.push_gram(t.c0 - bb, t.a2, t.b2, cross, bb)
+    }
+
+    /// Adds the ellipse with s_k² = λ_k + `bb` from the eigenvalues λ1 ≥ λ2 of AᵀA given as
+    /// `mid` = (λ1 + λ2)/2, the off-diagonal parts `diff`, `off` ((λ1 − λ2)/2 = √(diff² + off²))
+    /// and `cross` = λ1 λ2: s1² + s2² = 2 (mid + bb) and s1 s2 = √((λ1 + bb)(λ2 + bb)), so
+    /// |α|² = (s1 + s2)²/4 and |β|² = (s1 − s2)²/4 = (λ1 − λ2)² / (4 (s1 + s2)²) without
+    /// cancellation. True when the lanes are full.
+    #[inline]
+    pub(super) fn push_gram(&mut self, mid: f64, diff: f64, off: f64, cross: f64, bb: f64) -> bool {
+        let product = (cross + bb * (2.0 * mid + bb)).sqrt();
+        let sum_sq = 2.0 * (mid + bb + product);
+        self.push_complex(0.25 * sum_sq, (diff * diff + off * off) / sum_sq, product)
+    }
+
+    /// Adds the ellipse |α e^{iφ} + β e^{−iφ}| from |α|², |β|² (either order) and s1 s2 =
+    /// ||α|² − |β|²|; true when the lanes are full.
+    #[inline]
+    pub(super) fn push_complex(&mut self, aa: f64, bb: f64, product: f64) -> bool {
+        let l = self.n;
+        (self.alpha[l], self.beta[l], self.product[l]) = (aa.max(bb), aa.min(bb), product);
         self.n += 1;
         self.n == LANES
     }
 
-    /// The largest peak and the sum of the means over the contacts held; empties the lanes.
-    /// The mean by the Gauss–Kummer series (s1 + s2)/2 · Σ_n C(½, n)² hⁿ,
-    /// h = ((s1 − s2)/(s1 + s2))², for h ≤ [`KUMMER_H`] (s2 ≥ s1/5), truncated where the tail
-    /// C(½, N+1)² h^(N+1)/(1 − h) is below 1e-17; [`ellipse_mean`] for the others.
+    /// The largest peak s1 = |α| + |β| and the sum of the means over the contacts held;
+    /// empties the lanes. The mean by the Gauss–Kummer series (s1 + s2)/2 · Σ_n C(½, n)² hⁿ
+    /// = |α| Σ_n C(½, n)² hⁿ, h = ((s1 − s2)/(s1 + s2))² = |β|²/|α|², for h ≤ [`KUMMER_H`]
+    /// (s2 ≥ s1/5), truncated where the tail C(½, N+1)² h^(N+1)/(1 − h) is below 1e-17;
+    /// [`ellipse_mean`] for the others.
     pub(super) fn flush(&mut self) -> (f64, f64) {
         let n = self.n;
         // Pairs of lanes: the vector width without AVX.
         let m = n.next_multiple_of(2).min(LANES);
-        let (mut half_sum, mut h, mut peak_sq) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        let (mut root, mut h, mut peak) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
         for l in 0..m {
-            // s1² + s2² = 2 (mid + ‖b‖²) and s1 s2 = √((λ1 + ‖b‖²)(λ2 + ‖b‖²)), λ1 λ2 = cross.
-            let (mid, bb) = (self.mid[l], self.bb[l]);
-            let p = 2.0 * (mid + bb);
-            let g = 2.0 * (self.cross[l] + bb * (2.0 * mid + bb)).sqrt();
-            h[l] = (p - g) / (p + g);
-            half_sum[l] = 0.5 * (p + g).sqrt();
-            peak_sq[l] = mid + bb + norm2(self.diff[l], self.off[l]);
+            root[l] = self.alpha[l].sqrt();
+            peak[l] = root[l] + self.beta[l].sqrt();
+            h[l] = self.beta[l] / self.alpha[l];
         }
         let hmax = h[..n].iter().copied().filter(|&x| x <= KUMMER_H).fold(0.0, f64::max);
         let terms = KUMMER_TERMS.iter().find(|(limit, _)| hmax <= *limit).map_or(0, |t| t.1);
@@ -160,20 +175,14 @@ impl EllipseLanes {
             }
             acc[base..base + 4].copy_from_slice(&a);
         }
-        let (mut peak, mut sum) = (0.0f64, 0.0);
+        let (mut top, mut sum) = (0.0f64, 0.0);
         for l in 0..n {
-            let s1 = peak_sq[l].sqrt();
-            peak = peak.max(s1);
-            sum += if h[l] <= KUMMER_H {
-                half_sum[l] * acc[l]
-            } else {
-                let bottom = (self.cross[l] / (peak_sq[l] - self.bb[l]).max(f64::MIN_POSITIVE)).min(peak_sq[l]);
-                ellipse_mean(s1, (bottom + self.bb[l]).sqrt())
-            };
+            top = top.max(peak[l]);
+            sum += if h[l] <= KUMMER_H { root[l] * acc[l] } else { ellipse_mean(peak[l], self.product[l] / peak[l]) };
         }
         // Lanes past `n` keep finite values from before: computed alongside, never counted.
         self.n = 0;
-        (peak, sum)
+        (top, sum)
     }
 }
 

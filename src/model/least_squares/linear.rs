@@ -74,7 +74,14 @@ impl LinearResponse {
             (self.omega, self.target, self.miss) = (omega, Matrix3::identity(), miss);
             return;
         }
-        let target = spin_choice(kin, &self.slips, miss.as_ref());
+        let slip_z = || {
+            let col = |s: &Matrix3<f64>, k: usize| s * Vector3::ith(k, 1.0);
+            let sum = |j: usize| -> f64 {
+                self.slips.iter().zip(kin.contacts()).map(|(s, c)| c.weight * col(s, 2).dot(&col(s, j))).sum()
+            };
+            [sum(0), sum(1), sum(2)]
+        };
+        let target = spin_choice(miss.as_ref(), slip_z, spin_scale(kin.radius(), kin.contacts()));
         self.speeds.iter_mut().for_each(|h| *h = target.transpose() * *h);
         self.slips.iter_mut().for_each(|s| *s *= target);
         self.omega = omega * target;
@@ -92,9 +99,7 @@ impl LinearResponse {
     /// when that is more than [`FEASIBILITY_TOL`] of it; `None` when feasible or `tangent`.
     #[inline]
     pub fn miss(&self, omega_d: &Vector3<f64>) -> Option<Vector3<f64>> {
-        let miss = self.miss.as_ref()? * omega_d;
-        let scale = self.target(omega_d).norm();
-        (miss.norm() > FEASIBILITY_TOL * scale.max(f64::MIN_POSITIVE)).then_some(miss)
+        miss_of(self.miss.as_ref()?, omega_d, &self.target(omega_d))
     }
 
     /// Writes v = H ω_d into `speeds` and Π_i ζ_i = S_i ω_d into `slips`; returns ω = M ω_d.
@@ -146,25 +151,40 @@ impl LinearResponse {
 
 /// P for `spin: free`: ω_z = γ · (ω_x, ω_y) from the travel part of ω_d. Under `exact` with
 /// spin it cannot choose (the miss depends on ω_z), γ makes the miss least; otherwise γ
-/// minimises Σ c_i ‖S_i ω_d‖² over ω_z.
-fn spin_choice(kin: &Kinematics, slips: &[Matrix3<f64>], miss: Option<&Matrix3<f64>>) -> Matrix3<f64> {
+/// minimises Σ c_i ‖S_i ω_d‖² over ω_z, from `slip_z` = (Σ c_i ⟨S_i z, S_i x⟩,
+/// Σ c_i ⟨S_i z, S_i y⟩, Σ c_i ‖S_i z‖²). Where the slips do not depend on the spin beyond
+/// rounding, Σ c_i ‖S_i z‖² ≤ [`SPIN_NOISE`] · `scale` (`scale` = Σ c_i r² over the driven
+/// contacts: ‖S_i z‖ ~ r), γ = 0: any spin slips alike, and a ratio of rounding errors
+/// would pick one at random.
+pub(super) fn spin_choice(miss: Option<&Matrix3<f64>>, slip_z: impl FnOnce() -> [f64; 3], scale: f64) -> Matrix3<f64> {
     let z = Vector3::z();
-    let gamma = |num: &dyn Fn(usize) -> f64, den: f64| -> [f64; 2] {
-        if den > 0.0 { [-num(0) / den, -num(1) / den] } else { [0.0, 0.0] }
+    let gamma = |num: [f64; 2], den: f64| -> [f64; 2] {
+        if den > SPIN_NOISE * scale { [-num[0] / den, -num[1] / den] } else { [0.0, 0.0] }
     };
     let g = match miss.filter(|f| (*f * z).norm() > FEASIBILITY_TOL) {
         Some(f) => {
             let fz = f * z;
-            gamma(&|j| fz.dot(&(f * Vector3::ith(j, 1.0))), fz.norm_squared())
+            gamma([0, 1].map(|j| fz.dot(&(f * Vector3::ith(j, 1.0)))), fz.norm_squared())
         }
         None => {
-            let weighted = |j: usize| -> f64 {
-                let col = |s: &Matrix3<f64>, k: usize| s * Vector3::ith(k, 1.0);
-                slips.iter().zip(kin.contacts()).map(|(s, c)| c.weight * col(s, 2).dot(&col(s, j))).sum()
-            };
-            let den: f64 = slips.iter().zip(kin.contacts()).map(|(s, c)| c.weight * (s * z).norm_squared()).sum();
-            gamma(&weighted, den)
+            let [x, y, zz] = slip_z();
+            gamma([x, y], zz)
         }
     };
     Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, g[0], g[1], 0.0)
+}
+
+/// Σ c_i ‖S_i z‖² below this fraction of Σ c_i r² is rounding (‖S_i z‖ ≤ 1e-10 r).
+pub(super) const SPIN_NOISE: f64 = 1e-20;
+
+/// Σ c_i r² over the driven `contacts` on a sphere of radius `r`: the scale of Σ c_i ‖S_i z‖².
+pub(super) fn spin_scale(r: f64, contacts: &[Contact]) -> f64 {
+    contacts.iter().filter(|c| c.is_driven()).map(|c| c.weight * r * r).sum()
+}
+
+/// (M − I) P ω_d when its norm is more than [`FEASIBILITY_TOL`] of ‖P ω_d‖ = ‖`target`‖.
+#[inline]
+pub(super) fn miss_of(miss: &Matrix3<f64>, omega_d: &Vector3<f64>, target: &Vector3<f64>) -> Option<Vector3<f64>> {
+    let miss = miss * omega_d;
+    (miss.norm() > FEASIBILITY_TOL * target.norm().max(f64::MIN_POSITIVE)).then_some(miss)
 }

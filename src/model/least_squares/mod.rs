@@ -7,15 +7,18 @@
 //! The exact inverse is v_i = −r⟨η_i, (I + D⁺E) ω_d⟩ (docs/models.md, "Drive policies"), and
 //! under either drive policy every speed, ω and slip is linear in ω_d ([`LinearResponse`]).
 
+mod circle;
 mod linear;
 
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
+pub use circle::CircleResponse;
 pub use linear::{FEASIBILITY_TOL, LinearResponse};
 
+use super::contacts::{contacts_of, grams};
 use super::{Contact, DrivePolicy, Forward, Hold, Infeasibility, SlipLaw, SolveFailure};
-use crate::geometry::{Layout, Roller, frames};
+use crate::geometry::{Layout, Roller};
 use crate::inline::{Directions, PerContact, Rows};
 use crate::linalg::{self, Svd, gram_pseudo_inverse_of, well_conditioned};
 
@@ -75,10 +78,8 @@ impl Kinematics {
         let Kinematics { contacts, columns, undetermined, gram, drive_gram, lateral_gram, stacked, .. } = self;
         self.radius = r;
         contacts.clear();
-        contacts.extend(rollers.iter().zip(frames(rollers)).map(|(roller, f)| Contact::new(roller, f, r)));
-        let zero = Matrix3::zeros();
-        (*drive_gram, *lateral_gram) =
-            contacts.iter().fold((zero, zero), |(d, e), c| (d + c.drive_gram(), e + c.lateral_gram()));
+        contacts.extend(contacts_of(r, rollers));
+        (*drive_gram, *lateral_gram) = grams(contacts);
         *gram = *drive_gram + *lateral_gram;
         columns.clear();
         undetermined.clear();
@@ -237,36 +238,51 @@ impl Kinematics {
 
     /// [`Kinematics::speed_rows`] written into `rows` (cleared first).
     pub fn speed_rows_into(&self, drive: DrivePolicy, rows: &mut Vec<Vector3<f64>>) {
-        let r = self.radius;
-        let correction = match drive {
-            DrivePolicy::Tangent => Matrix3::zeros(),
-            DrivePolicy::Exact => self.exact_correction(),
-        };
-        let row = |c: &Contact| match () {
-            _ if !c.is_driven() => Vector3::zeros(),
-            _ if c.weight == 0.0 => -c.frame.axis * r,
-            _ => -(c.frame.axis + correction * c.frame.axis) * r,
-        };
+        let correction = self.correction(drive);
         rows.clear();
-        rows.extend(self.contacts.iter().map(row));
+        rows.extend(self.contacts.iter().map(|c| speed_row(c, &correction, self.radius)));
+    }
+
+    /// The policy's correction of the tangent speeds: E D⁺ under `exact`, 0 under `tangent`.
+    fn correction(&self, drive: DrivePolicy) -> Matrix3<f64> {
+        match drive {
+            DrivePolicy::Tangent => Matrix3::zeros(),
+            DrivePolicy::Exact => exact_correction(&self.contacts, &self.drive_gram, &self.lateral_gram).0,
+        }
     }
 
     /// The `tangent` speeds v_i = −r⟨η_i, ω_d⟩ for one rotation (0 for supports).
     pub fn tangent_speeds(&self, omega_d: &Vector3<f64>) -> Vec<f64> {
         self.speed_rows(DrivePolicy::Tangent).iter().map(|h| h.dot(omega_d)).collect()
     }
+}
 
-    /// E D⁺ (symmetric factors, so (D⁺E)ᵀ) with D = Σ c_i η_i η_iᵀ (driven contacts) and
-    /// E = Σ c_i e_i e_iᵀ (rollers): the change of the tangent speeds that makes the drive
-    /// torques balance the lateral friction of the rollers at ω = ω_d. D⁺ is the closed-form
-    /// inverse where D is well conditioned, else it comes from the stack of rows √c_i η_iᵀ
-    /// under the library's rank rule.
-    fn exact_correction(&self) -> Matrix3<f64> {
-        let svd = || {
-            let drive = self.contacts.iter().filter(|c| c.is_driven()).map(|c| c.frame.axis * c.weight.sqrt());
-            Svd::of_rows(&drive.collect::<Rows>())
-        };
-        self.lateral_gram * gram_pseudo_inverse_of(&self.drive_gram, svd).0
+/// E D⁺ (symmetric factors, so (D⁺E)ᵀ) with D = Σ c_i η_i η_iᵀ (driven contacts) and
+/// E = Σ c_i e_i e_iᵀ (rollers) ([`grams`] of `contacts`): the change of the tangent speeds
+/// that makes the drive torques balance the lateral friction of the rollers at ω = ω_d. D⁺
+/// is the closed-form inverse where D is well conditioned, else it comes from the stack of
+/// rows √c_i η_iᵀ under the library's rank rule. Also says whether D⁺ = D⁻¹ (no null space).
+fn exact_correction(
+    contacts: &[Contact],
+    drive_gram: &Matrix3<f64>,
+    lateral_gram: &Matrix3<f64>,
+) -> (Matrix3<f64>, bool) {
+    let svd = || {
+        let drive = contacts.iter().filter(|c| c.is_driven()).map(|c| c.frame.axis * c.weight.sqrt());
+        Svd::of_rows(&drive.collect::<Rows>())
+    };
+    let (inverse, null) = gram_pseudo_inverse_of(drive_gram, svd);
+    (lateral_gram * inverse, null.is_empty())
+}
+
+/// Row h_i of the linear policy v = H ω_d with the policy's correction C (0 for `tangent`,
+/// E D⁺ for `exact`): −r (I + C) η_i, −r η_i for a contact of weight 0, 0 for a support.
+#[inline]
+fn speed_row(c: &Contact, correction: &Matrix3<f64>, r: f64) -> Vector3<f64> {
+    match () {
+        _ if !c.is_driven() => Vector3::zeros(),
+        _ if c.weight == 0.0 => -c.frame.axis * r,
+        _ => -(c.frame.axis + correction * c.frame.axis) * r,
     }
 }
 

@@ -1,0 +1,228 @@
+//! What the summary over every heading needs of the linear response (docs/models.md, "Every
+//! heading at once"), built straight from K's ingredients without the 3×3 slip maps S_i.
+//!
+//! The slip of a driven contact lies in its tangent plane, spanned by the orthonormal e_i
+//! (drive) and η_i (lateral), with ω = M ω_d and v_i = h_iᵀ ω_d:
+//!
+//!   d_i = ⟨e_i, ω × q_i⟩ − v_i = −r⟨η_i, M ω_d⟩ − h_iᵀ ω_d,   l_i = ⟨η_i, ω × q_i⟩ = r⟨e_i, M ω_d⟩
+//!
+//! (q̂ × e = −η, q̂ × η = e), so ‖Π_i ζ_i‖ = ‖(d_i, l_i)‖ with the rows g_d = −r Mᵀη_i − h_i and
+//! g_l = r Mᵀe_i (0 for an omniwheel): two vectors per contact instead of a 3×3 map. Under
+//! `exact` with D of rank 3, M = K H = G⁺ D (I + D⁻¹E) = G⁻¹(D + E) = I exactly, so
+//! g_d = r E D⁻¹ η_i (0 at weight 0) and g_l = r e_i, and nothing of K is needed; this is
+//! taken where D is provably well conditioned, so that M as computed from K would be I to
+//! rounding too.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::linear::{miss_of, spin_choice, spin_scale};
+use super::{Contact, Kinematics, exact_correction, speed_row};
+use crate::linalg::well_conditioned;
+use crate::model::DrivePolicy;
+use crate::model::contacts::grams;
+
+/// The linear response of a layout restricted to the slips' rows and ω's map (see the module
+/// docs); rebuilt in place without heap allocation once it has held as many contacts.
+#[derive(Debug, Clone)]
+pub struct CircleResponse {
+    radius: f64,
+    /// (g_d, g_l) of each slipping contact (not a support), P folded in: d_i = ⟨g_d, ω_d⟩,
+    /// l_i = ⟨g_l, ω_d⟩.
+    rows: Vec<[Vector3<f64>; 2]>,
+    /// M P: ω = M P ω_d.
+    omega: Matrix3<f64>,
+    /// P (the identity unless the spin is free).
+    target: Matrix3<f64>,
+    free_spin: bool,
+    /// (M − I) P under `exact`.
+    miss: Option<Matrix3<f64>>,
+}
+
+impl CircleResponse {
+    /// The rows and M of `kin` under `drive`, with the spin chosen as
+    /// [`super::LinearResponse::new`] chooses it under `free_spin`.
+    pub fn new(kin: &Kinematics, drive: DrivePolicy, free_spin: bool) -> Self {
+        let mut response = CircleResponse {
+            radius: kin.radius(),
+            rows: Vec::new(),
+            omega: Matrix3::identity(),
+            target: Matrix3::identity(),
+            free_spin,
+            miss: None,
+        };
+        response.rebuild(kin, drive, free_spin);
+        response
+    }
+
+    /// Makes this [`CircleResponse::new`]`(kin, drive, free_spin)` in place: by
+    /// [`CircleResponse::rebuild_exact`] under `exact` where D is regular, else from K.
+    pub fn rebuild(&mut self, kin: &Kinematics, drive: DrivePolicy, free_spin: bool) {
+        if drive == DrivePolicy::Exact && self.rebuild_exact(kin.radius(), kin.contacts(), free_spin) {
+            return;
+        }
+        let r = kin.radius();
+        let correction = kin.correction(drive);
+        let rows = || kin.contacts().iter().map(|c| speed_row(c, &correction, r));
+        let omega = kin.columns().iter().zip(rows()).fold(Matrix3::zeros(), |m, (k, h)| m + k * h.transpose());
+        let mt = omega.transpose() * r;
+        let slip = kin.contacts().iter().zip(rows()).filter(|(c, _)| c.is_driven()).map(|(c, h)| {
+            let lateral = if c.has_lateral() { mt * c.frame.surface } else { Vector3::zeros() };
+            [-(mt * c.frame.axis) - h, lateral]
+        });
+        self.rows.clear();
+        self.rows.extend(slip);
+        let miss = (drive == DrivePolicy::Exact).then(|| omega - Matrix3::identity());
+        self.finish(r, kin.contacts(), omega, miss, free_spin);
+    }
+
+    /// The response under `exact` of the contacts `contacts` on a sphere of radius `radius`,
+    /// without K, where D is provably well conditioned ([`well_conditioned`]: M = I, see the
+    /// module docs, and the speeds as computed reach ω_d to rounding); false, leaving this
+    /// response undefined, otherwise (then [`CircleResponse::rebuild`] takes M = K H as
+    /// computed, whose miss shows when the speeds cannot reach ω_d in floating point).
+    pub fn rebuild_exact(&mut self, radius: f64, contacts: &[Contact], free_spin: bool) -> bool {
+        let (drive_gram, lateral_gram) = grams(contacts);
+        if !well_conditioned(&drive_gram) {
+            return false;
+        }
+        let (correction, regular) = exact_correction(contacts, &drive_gram, &lateral_gram);
+        if !regular {
+            return false;
+        }
+        let r = radius;
+        // g_d = r C η_i (C = E D⁻¹; 0 at weight 0), g_l = r e_i.
+        let rows = contacts.iter().filter(|c| c.is_driven()).map(|c| {
+            let drive = if c.weight == 0.0 { Vector3::zeros() } else { correction * c.frame.axis * r };
+            [drive, if c.has_lateral() { c.frame.surface * r } else { Vector3::zeros() }]
+        });
+        self.rows.clear();
+        self.rows.extend(rows);
+        self.finish(r, contacts, Matrix3::identity(), Some(Matrix3::zeros()), free_spin);
+        true
+    }
+
+    /// Stores M and the miss with the spin chosen under `free_spin` folded in.
+    fn finish(
+        &mut self,
+        r: f64,
+        contacts: &[Contact],
+        omega: Matrix3<f64>,
+        miss: Option<Matrix3<f64>>,
+        free_spin: bool,
+    ) {
+        self.radius = r;
+        self.free_spin = free_spin;
+        if !free_spin {
+            (self.omega, self.target, self.miss) = (omega, Matrix3::identity(), miss);
+            return;
+        }
+        let weights = || contacts.iter().filter(|c| c.is_driven()).map(|c| c.weight);
+        let slip_z = || {
+            let sum = |j: usize| -> f64 {
+                self.rows.iter().zip(weights()).map(|(g, w)| w * (g[0].z * g[0][j] + g[1].z * g[1][j])).sum()
+            };
+            [sum(0), sum(1), sum(2)]
+        };
+        let target = spin_choice(miss.as_ref(), slip_z, spin_scale(r, contacts));
+        // ⟨g, P ω_d⟩ = ⟨Pᵀ g, ω_d⟩.
+        self.rows.iter_mut().flatten().for_each(|g| *g = target.transpose() * *g);
+        self.omega = omega * target;
+        self.target = target;
+        self.miss = miss.map(|m| m * target);
+    }
+
+    /// Sphere radius r (m).
+    #[inline]
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// (g_d, g_l) of each slipping contact: its drive and lateral slip are ⟨g_d, ω_d⟩ and
+    /// ⟨g_l, ω_d⟩ (g_l = 0 for an omniwheel).
+    #[inline]
+    pub fn rows(&self) -> &[[Vector3<f64>; 2]] {
+        &self.rows
+    }
+
+    /// M P: ω = M P ω_d.
+    #[inline]
+    pub fn omega_map(&self) -> &Matrix3<f64> {
+        &self.omega
+    }
+
+    /// (M − I) P under `exact`; `None` under `tangent`.
+    #[inline]
+    pub fn miss_map(&self) -> Option<&Matrix3<f64>> {
+        self.miss.as_ref()
+    }
+
+    /// [`super::LinearResponse::miss`]: the miss ‖(M − I) P ω_d‖ when it is more than
+    /// [`super::FEASIBILITY_TOL`] of ‖P ω_d‖; `None` when feasible or `tangent`.
+    #[inline]
+    pub fn miss(&self, omega_d: &Vector3<f64>) -> Option<Vector3<f64>> {
+        let target = if self.free_spin { self.target * omega_d } else { *omega_d };
+        miss_of(self.miss.as_ref()?, omega_d, &target)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{ContactKind, Roller};
+    use crate::model::LinearResponse;
+    use rand::rngs::StdRng;
+    use rand::{Rng, SeedableRng};
+
+    /// The rows give each contact's slip S_i P ω_d as e_i d_i + η_i l_i, and M P and
+    /// (M − I) P are those of the linear response, on random layouts of every kind (weights 0
+    /// included, D singular when every axis is level), both policies, with and without free spin.
+    #[test]
+    fn the_rows_are_the_linear_responses_slips() {
+        let mut rng = StdRng::seed_from_u64(13);
+        for case in 0..400 {
+            let n = rng.random_range(1..=8);
+            let level = case % 5 == 0;
+            let rollers: Vec<Roller> = (0..n)
+                .map(|_| {
+                    let kind = [ContactKind::Roller, ContactKind::Roller, ContactKind::Omni, ContactKind::Support]
+                        [rng.random_range(0..4)];
+                    let tilt = if level { 0.0 } else { rng.random_range(-1.2..1.2) };
+                    let weight = if rng.random_range(0..8) == 0 { 0.0 } else { rng.random_range(0.2..2.0) };
+                    Roller::new(rng.random_range(0.0..6.3), rng.random_range(-1.2..1.2), tilt)
+                        .with_kind(kind)
+                        .with_weight(weight)
+                })
+                .collect();
+            let kin = Kinematics::of_rollers(0.1, &rollers);
+            for drive in [DrivePolicy::Tangent, DrivePolicy::Exact] {
+                // The free spin is ill-posed where no slip depends on it (Σ c_i ‖S_i z‖ ≈ 0).
+                let fixed = LinearResponse::new(&kin, drive, false);
+                let weighted = |m: &dyn Fn(&Matrix3<f64>) -> f64| -> f64 {
+                    kin.contacts().iter().enumerate().map(|(i, c)| c.weight * m(fixed.slip_map(i))).sum()
+                };
+                let scale = weighted(&|s| s.norm_squared()) + 0.01 * n as f64;
+                let spin_matters = weighted(&|s| (s * Vector3::z()).norm_squared()) > 1e-6 * scale;
+                for free_spin in [false, true].into_iter().filter(|&f| !f || spin_matters) {
+                    let linear = LinearResponse::new(&kin, drive, free_spin);
+                    let circle = CircleResponse::new(&kin, drive, free_spin);
+                    let label = format!("case {case}, {drive:?}, free spin {free_spin}");
+                    let close = |a: &Matrix3<f64>, b: &Matrix3<f64>| (a - b).norm() <= 1e-9 * (1.0 + a.norm());
+                    assert!(close(linear.omega_map(), circle.omega_map()), "{label}");
+                    assert_eq!(linear.miss_map().is_some(), circle.miss_map().is_some(), "{label}");
+                    if let (Some(a), Some(b)) = (linear.miss_map(), circle.miss_map()) {
+                        assert!(close(a, b), "{label}");
+                    }
+                    assert_eq!(linear.slipping().len(), circle.rows().len(), "{label}");
+                    let omega_d = Vector3::new(rng.random_range(-9.0..9.0), rng.random_range(-9.0..9.0), 2.0);
+                    for (&i, [d, l]) in linear.slipping().iter().zip(circle.rows()) {
+                        let f = &kin.contacts()[i].frame;
+                        let want = linear.slip_map(i) * omega_d;
+                        let got = f.surface * d.dot(&omega_d) + f.axis * l.dot(&omega_d);
+                        let scale = 1.0 + linear.slip_map(i).norm() * omega_d.norm();
+                        assert!((want - got).norm() <= 1e-9 * scale, "{label}, contact {i}: {want:?} vs {got:?}");
+                    }
+                }
+            }
+        }
+    }
+}
