@@ -266,7 +266,7 @@ impl Totals {
 
     /// The summary at commanded speed |V| = `speed` with the travel's (min speed, max speed,
     /// heading error).
-    fn finish(mut self, speed: f64, travel: (f64, f64, f64)) -> ContinuousSummary {
+    fn finish(&mut self, speed: f64, travel: (f64, f64, f64)) -> ContinuousSummary {
         if self.lanes.n > 0 {
             self.flush();
         }

@@ -82,18 +82,6 @@ impl Contact {
         }
     }
 
-    /// c_i η_i η_iᵀ for a driven contact (the drive slip −r⟨η, ω⟩ − v squared), else 0.
-    pub fn drive_gram(&self) -> Matrix3<f64> {
-        let eta = &self.frame.axis;
-        if self.is_driven() { eta * eta.transpose() * self.weight } else { Matrix3::zeros() }
-    }
-
-    /// c_i e_i e_iᵀ for a constraint roller (the lateral slip r⟨e, ω⟩ squared), else 0.
-    pub fn lateral_gram(&self) -> Matrix3<f64> {
-        let e = &self.frame.surface;
-        if self.has_lateral() { e * e.transpose() * self.weight } else { Matrix3::zeros() }
-    }
-
     /// The direction e_i of the lateral slip row r⟨e_i, ω⟩, for a constraint roller.
     #[inline]
     pub fn lateral_direction(&self) -> Option<Vector3<f64>> {
@@ -109,7 +97,21 @@ pub fn contacts_of(radius: f64, rollers: &[Roller]) -> impl Iterator<Item = Cont
 
 /// D = Σ c_i η_i η_iᵀ over the driven contacts and E = Σ c_i e_i e_iᵀ over the constraint
 /// rollers (G / r² = D + E, docs/models.md, "Least squares"), summed in layout order.
+/// Each is symmetric: only its six entries are summed, each term (v_j v_k) c_i.
 pub fn grams(contacts: &[Contact]) -> (Matrix3<f64>, Matrix3<f64>) {
-    let zero = Matrix3::zeros();
-    contacts.iter().fold((zero, zero), |(d, e), c| (d + c.drive_gram(), e + c.lateral_gram()))
+    let add = |acc: &mut [f64; 6], v: &Vector3<f64>, w: f64| {
+        let terms = [v.x * v.x, v.x * v.y, v.x * v.z, v.y * v.y, v.y * v.z, v.z * v.z];
+        acc.iter_mut().zip(terms).for_each(|(a, t)| *a += t * w);
+    };
+    let (mut d, mut e) = ([0.0; 6], [0.0; 6]);
+    for c in contacts {
+        if c.is_driven() {
+            add(&mut d, &c.frame.axis, c.weight);
+        }
+        if c.has_lateral() {
+            add(&mut e, &c.frame.surface, c.weight);
+        }
+    }
+    let full = |g: [f64; 6]| Matrix3::new(g[0], g[1], g[2], g[1], g[3], g[4], g[2], g[4], g[5]);
+    (full(d), full(e))
 }

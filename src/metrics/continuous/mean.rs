@@ -97,16 +97,19 @@ pub(super) const LANES: usize = 8;
 /// A u ≅ α e^{iφ} + β e^{−iφ}: |α|² = ((s1 + s2)/2)², |β|² = ((s1 − s2)/2)² and s1 s2.
 pub(super) struct EllipseLanes {
     pub(super) n: usize,
-    /// |α|² ≥ |β|² and s1 s2 = |α|² − |β|² (= |det A| for a 2×2 A).
+    /// |α| ≥ |β| (taken as each contact comes, so that its square roots overlap the next
+    /// contact's work), h = |β|²/|α|² and s1 s2 = |α|² − |β|² (= |det A| for a 2×2 A).
     alpha: [f64; LANES],
     beta: [f64; LANES],
+    h: [f64; LANES],
     product: [f64; LANES],
 }
 
 impl EllipseLanes {
     /// Empty lanes hold a circle of radius 1 (computed alongside, not counted).
     pub(super) fn new() -> Self {
-        EllipseLanes { n: 0, alpha: [1.0; LANES], beta: [0.0; LANES], product: [1.0; LANES] }
+        let (one, zero) = ([1.0; LANES], [0.0; LANES]);
+        EllipseLanes { n: 0, alpha: one, beta: zero, h: zero, product: one }
     }
 
     /// Adds the ellipse ‖A u + b‖, b ⟂ A, of a contact (`t` = ‖A u + b‖² without odd
@@ -135,7 +138,9 @@ impl EllipseLanes {
     #[inline]
     pub(super) fn push_complex(&mut self, aa: f64, bb: f64, product: f64) -> bool {
         let l = self.n;
-        (self.alpha[l], self.beta[l], self.product[l]) = (aa.max(bb), aa.min(bb), product);
+        let (big, small) = (aa.max(bb), aa.min(bb));
+        (self.alpha[l], self.beta[l]) = (big.sqrt(), small.sqrt());
+        (self.h[l], self.product[l]) = (small / big, product);
         self.n += 1;
         self.n == LANES
     }
@@ -147,14 +152,7 @@ impl EllipseLanes {
     /// [`ellipse_mean`] for the others.
     pub(super) fn flush(&mut self) -> (f64, f64) {
         let n = self.n;
-        // Pairs of lanes: the vector width without AVX.
-        let m = n.next_multiple_of(2).min(LANES);
-        let (mut root, mut h, mut peak) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-        for l in 0..m {
-            root[l] = self.alpha[l].sqrt();
-            peak[l] = root[l] + self.beta[l].sqrt();
-            h[l] = self.beta[l] / self.alpha[l];
-        }
+        let h = &self.h;
         let hmax = h[..n].iter().copied().filter(|&x| x <= KUMMER_H).fold(0.0, f64::max);
         let terms = KUMMER_TERMS.iter().find(|(limit, _)| hmax <= *limit).map_or(0, |t| t.1);
         // Horner in h⁴ over quads (c_4k + c_4k+1 h) + (c_4k+2 + c_4k+3 h) h², four lanes at a
@@ -177,8 +175,9 @@ impl EllipseLanes {
         }
         let (mut top, mut sum) = (0.0f64, 0.0);
         for l in 0..n {
-            top = top.max(peak[l]);
-            sum += if h[l] <= KUMMER_H { root[l] * acc[l] } else { ellipse_mean(peak[l], self.product[l] / peak[l]) };
+            let peak = self.alpha[l] + self.beta[l];
+            top = top.max(peak);
+            sum += if h[l] <= KUMMER_H { self.alpha[l] * acc[l] } else { ellipse_mean(peak, self.product[l] / peak) };
         }
         // Lanes past `n` keep finite values from before: computed alongside, never counted.
         self.n = 0;
