@@ -16,7 +16,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::linear::{miss_of, spin_choice, spin_scale};
-use super::{Contact, Kinematics, exact_correction, speed_row};
+use super::{Contact, Kinematics, speed_row};
 use crate::linalg::well_conditioned;
 use crate::model::DrivePolicy;
 use crate::model::contacts::grams;
@@ -82,13 +82,10 @@ impl CircleResponse {
     /// computed, whose miss shows when the speeds cannot reach ω_d in floating point).
     pub fn rebuild_exact(&mut self, radius: f64, contacts: &[Contact], free_spin: bool) -> bool {
         let (drive_gram, lateral_gram) = grams(contacts);
-        if !well_conditioned(&drive_gram) {
-            return false;
-        }
-        let (correction, regular) = exact_correction(contacts, &drive_gram, &lateral_gram);
-        if !regular {
-            return false;
-        }
+        // The closed-form branch of the exact correction E D⁺ (`exact_correction` in K's module).
+        let inverse = well_conditioned(&drive_gram).then(|| drive_gram.try_inverse()).flatten();
+        let Some(inverse) = inverse else { return false };
+        let correction = lateral_gram * inverse;
         let r = radius;
         // g_d = r C η_i (C = E D⁻¹; 0 at weight 0), g_l = r e_i.
         let rows = contacts.iter().filter(|c| c.is_driven()).map(|c| {
