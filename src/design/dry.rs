@@ -45,7 +45,7 @@ const APART: f64 = 0.1;
 
 /// What a searcher's costs remember from one position to the next: the headings (rad) where
 /// its last full periods under dry friction took their peak slip, the last one and the last
-/// one before it at least [`APART`] from it along the period (a layout near a symmetric one
+/// one before it at least 0.1 rad from it along the period (a layout near a symmetric one
 /// has two maxima of nearly equal height, and its peak moves between them); and whether its
 /// last period failed (the cost then came from sampling, which the probe does not bound, so
 /// the next cost is taken in full).

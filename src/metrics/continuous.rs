@@ -5,7 +5,8 @@
 //!
 //! At one travel speed |V| > 0 and spin Ω, heading φ asks for ω_d(φ) = (|V|/r) R u + Ω z with
 //! u = (cos φ, sin φ) and R u = (−u_y, u_x, 0). Under least squares with a linear drive policy
-//! everything is linear in ω_d ([`LinearResponse`]), so over the circle of headings
+//! everything is linear in ω_d ([`LinearResponse`](crate::model::LinearResponse)), so over
+//! the circle of headings
 //!
 //! - the frictional slip of contact i is affine in u: Π_i ζ_i(φ) = A_i u + b_i with
 //!   A_i = (|V|/r) S_i R (3×2) and b_i = Ω S_i z;
