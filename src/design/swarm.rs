@@ -48,18 +48,8 @@ pub struct SwarmBest {
     pub cost: f64,
 }
 
-/// A uniform draw between 0 and `d` (`d` itself where it is 0), as argmin draws the pulls.
-fn towards(rng: &mut StdRng, d: f64) -> f64 {
-    if d == 0.0 {
-        0.0
-    } else if d > 0.0 {
-        rng.random_range(0.0..d)
-    } else {
-        rng.random_range(d..0.0)
-    }
-}
-
-/// A uniform draw in the range (a point of a degenerate one).
+/// A uniform draw in the range, taken in either order (a point of a degenerate one), as
+/// argmin draws positions, velocities and the pulls (between 0 and a difference).
 fn within(rng: &mut StdRng, (lo, hi): (f64, f64)) -> f64 {
     if lo == hi {
         lo
@@ -140,8 +130,8 @@ fn start<M: Default + Send>(
 /// One particle's move towards its own best and the swarm's best `global` (module docs).
 fn step<M>(p: &mut Particle<M>, global: &[f64], bounds: &[(f64, f64)], rng: &mut StdRng) {
     let (w, c) = (inertia(), pull());
-    let own: Vec<f64> = p.best_position.iter().zip(&p.position).map(|(b, x)| towards(rng, b - x) * c).collect();
-    let social: Vec<f64> = global.iter().zip(&p.position).map(|(g, x)| towards(rng, g - x) * c).collect();
+    let own: Vec<f64> = p.best_position.iter().zip(&p.position).map(|(b, x)| within(rng, (0.0, b - x)) * c).collect();
+    let social: Vec<f64> = global.iter().zip(&p.position).map(|(g, x)| within(rng, (0.0, g - x)) * c).collect();
     for (k, x) in p.position.iter_mut().enumerate() {
         let v = p.velocity[k] * w + own[k] + social[k];
         p.velocity[k] = v;

@@ -15,7 +15,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::linear::{miss_of, spin_choice, spin_scale};
+use super::linear::{fold_spin, miss_of, spin_scale};
 use super::{Contact, Kinematics, speed_row};
 use crate::linalg::well_conditioned;
 use crate::model::DrivePolicy;
@@ -62,15 +62,21 @@ impl CircleResponse {
         }
         let r = kin.radius();
         let correction = kin.correction(drive);
-        let rows = || kin.contacts().iter().map(|c| speed_row(c, &correction, r));
-        let omega = kin.columns().iter().zip(rows()).fold(Matrix3::zeros(), |m, (k, h)| m + k * h.transpose());
-        let mt = omega.transpose() * r;
-        let slip = kin.contacts().iter().zip(rows()).filter(|(c, _)| c.is_driven()).map(|(c, h)| {
-            let lateral = if c.has_lateral() { mt * c.frame.surface } else { Vector3::zeros() };
-            [-(mt * c.frame.axis) - h, lateral]
-        });
+        // Each driven contact's speed row h once, kept in its drive slot until M is known
+        // (supports have h = 0 and add nothing to M).
         self.rows.clear();
-        self.rows.extend(slip);
+        let mut omega = Matrix3::zeros();
+        for (c, k) in kin.contacts().iter().zip(kin.columns()).filter(|(c, _)| c.is_driven()) {
+            let h = speed_row(c, &correction, r);
+            omega += k * h.transpose();
+            self.rows.push([h, Vector3::zeros()]);
+        }
+        let mt = omega.transpose() * r;
+        let driven = kin.contacts().iter().filter(|c| c.is_driven());
+        for (g, c) in self.rows.iter_mut().zip(driven) {
+            let lateral = if c.has_lateral() { mt * c.frame.surface } else { Vector3::zeros() };
+            *g = [-(mt * c.frame.axis) - g[0], lateral];
+        }
         let miss = (drive == DrivePolicy::Exact).then(|| omega - Matrix3::identity());
         self.finish(r, kin.contacts(), omega, miss, free_spin);
     }
@@ -109,10 +115,6 @@ impl CircleResponse {
     ) {
         self.radius = r;
         self.free_spin = free_spin;
-        if !free_spin {
-            (self.omega, self.target, self.miss) = (omega, Matrix3::identity(), miss);
-            return;
-        }
         let weights = || contacts.iter().filter(|c| c.is_driven()).map(|c| c.weight);
         let slip_z = || {
             let sum = |j: usize| -> f64 {
@@ -120,12 +122,12 @@ impl CircleResponse {
             };
             [sum(0), sum(1), sum(2)]
         };
-        let target = spin_choice(miss.as_ref(), slip_z, spin_scale(r, contacts));
-        // ⟨g, P ω_d⟩ = ⟨Pᵀ g, ω_d⟩.
-        self.rows.iter_mut().flatten().for_each(|g| *g = target.transpose() * *g);
-        self.omega = omega * target;
-        self.target = target;
-        self.miss = miss.map(|m| m * target);
+        (self.omega, self.target, self.miss) = fold_spin(omega, miss, free_spin, slip_z, spin_scale(r, contacts));
+        if free_spin {
+            // ⟨g, P ω_d⟩ = ⟨Pᵀ g, ω_d⟩.
+            let target = self.target;
+            self.rows.iter_mut().flatten().for_each(|g| *g = target.transpose() * *g);
+        }
     }
 
     /// Sphere radius r (m).

@@ -70,10 +70,6 @@ impl LinearResponse {
         let miss = (drive == DrivePolicy::Exact).then(|| omega - Matrix3::identity());
         self.radius = r;
         self.free_spin = free_spin;
-        if !free_spin {
-            (self.omega, self.target, self.miss) = (omega, Matrix3::identity(), miss);
-            return;
-        }
         let slip_z = || {
             let col = |s: &Matrix3<f64>, k: usize| s * Vector3::ith(k, 1.0);
             let sum = |j: usize| -> f64 {
@@ -81,12 +77,13 @@ impl LinearResponse {
             };
             [sum(0), sum(1), sum(2)]
         };
-        let target = spin_choice(miss.as_ref(), slip_z, spin_scale(kin.radius(), kin.contacts()));
-        self.speeds.iter_mut().for_each(|h| *h = target.transpose() * *h);
-        self.slips.iter_mut().for_each(|s| *s *= target);
-        self.omega = omega * target;
-        self.target = target;
-        self.miss = miss.map(|m| m * target);
+        let folded = fold_spin(omega, miss, free_spin, slip_z, spin_scale(r, kin.contacts()));
+        (self.omega, self.target, self.miss) = folded;
+        if free_spin {
+            let target = self.target;
+            self.speeds.iter_mut().for_each(|h| *h = target.transpose() * *h);
+            self.slips.iter_mut().for_each(|s| *s *= target);
+        }
     }
 
     /// The rotation aimed at for a wanted ω_d: ω_d itself, or with the chosen spin.
@@ -172,6 +169,22 @@ pub(super) fn spin_choice(miss: Option<&Matrix3<f64>>, slip_z: impl FnOnce() -> 
         }
     };
     Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, g[0], g[1], 0.0)
+}
+
+/// (M P, P, (M − I) P): M and the miss `miss` with the spin choice P of [`spin_choice`]
+/// folded in under `free_spin` (`slip_z` and `scale` as there), P = I otherwise.
+pub(super) fn fold_spin(
+    omega: Matrix3<f64>,
+    miss: Option<Matrix3<f64>>,
+    free_spin: bool,
+    slip_z: impl FnOnce() -> [f64; 3],
+    scale: f64,
+) -> (Matrix3<f64>, Matrix3<f64>, Option<Matrix3<f64>>) {
+    if !free_spin {
+        return (omega, Matrix3::identity(), miss);
+    }
+    let target = spin_choice(miss.as_ref(), slip_z, scale);
+    (omega * target, target, miss.map(|m| m * target))
 }
 
 /// Σ c_i ‖S_i z‖² below this fraction of Σ c_i r² is rounding (‖S_i z‖ ≤ 1e-10 r).
