@@ -1,5 +1,6 @@
 //! The summary over every heading under dry friction (`metrics::dry_circle`), against the
-//! warm-started 360-heading sweep it replaces under `headings: all`: Pattern IV tilted 10°
+//! warm-started 360-heading sweep it replaces under `headings: all`, and the peak and least
+//! speed alone (`dry_circle::peak`, the design search's cost under `peak-slip`): Pattern IV tilted 10°
 //! (azimuths 30°, 150°, 270°, elevation 30°), `tangent` drive, 1 m/s, no spin.
 
 use std::hint::black_box;
@@ -28,6 +29,11 @@ fn coulomb_circle(c: &mut Criterion) {
     });
     c.bench_function("coulomb continuous summary, 3 rollers, over a third of the circle", |b| {
         b.iter(|| dry_circle::over_arc(black_box(&kin), false, 1.0, 0.0, 0.0, std::f64::consts::TAU / 3.0).unwrap())
+    });
+    c.bench_function("coulomb peak and least speed alone, 3 rollers, over a third of the circle", |b| {
+        b.iter(|| {
+            dry_circle::peak::over_arc(black_box(&kin), false, 1.0, 0.0, 0.0, std::f64::consts::TAU / 3.0).unwrap()
+        })
     });
     c.bench_function("coulomb continuous: 360 sampled headings, 3 rollers (warm-started sweep)", |b| {
         b.iter(|| summarize(black_box(&kin), &sampled, model).unwrap())

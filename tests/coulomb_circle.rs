@@ -251,6 +251,79 @@ fn random_layouts_match_dense_sampled_sweeps() {
     );
 }
 
+/// Below this fraction of |V| the least speed of [`dry_circle::peak`] may miss a dip between
+/// its samples (its documented limit: a ball that nearly stops), by at most
+/// [`STOPPED_MISS`] |V| (the worst of 400 random layouts: 0.008).
+const NEARLY_STOPPED: f64 = 0.2;
+const STOPPED_MISS: f64 = 0.01;
+
+/// The peak slip and the least speed alone (`dry_circle::peak`, the design search's cost
+/// under `peak-slip`, without the quadrature's samples) against dense sampled sweeps on
+/// random layouts of 1-8 contacts: the peak at least every sample and within 1e-7 of the
+/// refined best sample, like the full summary's; the least speed at most every sample, and
+/// within 1e-7 of the refined least one, wherever it is above [`NEARLY_STOPPED`] |V| (below,
+/// within [`STOPPED_MISS`] |V| of it).
+#[test]
+fn the_peak_alone_matches_dense_sampled_sweeps() {
+    let mut rng = StdRng::seed_from_u64(61);
+    let (mut nearly_stopped, mut solves) = (0, (0, 0));
+    for case in 0..3 * LAYOUTS {
+        let layout = random_layout(&mut rng);
+        let kin = Kinematics::new(&layout);
+        let spin = if case % 2 == 0 { 0.0 } else { rng.random_range(-6.0..6.0) };
+        let label = format!("layout {case} ({} contacts, spin {spin:.3})", layout.len());
+        let peak =
+            dry_circle::peak::over_arc(&kin, false, 1.0, spin, 0.0, TAU).unwrap_or_else(|e| panic!("{label}: {e}"));
+        let full = dry_circle::over_arc(&kin, false, 1.0, spin, 0.0, TAU).unwrap_or_else(|e| panic!("{label}: {e}"));
+        solves = (solves.0 + peak.solves, solves.1 + full.solves);
+        let samples = sweep(&kin, spin, SAMPLES / 10);
+        let slips = |s: &Sample| s.slips.iter().copied().fold(0.0, f64::max);
+        for s in &samples {
+            assert!(
+                peak.peak_slip >= slips(s) - slack(s),
+                "{label}: peak {} below a sample {}",
+                peak.peak_slip,
+                slips(s)
+            );
+        }
+        let refined = refined_max(&kin, spin, &samples, slips);
+        assert!(
+            (peak.peak_slip - refined).abs() <= 1e-7,
+            "{label}: peak {} vs refined samples {refined}",
+            peak.peak_slip
+        );
+        let least = -refined_max(&kin, spin, &samples, |s| -s.speed);
+        if least < NEARLY_STOPPED {
+            nearly_stopped += 1;
+            assert!(
+                peak.min_speed <= least + STOPPED_MISS,
+                "{label}: least speed {} vs refined samples {least}",
+                peak.min_speed
+            );
+            continue;
+        }
+        for s in &samples {
+            assert!(
+                peak.min_speed <= s.speed + slack(s),
+                "{label}: least speed {} above a sample {}",
+                peak.min_speed,
+                s.speed
+            );
+        }
+        assert!(
+            (peak.min_speed - least).abs() <= 1e-7,
+            "{label}: least speed {} vs refined samples {least}",
+            peak.min_speed
+        );
+    }
+    eprintln!(
+        "{} layouts, {nearly_stopped} nearly stopped; solves: peak alone {}, full summary {}",
+        3 * LAYOUTS,
+        solves.0,
+        solves.1
+    );
+}
+
 /// Pattern IV tilted 10° (azimuths 30/150/270, elevation 30).
 fn tilted_pattern_iv() -> Layout {
     Layout::symmetric(0.1, 3, Roller::new(30f64.to_radians(), 30f64.to_radians(), 10f64.to_radians()))

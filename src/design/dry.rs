@@ -1,6 +1,8 @@
 //! The search's cost under dry friction over every heading (`coulomb`, `tangent`,
 //! `headings: all`; docs/models.md, "Design optimisation"): one continuous period of the
-//! circle ([`dry_circle::over_period`], 100-180 certified solves), with an early stop.
+//! circle, with an early stop. Under `peak-slip` the period gives the peak slip and least
+//! speed alone ([`peak::over_period`], about 32 certified solves on the shipped dry holder),
+//! under the other objectives every metric ([`dry_circle::over_period`], about 82).
 //!
 //! A particle of the swarm keeps a new position only if its cost beats the particle's best
 //! ([`super::swarm`]), so a cost that provably cannot need not be finished. A few headings
@@ -24,15 +26,18 @@
 //! over sticking from another) has moved by more than one probe can follow.
 //!
 //! [`dry_circle::over_period`]: crate::metrics::dry_circle::over_period
+//! [`peak::over_period`]: crate::metrics::dry_circle::peak::over_period
 //! [`dry_circle::probe`]: crate::metrics::dry_circle::probe
 
+use nalgebra::Vector3;
 use smallvec::SmallVec;
 
-use super::{Design, INFEASIBLE, Objective, Template};
+use super::{Design, INFEASIBLE, Objective, Template, penalised};
 use crate::commands::{CommandSet, Motions};
 use crate::geometry::Layout;
+use crate::inline::PerContact;
 use crate::metrics::Summary;
-use crate::metrics::dry_circle::{Probe, over_period, probe};
+use crate::metrics::dry_circle::{DryPeak, Probe, over_period, peak, probe};
 use crate::model::Kinematics;
 
 /// The solver's noise in the probe's values, in units of |V|: the bound is moved by this
@@ -93,12 +98,30 @@ impl Design {
         {
             return Some(bound);
         }
+        let period = std::f64::consts::TAU / fold.max(1) as f64;
+        if self.objective == Objective::PeakSlip {
+            let peak = peak::over_period(&kin, motions, fold).and_then(Result::ok);
+            memo.failed = peak.is_none();
+            let peak = peak?;
+            memo.keep(peak.peak_heading, period);
+            return Some(self.cost_of_peak(&layout, &peak));
+        }
         let circle = over_period(&kin, motions, fold).and_then(Result::ok);
         memo.failed = circle.is_none();
         let circle = circle?;
-        memo.keep(circle.peak_heading, std::f64::consts::TAU / fold.max(1) as f64);
+        memo.keep(circle.peak_heading, period);
         let summary = Summary::of_dry_circle(&kin, &circle);
         Some(self.score(layout, Some(summary)).cost())
+    }
+
+    /// The `peak-slip` cost from the peak slip and least speed alone: what [`Design::score`]
+    /// makes of a summary with these metrics (objective peak / |V|, the transmission
+    /// constraint on the least speed, the geometric constraints), bit for bit.
+    fn cost_of_peak(&self, layout: &Layout, peak: &DryPeak) -> f64 {
+        let normals: PerContact<Vector3<f64>> = layout.rollers.iter().map(|r| r.frame().normal).collect();
+        let violation = self.motion_violation(0, Some(peak.min_transmission()))
+            + self.geometric_violation(&layout.rollers, |i| normals[i]);
+        penalised(peak.peak_slip_ratio().unwrap_or(peak.peak_slip), violation)
     }
 
     /// The lower bound of the module docs from the remembered peak headings, stopping at the

@@ -48,10 +48,12 @@
 //!    the quadratic through the three samples nearest the end (error about |f‴| d³, d ≲ 4e-5
 //!    rad), and every local maximum of the samples of a piece (grid, breakpoint and quadrature
 //!    headings, about 20 per piece, denser towards its ends) whose parabola through it and
-//!    its neighbours predicts a gain that, taken 4 times, could beat the best so far, refined
-//!    by Brent's method inside its bracket to 1e-9 rad in φ (value error ~ f″ · 1e-18). A gain
-//!    below 1e-11 of the unit (|V|, or π for the angle) is the solver's noise and is not
-//!    refined.
+//!    its neighbours predicts a gain that, taken 4 times, could beat the best so far, or
+//!    whose kink predicts one that could (the lines through the two samples on either side,
+//!    extended to where they meet: a maximum at a kink rises above its samples by up to 4/3
+//!    of what the parabola predicts), refined by Brent's method inside its bracket to 1e-9
+//!    rad in φ (value error ~ f″ · 1e-18). A gain below 1e-11 of the unit (|V|, or π for the
+//!    angle) is the solver's noise and is not refined.
 //!
 //! # What is guaranteed, and what is assumed
 //!
@@ -76,6 +78,7 @@
 
 mod extrema;
 mod locate;
+pub mod peak;
 mod pieces;
 mod probe;
 mod quadrature;
@@ -86,7 +89,9 @@ use crate::metrics::continuous::{ContinuousSummary, SpinCombination};
 use crate::model::{DrivePolicy, Kinematics, LinearResponse, SolveFailure};
 use extrema::Objective;
 pub use locate::BREAK_TOL;
+pub use peak::DryPeak;
 pub use pieces::{CELLS_PER_TURN, QUAD_TOL};
+use pieces::{Integral, Piece};
 pub use probe::{Probe, probe};
 use track::Track;
 
@@ -181,59 +186,15 @@ pub fn over_arc(
     from: f64,
     span: f64,
 ) -> Result<DryArc, DryCircleFailure> {
-    let turn = std::f64::consts::TAU;
-    let usable = speed > 0.0 && speed.is_finite() && span > 0.0 && span <= turn * (1.0 + 1e-15) && from.is_finite();
-    if !usable || !spin.is_finite() {
-        return Err(DryCircleFailure::NoInterval { speed, span });
-    }
-    let response = LinearResponse::new(kin, DrivePolicy::Tangent, free_spin);
-    let spin = if free_spin { 0.0 } else { spin };
-    let mut track = Track::new(kin, &response, speed, spin).ok_or(DryCircleFailure::TooManyContacts(kin.len()))?;
-    let mut changes = Vec::new();
-    let pieces = pieces::grid(&mut track, from, span, &mut changes)?;
-    let ends_clean = pieces.first().is_some_and(|p| track.samples[p.left].phi == from)
-        && pieces.last().is_some_and(|p| track.samples[p.right].phi == from + span);
+    let Followed { mut track, pieces, order, integral, mut changes, mut kinks, ends_clean } =
+        follow(kin, free_spin, speed, spin, from, span, Quadrature::Integrals)?;
+    let integral = integral.unwrap_or_default();
     let m = track.driven.len();
-    let grid = track.samples.len() as f64;
-    let sizes = track.samples.iter().fold((0.0, 0.0), |(s, q), x| (s + x.sum, q + x.sum_sq));
-    // The integrals' sizes for the tolerance, at least the solver's noise (its answers are
-    // certified to 1e-12 of the speeds) over the interval.
-    let noise = pieces::NOISE * speed * m as f64 * span;
-    let scale = ((sizes.0 / grid * span).max(noise), (sizes.1 / grid * span).max(noise * speed));
-    let tolerance = pieces::Tolerance::new(span, scale);
-    let mut done = pieces::integrate(&mut track, pieces, tolerance, &mut changes)?;
-    // Pieces shorter than the samples' spacing where a contact sticks briefly, and kinks where
-    // a slip passes zero: cut and integrated anew until none is found.
-    let pieces_of = |done: &[(pieces::Piece, pieces::Integral)]| done.iter().map(|d| d.0).collect::<Vec<_>>();
-    let mut pieces = pieces_of(&done);
-    let mut order = extrema::ordered(&track, &pieces);
-    let mut kinks = Vec::new();
-    for _ in 0..MAX_HIDDEN {
-        let (p, parts) = match extrema::hidden(&mut track, &pieces, &order, speed)? {
-            None => break,
-            Some(extrema::Hidden::Set(p, node)) => (p, pieces::split(&mut track, &pieces[p], node, &mut changes)?),
-            Some(extrema::Hidden::Kink(p, node)) => {
-                kinks.push(track.samples[node].phi);
-                (p, pieces::at_kink(&track, &pieces[p], node))
-            }
-        };
-        let redone = pieces::integrate(&mut track, parts, tolerance, &mut changes)?;
-        done.splice(p..=p, redone);
-        pieces = pieces_of(&done);
-        order = extrema::ordered(&track, &pieces);
-    }
-    let integral = done.iter().fold(pieces::Integral::default(), |t, (_, i)| pieces::Integral {
-        sum: t.sum + i.sum,
-        sum_sq: t.sum_sq + i.sum_sq,
-        error: t.error + i.error,
-        error_sq: t.error_sq + i.error_sq,
-    });
     let slips: Vec<Objective> = track.driven.iter().map(|&k| Objective::Slip(k)).collect();
     let (peak, peak_heading) =
         if m > 0 { extrema::maximum(&mut track, &pieces, &order, &slips, speed)? } else { (0.0, from) };
     let max_speed = extrema::maximum(&mut track, &pieces, &order, &[Objective::Speed], speed)?.0;
-    // A speed that vanishes at a kink extrapolates to just below 0 there.
-    let min_speed = (-extrema::maximum(&mut track, &pieces, &order, &[Objective::Slowness], speed)?.0).max(0.0);
+    let min_speed = least_speed(&mut track, &pieces, &order, speed)?;
     let pi = std::f64::consts::PI;
     let heading = extrema::maximum(&mut track, &pieces, &order, &[Objective::Heading], pi)?.0;
     let per = 1.0 / (m.max(1) as f64 * span);
@@ -263,6 +224,109 @@ pub fn over_arc(
         fallbacks: track.fallbacks(),
         ends_clean,
     })
+}
+
+/// The least travel speed over the pieces: minus the maximum of −‖V‖ (a speed that vanishes
+/// at a kink extrapolates to just below 0 there, and counts as 0).
+fn least_speed(track: &mut Track, pieces: &[Piece], order: &[Vec<usize>], speed: f64) -> Result<f64, DryCircleFailure> {
+    Ok((-extrema::maximum(track, pieces, order, &[Objective::Slowness], speed)?.0).max(0.0))
+}
+
+/// Whether [`follow`] integrates Σ_j s_j and Σ_j s_j² over its pieces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Quadrature {
+    /// The Gauss–Kronrod panels of the mean and RMS, whose nodes also check every piece's
+    /// sticking set (steps 3 of the module docs).
+    Integrals,
+    /// No integrals: the grid's and the breakpoints' samples alone (what the peak and the
+    /// speed extrema need, [`peak::over_arc`]).
+    None,
+}
+
+/// The equilibrium followed over an interval, cut into its pieces: the samples, the pieces
+/// with their kept samples in order, the integrals (under [`Quadrature::Integrals`]), the
+/// breakpoints and kinks found, and whether both ends were solved cleanly.
+struct Followed<'a> {
+    track: Track<'a>,
+    pieces: Vec<Piece>,
+    order: Vec<Vec<usize>>,
+    integral: Option<Integral>,
+    changes: Vec<locate::Change>,
+    kinks: Vec<f64>,
+    ends_clean: bool,
+}
+
+/// Steps 1-3 of the module docs over [from, from + span): the grid and its breakpoints, the
+/// integrals per piece (under [`Quadrature::Integrals`]), then the pieces hidden between
+/// samples and the kinks, cut out (and integrated) until none is found.
+fn follow(
+    kin: &Kinematics,
+    free_spin: bool,
+    speed: f64,
+    spin: f64,
+    from: f64,
+    span: f64,
+    quadrature: Quadrature,
+) -> Result<Followed<'_>, DryCircleFailure> {
+    let turn = std::f64::consts::TAU;
+    let usable = speed > 0.0 && speed.is_finite() && span > 0.0 && span <= turn * (1.0 + 1e-15) && from.is_finite();
+    if !usable || !spin.is_finite() {
+        return Err(DryCircleFailure::NoInterval { speed, span });
+    }
+    let response = LinearResponse::new(kin, DrivePolicy::Tangent, free_spin);
+    let spin = if free_spin { 0.0 } else { spin };
+    let mut track = Track::new(kin, &response, speed, spin).ok_or(DryCircleFailure::TooManyContacts(kin.len()))?;
+    let mut changes = Vec::new();
+    let pieces = pieces::grid(&mut track, from, span, &mut changes)?;
+    let ends_clean = pieces.first().is_some_and(|p| track.samples[p.left].phi == from)
+        && pieces.last().is_some_and(|p| track.samples[p.right].phi == from + span);
+    let tolerance = (quadrature == Quadrature::Integrals).then(|| tolerance(&track, speed, span));
+    let integrate = |track: &mut Track, pieces: Vec<Piece>, changes: &mut Vec<locate::Change>| match tolerance {
+        Some(t) => pieces::integrate(track, pieces, t, changes),
+        None => Ok(pieces.into_iter().map(|p| (p, Integral::default())).collect()),
+    };
+    let mut done = integrate(&mut track, pieces, &mut changes)?;
+    // Pieces shorter than the samples' spacing where a contact sticks briefly, and kinks where
+    // a slip passes zero: cut and integrated anew until none is found.
+    let pieces_of = |done: &[(Piece, Integral)]| done.iter().map(|d| d.0).collect::<Vec<_>>();
+    let mut pieces = pieces_of(&done);
+    let mut order = extrema::ordered(&track, &pieces);
+    let mut kinks = Vec::new();
+    for _ in 0..MAX_HIDDEN {
+        let (p, parts) = match extrema::hidden(&mut track, &pieces, &order, speed)? {
+            None => break,
+            Some(extrema::Hidden::Set(p, node)) => (p, pieces::split(&mut track, &pieces[p], node, &mut changes)?),
+            Some(extrema::Hidden::Kink(p, node)) => {
+                kinks.push(track.samples[node].phi);
+                (p, pieces::at_kink(&track, &pieces[p], node))
+            }
+        };
+        let redone = integrate(&mut track, parts, &mut changes)?;
+        done.splice(p..=p, redone);
+        pieces = pieces_of(&done);
+        order = extrema::ordered(&track, &pieces);
+    }
+    let integral = tolerance.map(|_| {
+        done.iter().fold(Integral::default(), |t, (_, i)| Integral {
+            sum: t.sum + i.sum,
+            sum_sq: t.sum_sq + i.sum_sq,
+            error: t.error + i.error,
+            error_sq: t.error_sq + i.error_sq,
+        })
+    });
+    Ok(Followed { track, pieces, order, integral, changes, kinks, ends_clean })
+}
+
+/// The quadrature's tolerance over an interval of length `span` from the grid's samples: the
+/// integrals' sizes, at least the solver's noise (its answers are certified to 1e-12 of the
+/// speeds) over the interval.
+fn tolerance(track: &Track, speed: f64, span: f64) -> pieces::Tolerance {
+    let m = track.driven.len();
+    let grid = track.samples.len() as f64;
+    let sizes = track.samples.iter().fold((0.0, 0.0), |(s, q), x| (s + x.sum, q + x.sum_sq));
+    let noise = pieces::NOISE * speed * m as f64 * span;
+    let scale = ((sizes.0 / grid * span).max(noise), (sizes.1 / grid * span).max(noise * speed));
+    pieces::Tolerance::new(span, scale)
 }
 
 /// The metrics of a command set that stands for the whole circle ([`Motions::circle`]: one
@@ -315,12 +379,23 @@ const PERIOD_STARTS: [f64; 4] = [0.382, 0.618, 0.236, 0.0];
 /// on (0.618, 0.236, then 0 cells). Where no start is clean, the first answer found counts
 /// (else the last failure).
 pub fn over_period(kin: &Kinematics, motions: &Motions, fold: usize) -> Option<Result<DryCircle, DryCircleFailure>> {
+    periods(fold, |from, span| over_motions_arc(kin, motions, from, span), |c| c.arcs.iter().all(|(_, a)| a.ends_clean))
+}
+
+/// The first of the periods [φ0, φ0 + 2π/`fold`) at the starts of [`PERIOD_STARTS`] whose
+/// answer of `over` is `clean`; else the first answer (else the last failure); `None` where
+/// `over` says the commands are not a circle.
+fn periods<T>(
+    fold: usize,
+    mut over: impl FnMut(f64, f64) -> Option<Result<T, DryCircleFailure>>,
+    clean: impl Fn(&T) -> bool,
+) -> Option<Result<T, DryCircleFailure>> {
     let span = std::f64::consts::TAU / fold.max(1) as f64;
     let cell = std::f64::consts::TAU / CELLS_PER_TURN as f64;
     let (mut first, mut failure) = (None, None);
     for offset in PERIOD_STARTS {
-        match over_motions_arc(kin, motions, offset * cell, span)? {
-            Ok(c) if c.arcs.iter().all(|(_, a)| a.ends_clean) => return Some(Ok(c)),
+        match over(offset * cell, span)? {
+            Ok(c) if clean(&c) => return Some(Ok(c)),
             Ok(c) => first = first.or(Some(c)),
             Err(e) => failure = Some(e),
         }

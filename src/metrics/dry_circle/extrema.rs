@@ -63,8 +63,9 @@ impl Objective {
     }
 }
 
-/// A local maximum of the samples on one piece: its bracket [lo, hi] ∋ x, the sampled value
-/// and the gain its parabola predicts.
+/// A local maximum of the samples on one piece: its bracket [lo, hi] ∋ x, the sampled value,
+/// the gain its parabola predicts (0 where the parabola's vertex is not inside the bracket
+/// above the sample) and the gain of a kink ([`kink_gain`]).
 #[derive(Debug, Clone, Copy)]
 struct Candidate {
     objective: Objective,
@@ -74,6 +75,15 @@ struct Candidate {
     hi: (f64, f64),
     value: f64,
     gain: f64,
+    kink: f64,
+}
+
+impl Candidate {
+    /// How far above its sampled value the maximum may lie: [`GAIN_MARGIN`] times the
+    /// parabola's gain, or the kink's gain where that is more.
+    fn reach(&self) -> f64 {
+        (GAIN_MARGIN * self.gain).max(self.kink)
+    }
 }
 
 /// The kept samples of each piece (clean, with its set, within its interval: a cone-program
@@ -136,13 +146,13 @@ pub(super) fn maximum(
             local_maxima(track, piece.set, kept, o, &mut candidates);
         }
     }
-    let bound = |c: &Candidate| c.value + GAIN_MARGIN * c.gain;
+    let bound = |c: &Candidate| c.value + c.reach();
     candidates.sort_by(|p, q| bound(q).total_cmp(&bound(p)));
     for c in &candidates {
         if bound(c) < best.0 {
             break;
         }
-        if c.gain <= FLAT * scale {
+        if c.reach() <= GAIN_MARGIN * FLAT * scale {
             continue;
         }
         let (o, set) = (c.objective, c.set);
@@ -162,6 +172,8 @@ fn raise(best: &mut (f64, f64), value: f64, at: f64) {
 /// The local maxima of objective `o` over the kept samples of one piece, with their brackets.
 /// At a piece's end the parabola through the three end samples decides: a vertex inside the
 /// end cell is a candidate, one beyond the end leaves the end sample as the maximum there.
+/// Inside, a sample above both neighbours is a candidate where its parabola or the kink
+/// through the samples two either side ([`kink_gain`]) predicts a gain.
 fn local_maxima(track: &Track, set: u64, kept: &[usize], o: Objective, out: &mut Vec<Candidate>) {
     let n = kept.len();
     if n < 3 {
@@ -182,10 +194,11 @@ fn local_maxima(track: &Track, set: u64, kept: &[usize], o: Objective, out: &mut
             continue;
         };
         let (a, b) = (point(lo), point(hi));
-        if xv <= a.0 || xv >= b.0 || fv <= v {
-            continue;
+        let kink = if k >= 2 && k + 2 < n { kink_gain([point(k - 2), a, (x, v), b, point(k + 2)]) } else { 0.0 };
+        let gain = if xv <= a.0 || xv >= b.0 || fv <= v { 0.0 } else { fv - v };
+        if gain > 0.0 || kink > 0.0 {
+            out.push(Candidate { objective: o, set, lo: a, x, hi: b, value: v, gain, kink });
         }
-        out.push(Candidate { objective: o, set, lo: a, x, hi: b, value: v, gain: fv - v });
     }
 }
 
@@ -213,6 +226,26 @@ fn end_values(track: &Track, piece: &Piece, kept: &[usize], o: Objective) -> (f6
     let left = end(piece.a, [point(0), point(1), point(2)]);
     let right = end(piece.b, [point(n - 1), point(n - 2), point(n - 3)]);
     if right > left { (right, piece.b) } else { (left, piece.a) }
+}
+
+/// The gain at a kink of five samples p0..p4 (x increasing) about a local maximum p2: the
+/// lines through p0, p1 and through p3, p4, extended to where they meet inside (x1, x3), meet
+/// this far above p2. A maximum at a kink (where a sticking set changes between samples, or a
+/// speed passes near zero) is a peak of two nearly straight sides; the parabola through p1,
+/// p2, p3 predicts at most three quarters of its height above the samples, the lines all of
+/// it. 0 where the sides do not rise towards the middle or meet outside (x1, x3).
+fn kink_gain(p: [(f64, f64); 5]) -> f64 {
+    let left = (p[1].1 - p[0].1) / (p[1].0 - p[0].0);
+    let right = (p[4].1 - p[3].1) / (p[4].0 - p[3].0);
+    if !(left > 0.0 && right < 0.0) {
+        return 0.0;
+    }
+    // p1 + left (x − x1) = p3 + right (x − x3).
+    let x = (p[3].1 - p[1].1 + left * p[1].0 - right * p[3].0) / (left - right);
+    if !(x > p[1].0 && x < p[3].0) {
+        return 0.0;
+    }
+    (p[1].1 + left * (x - p[1].0) - p[2].1).max(0.0)
 }
 
 /// The vertex of the parabola through three points (x increasing) when it opens downwards.
@@ -330,7 +363,9 @@ pub(super) fn hidden(
         for &k in frictional.iter().filter(|&&k| piece.set >> k & 1 == 0) {
             local_maxima(track, piece.set, kept, Objective::Grip(k), &mut candidates);
         }
-        for c in candidates {
+        // Only the parabola's candidates: a kink's gain would send most slips' minima to
+        // Brent's method (measured: more solves, and no piece found that the parabola misses).
+        for c in candidates.into_iter().filter(|c| c.gain > 0.0) {
             // −value is the sampled slip, −value − gain the parabola's least.
             if -c.value - c.gain >= 0.5 * -c.value && -c.value > SMALL * unit {
                 continue;
