@@ -190,9 +190,7 @@ pub fn over_arc(
         follow(kin, free_spin, speed, spin, from, span, Quadrature::Integrals)?;
     let integral = integral.unwrap_or_default();
     let m = track.driven.len();
-    let slips: Vec<Objective> = track.driven.iter().map(|&k| Objective::Slip(k)).collect();
-    let (peak, peak_heading) =
-        if m > 0 { extrema::maximum(&mut track, &pieces, &order, &slips, speed)? } else { (0.0, from) };
+    let (peak, peak_heading) = peak_slip(&mut track, &pieces, &order, speed, from)?;
     let max_speed = extrema::maximum(&mut track, &pieces, &order, &[Objective::Speed], speed)?.0;
     let min_speed = least_speed(&mut track, &pieces, &order, speed)?;
     let pi = std::f64::consts::PI;
@@ -224,6 +222,19 @@ pub fn over_arc(
         fallbacks: track.fallbacks(),
         ends_clean,
     })
+}
+
+/// The peak slip over the pieces, the largest slip speed of a driven contact, and a heading
+/// where it is taken (0 and `from` without driven contacts).
+fn peak_slip(
+    track: &mut Track,
+    pieces: &[Piece],
+    order: &[Vec<usize>],
+    speed: f64,
+    from: f64,
+) -> Result<(f64, f64), DryCircleFailure> {
+    let slips: Vec<Objective> = track.driven.iter().map(|&k| Objective::Slip(k)).collect();
+    if slips.is_empty() { Ok((0.0, from)) } else { extrema::maximum(track, pieces, order, &slips, speed) }
 }
 
 /// The least travel speed over the pieces: minus the maximum of −‖V‖ (a speed that vanishes

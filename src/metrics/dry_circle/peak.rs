@@ -18,7 +18,7 @@
 //! [`super::over_arc`]'s was on none. It took 66,978 solves against 475,885.
 //! tests/coulomb_circle.rs checks the peak and the least speed against dense sweeps.
 
-use super::{DryCircleFailure, Followed, Objective, Quadrature, extrema, follow, least_speed, periods};
+use super::{DryCircleFailure, Followed, Quadrature, follow, least_speed, periods};
 use crate::commands::Motions;
 use crate::model::Kinematics;
 
@@ -70,9 +70,7 @@ pub fn over_arc(
     let Followed { mut track, pieces, order, ends_clean, .. } =
         follow(kin, free_spin, speed, spin, from, span, Quadrature::None)?;
     let contacts = track.driven.len();
-    let slips: Vec<Objective> = track.driven.iter().map(|&k| Objective::Slip(k)).collect();
-    let (peak_slip, peak_heading) =
-        if contacts > 0 { extrema::maximum(&mut track, &pieces, &order, &slips, speed)? } else { (0.0, from) };
+    let (peak_slip, peak_heading) = super::peak_slip(&mut track, &pieces, &order, speed, from)?;
     let min_speed = least_speed(&mut track, &pieces, &order, speed)?;
     let (solves, fallbacks) = (track.solves, track.fallbacks());
     Ok(DryPeak { contacts, speed, peak_slip, peak_heading, min_speed, solves, fallbacks, ends_clean })
