@@ -252,21 +252,22 @@ fn random_layouts_match_dense_sampled_sweeps() {
 }
 
 /// Below this fraction of |V| the least speed of [`dry_circle::peak`] may miss a dip between
-/// its samples (its documented limit: a ball that nearly stops), by at most
-/// [`STOPPED_MISS`] |V| (the worst of 400 random layouts: 0.008).
+/// its samples (its documented limit: a ball that nearly stops; the design search then takes
+/// the full period), by at most [`STOPPED_MISS`] |V| (the worst of a one-off run on 400
+/// random layouts: 0.008, all below 0.11 |V|).
 const NEARLY_STOPPED: f64 = 0.2;
 const STOPPED_MISS: f64 = 0.01;
 
 /// The peak slip and the least speed alone (`dry_circle::peak`, the design search's cost
 /// under `peak-slip`, without the quadrature's samples) against dense sampled sweeps on
 /// random layouts of 1-8 contacts: the peak at least every sample and within 1e-7 of the
-/// refined best sample, like the full summary's; the least speed at most every sample, and
-/// within 1e-7 of the refined least one, wherever it is above [`NEARLY_STOPPED`] |V| (below,
-/// within [`STOPPED_MISS`] |V| of it).
+/// refined best sample, like the full summary's; the least speed at most every sample and
+/// within 1e-7 of the refined least one, except where that is below [`NEARLY_STOPPED`] |V|,
+/// where it may lie up to [`STOPPED_MISS`] |V| above it (never below it).
 #[test]
 fn the_peak_alone_matches_dense_sampled_sweeps() {
     let mut rng = StdRng::seed_from_u64(61);
-    let (mut nearly_stopped, mut solves) = (0, (0, 0));
+    let (mut nearly_stopped, mut missed, mut solves) = (0, 0, (0, 0));
     for case in 0..3 * LAYOUTS {
         let layout = random_layout(&mut rng);
         let kin = Kinematics::new(&layout);
@@ -293,13 +294,12 @@ fn the_peak_alone_matches_dense_sampled_sweeps() {
             peak.peak_slip
         );
         let least = -refined_max(&kin, spin, &samples, |s| -s.speed);
-        if least < NEARLY_STOPPED {
-            nearly_stopped += 1;
-            assert!(
-                peak.min_speed <= least + STOPPED_MISS,
-                "{label}: least speed {} vs refined samples {least}",
-                peak.min_speed
-            );
+        let stopped = least < NEARLY_STOPPED;
+        nearly_stopped += usize::from(stopped);
+        let above = peak.min_speed - least;
+        if stopped && above > 1e-7 {
+            assert!(above <= STOPPED_MISS, "{label}: least speed {} vs refined samples {least}", peak.min_speed);
+            missed += 1;
             continue;
         }
         for s in &samples {
@@ -310,14 +310,10 @@ fn the_peak_alone_matches_dense_sampled_sweeps() {
                 s.speed
             );
         }
-        assert!(
-            (peak.min_speed - least).abs() <= 1e-7,
-            "{label}: least speed {} vs refined samples {least}",
-            peak.min_speed
-        );
+        assert!(above.abs() <= 1e-7, "{label}: least speed {} vs refined samples {least}", peak.min_speed);
     }
     eprintln!(
-        "{} layouts, {nearly_stopped} nearly stopped; solves: peak alone {}, full summary {}",
+        "{} layouts, {nearly_stopped} nearly stopped, {missed} of them missed a dip; solves: peak alone {}, full summary {}",
         3 * LAYOUTS,
         solves.0,
         solves.1

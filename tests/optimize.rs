@@ -3,7 +3,7 @@
 
 use spheredrive::SlipModel;
 use spheredrive::design::search::optimize;
-use spheredrive::design::{Design, Evaluation, INFEASIBLE};
+use spheredrive::design::{Design, Evaluation};
 use spheredrive::problem;
 
 fn design(text: &str) -> Design {
@@ -310,15 +310,10 @@ fn the_fast_cost_is_the_evaluations_cost() {
             let (got, want) = (d.cost(&p), d.evaluate(&p).cost());
             if d.model.slip == SlipModel::LeastSquares {
                 assert_eq!(got.to_bits(), want.to_bits(), "{name} at {p:?}: {got} vs {want}");
-            } else if (got - want).abs() > 1e-9 * want.abs() {
-                // Other laws: over 1/N of the headings for a symmetric design (next test). Under
-                // dry friction with `peak-slip`, the peak and least speed alone
-                // (`dry_circle::peak`), whose least speed may miss a dip of a ball that nearly
-                // stops (tests/coulomb_circle.rs): both infeasible then (3 of 3,000 points of the
-                // dry holder, all outside the box).
-                let e = d.evaluate(&p);
-                let stopped = e.summary.as_ref().and_then(|s| s.min_transmission).is_some_and(|t| t < 0.2);
-                assert!(stopped && got >= INFEASIBLE && want >= INFEASIBLE, "{name} at {p:?}: {got} vs {want}");
+            } else {
+                // Other laws: over 1/N of the headings for a symmetric design (next test); under
+                // dry friction with `peak-slip` from the peak and least speed alone.
+                assert!((got - want).abs() <= 1e-9 * want.abs(), "{name} at {p:?}: {got} vs {want}");
             }
             feasible += usize::from(want < 1e6);
         }

@@ -52,7 +52,9 @@ thread_local! {
 impl Design {
     /// What the search minimises at `params`: [`Design::evaluate`]`(params).cost()`, without
     /// building the evaluation where the summary comes from a linear response (see the module
-    /// docs); under dry friction over every heading from one continuous period (`dry.rs`);
+    /// docs); under dry friction over every heading from one continuous period (`dry.rs`;
+    /// under `peak-slip` its peak and least speed alone, which agree with the evaluation's to
+    /// 1e-9 where the ball does not nearly stop, and give way to the full period where it does);
     /// for other N-fold symmetric designs over 1/N of the headings (`symmetry.rs`, equal up
     /// to rounding); through [`Design::evaluate`] otherwise.
     pub fn cost(&self, params: &[f64]) -> f64 {
@@ -63,7 +65,7 @@ impl Design {
     /// [`Design::cost`] where that is below `best`, else a value between `best` and it (under
     /// dry friction over every heading a lower bound that reaches `best`, `dry.rs`; the cost
     /// itself otherwise). `memo` is what this searcher's last cost left (`dry.rs`). One
-    /// exception: the bound is that of the continuous summary, so where that would fail for
+    /// exception: the bound is that of the continuous period, so where that would fail for
     /// this layout (a failed solve or a chattering sticking set; never met in 9,000 random
     /// layouts) and the cost would come from sampling instead, the bound may exceed it.
     pub fn cost_below(&self, params: &[f64], best: f64, memo: &mut Memo) -> f64 {

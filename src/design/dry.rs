@@ -14,10 +14,15 @@
 //! with peak_seen the largest slip speed and t_seen the least transmission at the headings
 //! probed, each moved by [`NOISE`] · |V| to the safe side. The other slip objectives (mean,
 //! RMS) are bounded below by 0 only. Where the bound reaches the particle's best it is the
-//! cost returned; else the period is taken in full. The bound holds for the continuous
-//! summary; a layout whose continuous summary fails (a solve or a chattering sticking set)
-//! is scored by sampling, which the probe does not bound (none of 9,000 random layouts of a
-//! review did; after a particle's period fails, its next cost is taken in full).
+//! cost returned; else the period is taken in full. The bound holds for the period's
+//! metrics; a layout whose period fails (a solve or a chattering sticking set) is scored by
+//! sampling, which the probe does not bound (none of 9,000 random layouts of a review did;
+//! after a particle's period fails, its next cost is taken in full).
+//!
+//! The peak alone takes fewer samples than the full period, and where the ball nearly stops
+//! it can miss a narrow dip of the travel speed ([`peak`]'s docs). Where its least
+//! transmission is below [`NEARLY_STOPPED`] the full period decides the cost; elsewhere the
+//! two agree to 1e-9 (tests/optimize.rs).
 //!
 //! The headings probed are where the particle's last full periods took their peak ([`Memo`]):
 //! a particle moves by less and less, and its peak with it. On the shipped dry holder this
@@ -37,12 +42,18 @@ use crate::commands::{CommandSet, Motions};
 use crate::geometry::Layout;
 use crate::inline::PerContact;
 use crate::metrics::Summary;
-use crate::metrics::dry_circle::{DryPeak, Probe, over_period, peak, probe};
+use crate::metrics::dry_circle::peak::{self, DryPeak};
+use crate::metrics::dry_circle::{Probe, over_period, probe};
 use crate::model::Kinematics;
 
 /// The solver's noise in the probe's values, in units of |V|: the bound is moved by this
 /// much to its safe side (the certificate holds slips to about 1e-12 of |V|).
 pub const NOISE: f64 = 1e-9;
+
+/// Below this least transmission (‖V‖ / |V|) the peak alone's least speed is not trusted and
+/// the full period is taken instead (on 400 random layouts the peak alone missed dips only
+/// below 0.11).
+pub const NEARLY_STOPPED: f64 = 0.2;
 
 /// Peak headings this far apart (rad, along the period) are different maxima, both worth
 /// probing.
@@ -103,8 +114,10 @@ impl Design {
             let peak = peak::over_period(&kin, motions, fold).and_then(Result::ok);
             memo.failed = peak.is_none();
             let peak = peak?;
-            memo.keep(peak.peak_heading, period);
-            return Some(self.cost_of_peak(&layout, &peak));
+            if peak.min_transmission() >= NEARLY_STOPPED {
+                memo.keep(peak.peak_heading, period);
+                return Some(self.cost_of_peak(&layout, &peak));
+            }
         }
         let circle = over_period(&kin, motions, fold).and_then(Result::ok);
         memo.failed = circle.is_none();

@@ -50,8 +50,8 @@
 //!    headings, about 20 per piece, denser towards its ends) whose parabola through it and
 //!    its neighbours predicts a gain that, taken 4 times, could beat the best so far, or
 //!    whose kink predicts one that could (the lines through the two samples on either side,
-//!    extended to where they meet: a maximum at a kink rises above its samples by up to 4/3
-//!    of what the parabola predicts), refined by Brent's method inside its bracket to 1e-9
+//!    extended to where they meet: the parabola predicts at most a quarter of a kink's rise
+//!    above the samples), refined by Brent's method inside its bracket to 1e-9
 //!    rad in φ (value error ~ f″ · 1e-18). A gain below 1e-11 of the unit (|V|, or π for the
 //!    angle) is the solver's noise and is not refined.
 //!
@@ -89,7 +89,6 @@ use crate::metrics::continuous::{ContinuousSummary, SpinCombination};
 use crate::model::{DrivePolicy, Kinematics, LinearResponse, SolveFailure};
 use extrema::Objective;
 pub use locate::BREAK_TOL;
-pub use peak::DryPeak;
 pub use pieces::{CELLS_PER_TURN, QUAD_TOL};
 use pieces::{Integral, Piece};
 pub use probe::{Probe, probe};
@@ -247,11 +246,11 @@ fn least_speed(track: &mut Track, pieces: &[Piece], order: &[Vec<usize>], speed:
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Quadrature {
     /// The Gauss–Kronrod panels of the mean and RMS, whose nodes also check every piece's
-    /// sticking set (steps 3 of the module docs).
+    /// sticking set (step 3 of the module docs).
     Integrals,
     /// No integrals: the grid's and the breakpoints' samples alone (what the peak and the
     /// speed extrema need, [`peak::over_arc`]).
-    None,
+    SamplesOnly,
 }
 
 /// The equilibrium followed over an interval, cut into its pieces: the samples, the pieces

@@ -152,7 +152,7 @@ pub(super) fn maximum(
         if bound(c) < best.0 {
             break;
         }
-        if c.reach() <= GAIN_MARGIN * FLAT * scale {
+        if c.gain <= FLAT * scale && c.kink <= FLAT * scale {
             continue;
         }
         let (o, set) = (c.objective, c.set);
@@ -231,9 +231,12 @@ fn end_values(track: &Track, piece: &Piece, kept: &[usize], o: Objective) -> (f6
 /// The gain at a kink of five samples p0..p4 (x increasing) about a local maximum p2: the
 /// lines through p0, p1 and through p3, p4, extended to where they meet inside (x1, x3), meet
 /// this far above p2. A maximum at a kink (where a sticking set changes between samples, or a
-/// speed passes near zero) is a peak of two nearly straight sides; the parabola through p1,
-/// p2, p3 predicts at most three quarters of its height above the samples, the lines all of
-/// it. 0 where the sides do not rise towards the middle or meet outside (x1, x3).
+/// speed passes near zero) is a peak of two nearly straight sides, whose rise above p2 the
+/// lines give exactly. The parabola through p1, p2, p3 predicts at most a quarter of it (a
+/// tent of equal slopes with its tip half-way between two samples; less elsewhere), so that
+/// even four times its gain falls short. At a smooth maximum the lines meet above it (by
+/// 2 a h² for −a x² sampled at spacing h): a few more refinements. 0 where the sides do not
+/// rise towards the middle or meet outside (x1, x3).
 fn kink_gain(p: [(f64, f64); 5]) -> f64 {
     let left = (p[1].1 - p[0].1) / (p[1].0 - p[0].0);
     let right = (p[4].1 - p[3].1) / (p[4].0 - p[3].0);

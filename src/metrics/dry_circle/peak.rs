@@ -18,7 +18,7 @@
 //! [`super::over_arc`]'s was on none. It took 66,978 solves against 475,885.
 //! tests/coulomb_circle.rs checks the peak and the least speed against dense sweeps.
 
-use super::{DryCircleFailure, Followed, Quadrature, follow, least_speed, periods};
+use super::{DryCircleFailure, Followed, Quadrature, follow, least_speed, peak_slip, periods};
 use crate::commands::Motions;
 use crate::model::Kinematics;
 
@@ -68,9 +68,9 @@ pub fn over_arc(
     span: f64,
 ) -> Result<DryPeak, DryCircleFailure> {
     let Followed { mut track, pieces, order, ends_clean, .. } =
-        follow(kin, free_spin, speed, spin, from, span, Quadrature::None)?;
+        follow(kin, free_spin, speed, spin, from, span, Quadrature::SamplesOnly)?;
     let contacts = track.driven.len();
-    let (peak_slip, peak_heading) = super::peak_slip(&mut track, &pieces, &order, speed, from)?;
+    let (peak_slip, peak_heading) = peak_slip(&mut track, &pieces, &order, speed, from)?;
     let min_speed = least_speed(&mut track, &pieces, &order, speed)?;
     let (solves, fallbacks) = (track.solves, track.fallbacks());
     Ok(DryPeak { contacts, speed, peak_slip, peak_heading, min_speed, solves, fallbacks, ends_clean })
