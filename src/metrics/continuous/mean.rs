@@ -151,38 +151,57 @@ impl EllipseLanes {
     /// (s2 ≥ s1/5), truncated where the tail C(½, N+1)² h^(N+1)/(1 − h) is below 1e-17;
     /// [`ellipse_mean`] for the others.
     pub(super) fn flush(&mut self) -> (f64, f64) {
-        let n = self.n;
-        let h = &self.h;
-        let hmax = h[..n].iter().copied().filter(|&x| x <= KUMMER_H).fold(0.0, f64::max);
-        let terms = KUMMER_TERMS.iter().find(|(limit, _)| hmax <= *limit).map_or(0, |t| t.1);
-        // Horner in h⁴ over quads (c_4k + c_4k+1 h) + (c_4k+2 + c_4k+3 h) h², four lanes at a
-        // time held in registers: a short chain of dependent operations.
-        let mut acc = [0.0; LANES];
-        let quads = terms / 4 + 1;
-        for base in (0..n).step_by(4) {
-            let h1: [f64; 4] = std::array::from_fn(|l| h[base + l]);
-            let h2 = h1.map(|x| x * x);
-            let h4 = h2.map(|x| x * x);
-            let mut a = [0.0; 4];
-            for k in (0..quads).rev() {
-                let c = &KUMMER[4 * k..4 * k + 4];
-                for l in 0..4 {
-                    let quad = (c[0] + c[1] * h1[l]) + (c[2] + c[3] * h1[l]) * h2[l];
-                    a[l] = a[l] * h4[l] + quad;
-                }
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") {
+                // SAFETY: the processor supports AVX2, checked just above.
+                return unsafe { flush_avx2(self) };
             }
-            acc[base..base + 4].copy_from_slice(&a);
         }
-        let (mut top, mut sum) = (0.0f64, 0.0);
-        for l in 0..n {
-            let peak = self.alpha[l] + self.beta[l];
-            top = top.max(peak);
-            sum += if h[l] <= KUMMER_H { self.alpha[l] * acc[l] } else { ellipse_mean(peak, self.product[l] / peak) };
-        }
-        // Lanes past `n` keep finite values from before: computed alongside, never counted.
-        self.n = 0;
-        (top, sum)
+        flush_generic(self)
     }
+}
+
+/// [`EllipseLanes::flush`] with four lanes to a vector register (the same numbers: each lane
+/// takes the same operations in the same order).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn flush_avx2(lanes: &mut EllipseLanes) -> (f64, f64) {
+    flush_generic(lanes)
+}
+
+#[inline(always)]
+fn flush_generic(lanes: &mut EllipseLanes) -> (f64, f64) {
+    let n = lanes.n.min(LANES);
+    let h = &lanes.h;
+    let hmax = h[..n].iter().copied().filter(|&x| x <= KUMMER_H).fold(0.0, f64::max);
+    let terms = KUMMER_TERMS.iter().find(|(limit, _)| hmax <= *limit).map_or(0, |t| t.1);
+    // Horner in h⁴ over quads (c_4k + c_4k+1 h) + (c_4k+2 + c_4k+3 h) h², four lanes at a
+    // time held in registers: a short chain of dependent operations.
+    let quads = &KUMMER.as_chunks::<4>().0[..terms / 4 + 1];
+    let mut acc = [[0.0; 4]; LANES / 4];
+    for (h1, acc) in h.as_chunks::<4>().0.iter().zip(&mut acc).take(n.div_ceil(4)) {
+        let h2 = h1.map(|x| x * x);
+        let h4 = h2.map(|x| x * x);
+        let mut a = [0.0; 4];
+        for c in quads.iter().rev() {
+            for l in 0..4 {
+                let quad = (c[0] + c[1] * h1[l]) + (c[2] + c[3] * h1[l]) * h2[l];
+                a[l] = a[l] * h4[l] + quad;
+            }
+        }
+        *acc = a;
+    }
+    let acc = acc.as_flattened();
+    let (mut top, mut sum) = (0.0f64, 0.0);
+    for l in 0..n {
+        let peak = lanes.alpha[l] + lanes.beta[l];
+        top = top.max(peak);
+        sum += if h[l] <= KUMMER_H { lanes.alpha[l] * acc[l] } else { ellipse_mean(peak, lanes.product[l] / peak) };
+    }
+    // Lanes past `n` keep finite values from before: computed alongside, never counted.
+    lanes.n = 0;
+    (top, sum)
 }
 
 /// Largest h = ((s1 − s2)/(s1 + s2))² taken by the Gauss–Kummer series (s2/s1 ≥ 0.2).

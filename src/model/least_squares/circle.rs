@@ -122,7 +122,7 @@ impl CircleResponse {
             };
             [sum(0), sum(1), sum(2)]
         };
-        (self.omega, self.target, self.miss) = fold_spin(omega, miss, free_spin, slip_z, spin_scale(r, contacts));
+        (self.omega, self.target, self.miss) = fold_spin(omega, miss, free_spin, slip_z, || spin_scale(r, contacts));
         if free_spin {
             // ⟨g, P ω_d⟩ = ⟨Pᵀ g, ω_d⟩.
             let target = self.target;

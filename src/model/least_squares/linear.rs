@@ -77,7 +77,7 @@ impl LinearResponse {
             };
             [sum(0), sum(1), sum(2)]
         };
-        let folded = fold_spin(omega, miss, free_spin, slip_z, spin_scale(r, kin.contacts()));
+        let folded = fold_spin(omega, miss, free_spin, slip_z, || spin_scale(r, kin.contacts()));
         (self.omega, self.target, self.miss) = folded;
         if free_spin {
             let target = self.target;
@@ -172,18 +172,20 @@ pub(super) fn spin_choice(miss: Option<&Matrix3<f64>>, slip_z: impl FnOnce() -> 
 }
 
 /// (M P, P, (M − I) P): M and the miss `miss` with the spin choice P of [`spin_choice`]
-/// folded in under `free_spin` (`slip_z` and `scale` as there), P = I otherwise.
+/// folded in under `free_spin` (`slip_z` and `scale` as there, each evaluated only then),
+/// P = I otherwise.
+#[inline]
 pub(super) fn fold_spin(
     omega: Matrix3<f64>,
     miss: Option<Matrix3<f64>>,
     free_spin: bool,
     slip_z: impl FnOnce() -> [f64; 3],
-    scale: f64,
+    scale: impl FnOnce() -> f64,
 ) -> (Matrix3<f64>, Matrix3<f64>, Option<Matrix3<f64>>) {
     if !free_spin {
         return (omega, Matrix3::identity(), miss);
     }
-    let target = spin_choice(miss.as_ref(), slip_z, scale);
+    let target = spin_choice(miss.as_ref(), slip_z, scale());
     (omega * target, target, miss.map(|m| m * target))
 }
 
