@@ -174,7 +174,9 @@ fn flush_avx2(lanes: &mut EllipseLanes) -> (f64, f64) {
 fn flush_generic(lanes: &mut EllipseLanes) -> (f64, f64) {
     let n = lanes.n.min(LANES);
     let h = &lanes.h;
-    let hmax = h[..n].iter().copied().filter(|&x| x <= KUMMER_H).fold(0.0, f64::max);
+    // The largest h the series takes (a compare and a select per lane: NaN fails both tests,
+    // and no h is −0, so this is `filter(h ≤ KUMMER_H).fold(0, f64::max)`).
+    let hmax = h[..n].iter().fold(0.0, |m, &x| if x <= KUMMER_H && x > m { x } else { m });
     let terms = KUMMER_TERMS.iter().find(|(limit, _)| hmax <= *limit).map_or(0, |t| t.1);
     // Horner in h⁴ over quads (c_4k + c_4k+1 h) + (c_4k+2 + c_4k+3 h) h², four lanes at a
     // time held in registers: a short chain of dependent operations.
@@ -196,7 +198,7 @@ fn flush_generic(lanes: &mut EllipseLanes) -> (f64, f64) {
     let (mut top, mut sum) = (0.0f64, 0.0);
     for l in 0..n {
         let peak = lanes.alpha[l] + lanes.beta[l];
-        top = top.max(peak);
+        top = if peak > top { peak } else { top };
         sum += if h[l] <= KUMMER_H { lanes.alpha[l] * acc[l] } else { ellipse_mean(peak, lanes.product[l] / peak) };
     }
     // Lanes past `n` keep finite values from before: computed alongside, never counted.
@@ -596,7 +598,8 @@ mod tests {
     fn lanes_match_one_by_one() {
         let mut rng = StdRng::seed_from_u64(6);
         for n in 1..=LANES {
-            let mut lanes = EllipseLanes::new();
+            // `generic` takes the portable path of `flush`: the same bits as the dispatched one.
+            let (mut lanes, mut generic) = (EllipseLanes::new(), EllipseLanes::new());
             let (mut peak, mut sum) = (0.0f64, 0.0);
             for k in 0..n {
                 let (mut a, mut b) = random_affine(&mut rng);
@@ -617,12 +620,15 @@ mod tests {
                 assert!(t.a1.abs() < 1e-15 && t.b1.abs() < 1e-15);
                 let t = Trig2 { a1: 0.0, b1: 0.0, ..t };
                 lanes.push(&t, &a, &b);
+                generic.push(&t, &a, &b);
                 let one = slip_circle(&a, &b);
                 peak = peak.max(one.peak);
                 sum += one.mean;
             }
             let (p, s) = lanes.flush();
             assert!(rel(p, peak) < 1e-15 && rel(s, sum) < 1e-15, "{n}: {p} {s} vs {peak} {sum}");
+            let (gp, gs) = flush_generic(&mut generic);
+            assert_eq!((gp.to_bits(), gs.to_bits()), (p.to_bits(), s.to_bits()), "{n}");
         }
     }
 
