@@ -262,6 +262,11 @@ pub struct Design {
 /// Designs that violate a constraint cost this much more than any feasible one.
 pub const INFEASIBLE: f64 = 1e6;
 
+/// A violation above this (degrees, or 100 × a transmission shortfall) is more than rounding
+/// the angles to 1e-9° can mend, and more than the search's cost and the evaluation's can
+/// differ by ([`Design::reported`]).
+pub const MENDABLE: f64 = 1.0;
+
 /// The objective where the violation is 0, else [`INFEASIBLE`] + violation.
 fn penalised(objective: f64, violation: f64) -> f64 {
     if violation == 0.0 { objective } else { INFEASIBLE + violation }
@@ -587,19 +592,30 @@ impl Design {
     /// Scores one parameter vector: layout, summary, objective and constraint violation.
     pub fn evaluate(&self, params: &[f64]) -> Evaluation {
         let layout = self.layout(params);
-        let params: Vec<f64> = self.bounds().iter().zip(params).map(|((lo, hi), x)| x.clamp(*lo, *hi)).collect();
-        Evaluation { params, ..self.judge(layout) }
+        Evaluation { params: self.clamped(params), ..self.judge(layout) }
     }
 
-    /// The evaluation re-scored on its layout as reported ([`Layout::as_reported`], angles to
-    /// 1e-9°), so that the summary of a result is the summary of the layout its files carry,
-    /// even where the summary is ill-conditioned in the angles (a condition number of 3e7
-    /// moves by 2e-4 under that rounding). A feasible layout whose rounding would break an
-    /// active constraint (by ~1e-9) keeps its unrounded evaluation.
-    pub fn as_reported(&self, e: &Evaluation) -> Evaluation {
-        let params = e.params.iter().map(|x| reported_degrees(*x).to_radians()).collect();
-        let rounded = Evaluation { params, ..self.judge(e.layout.as_reported()) };
-        if e.feasible() && !rounded.feasible() { e.clone() } else { rounded }
+    /// `params` clamped into the parameter box (as an evaluation reports them).
+    pub fn clamped(&self, params: &[f64]) -> Vec<f64> {
+        self.bounds().iter().zip(params).map(|((lo, hi), x)| x.clamp(*lo, *hi)).collect()
+    }
+
+    /// The evaluation of `params` on its layout as reported ([`Layout::as_reported`], angles
+    /// to 1e-9°), so that the summary of a result is the summary of the layout its files
+    /// carry, even where the summary is ill-conditioned in the angles (a condition number of
+    /// 3e7 moves by 2e-4 under that rounding). A feasible layout whose rounding would break an
+    /// active constraint (by ~1e-9) keeps its unrounded evaluation ([`Design::evaluate`],
+    /// taken only where the rounded layout is infeasible and `cost`, the search's cost of
+    /// `params` if known, is not above [`INFEASIBLE`] + [`MENDABLE`]).
+    pub fn reported(&self, params: &[f64], cost: Option<f64>) -> Evaluation {
+        let layout = self.layout(params);
+        let rounded = self.clamped(params).iter().map(|x| reported_degrees(*x).to_radians()).collect();
+        let rounded = Evaluation { params: rounded, ..self.judge(layout.as_reported()) };
+        if rounded.feasible() || cost.is_some_and(|c| c > INFEASIBLE + MENDABLE) {
+            return rounded;
+        }
+        let unrounded = self.evaluate(params);
+        if unrounded.feasible() { unrounded } else { rounded }
     }
 
     /// Scores a given layout against this design's objective and constraints (no parameters),

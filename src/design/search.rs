@@ -103,7 +103,7 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
     let mut starts: Vec<Vec<f64>> = Vec::new();
     let mut status = Vec::new();
     if bounds.is_empty() {
-        let best = design.as_reported(&design.evaluate(&[]));
+        let best = design.reported(&[], None);
         return Ok(DesignResult {
             history: vec![(1, best.cost())],
             candidates: vec![best.clone()],
@@ -156,11 +156,12 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
         polish.push_str(&format!(", {other} failed"));
     }
     status.push(polish);
-    // Each evaluation is over every command (under dry friction a whole circle): in parallel,
-    // gathered in order.
-    let ends = runs.iter().map(|(x, _)| x).chain(&starts).collect::<Vec<_>>();
-    let found: Vec<Evaluation> = ends.par_iter().map(|x| design.evaluate(x)).collect();
-    let candidates: Vec<Evaluation> = distinct_best(found).par_iter().map(|e| design.as_reported(e)).collect();
+    // The runs' ends and their starts ranked by the search's cost; the distinct best are
+    // evaluated over every command (under dry friction a whole circle): in parallel, gathered
+    // in order.
+    let ends = runs.iter().map(|(x, _)| x.as_slice()).chain(starts.iter().map(Vec::as_slice)).collect::<Vec<_>>();
+    let best = distinct_best(design, &ends);
+    let candidates: Vec<Evaluation> = best.par_iter().map(|(x, cost)| design.reported(x, Some(*cost))).collect();
     Ok(DesignResult {
         best: candidates.first().cloned().unwrap_or_else(|| design.evaluate(&centre(&bounds))),
         candidates,
@@ -200,20 +201,23 @@ fn nelder_mead(cost: Cost, x0: &[f64], bounds: &[(f64, f64)], iterations: u64) -
     }
 }
 
-/// Sorted by cost (then parameters, for a fixed order), without near-duplicates.
-fn distinct_best(mut found: Vec<Evaluation>) -> Vec<Evaluation> {
-    found.sort_by(|a, b| {
-        a.cost().total_cmp(&b.cost()).then_with(|| a.params.partial_cmp(&b.params).unwrap_or(std::cmp::Ordering::Equal))
-    });
-    let mut out: Vec<Evaluation> = Vec::new();
-    for e in found {
-        let near = |o: &Evaluation| o.params.iter().zip(&e.params).all(|(a, b)| (a - b).abs() < 1e-4);
+/// The first [`CANDIDATES`] of `ends` sorted by the search's cost ([`Design::cost`], the full
+/// evaluation's up to the solvers' tolerance: docs/models.md), then by their parameters
+/// clamped into the box (for a fixed order), without near-duplicates (every parameter within
+/// 1e-4 of a kept one), each with its cost. The costs are taken in parallel.
+fn distinct_best<'a>(design: &Design, ends: &[&'a [f64]]) -> Vec<(&'a [f64], f64)> {
+    let mut ranked: Vec<(f64, Vec<f64>, &[f64])> =
+        ends.par_iter().map(|x| (design.cost(x), design.clamped(x), *x)).collect();
+    ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.partial_cmp(&b.1).unwrap_or(std::cmp::Ordering::Equal)));
+    let mut out: Vec<(Vec<f64>, &[f64], f64)> = Vec::new();
+    for (cost, clamped, x) in ranked {
+        let near = |o: &(Vec<f64>, &[f64], f64)| o.0.iter().zip(&clamped).all(|(a, b)| (a - b).abs() < 1e-4);
         if !out.iter().any(near) {
-            out.push(e);
+            out.push((clamped, x, cost));
         }
         if out.len() == CANDIDATES {
             break;
         }
     }
-    out
+    out.into_iter().map(|(_, x, cost)| (x, cost)).collect()
 }
