@@ -34,13 +34,11 @@
 //! [`peak::over_period`]: crate::metrics::dry_circle::peak::over_period
 //! [`dry_circle::probe`]: crate::metrics::dry_circle::probe
 
-use nalgebra::Vector3;
 use smallvec::SmallVec;
 
 use super::{Design, INFEASIBLE, Objective, Template, penalised};
 use crate::commands::{CommandSet, Motions};
 use crate::geometry::Layout;
-use crate::inline::PerContact;
 use crate::metrics::Summary;
 use crate::metrics::dry_circle::peak::{self, DryPeak};
 use crate::metrics::dry_circle::{Probe, over_period, probe};
@@ -131,9 +129,7 @@ impl Design {
     /// makes of a summary with these metrics (objective peak / |V|, the transmission
     /// constraint on the least speed, the geometric constraints), bit for bit.
     fn cost_of_peak(&self, layout: &Layout, peak: &DryPeak) -> f64 {
-        let normals: PerContact<Vector3<f64>> = layout.rollers.iter().map(|r| r.frame().normal).collect();
-        let violation = self.motion_violation(0, Some(peak.min_transmission()))
-            + self.geometric_violation(&layout.rollers, |i| normals[i]);
+        let violation = self.motion_violation(0, Some(peak.min_transmission())) + self.layout_violation(layout);
         penalised(peak.peak_slip_ratio().unwrap_or(peak.peak_slip), violation)
     }
 

@@ -630,9 +630,15 @@ impl Design {
     /// the tolerance box).
     pub fn score(&self, layout: Layout, summary: Option<Summary>) -> Evaluation {
         let (objective, violation) = self.rate(summary.as_ref());
-        let normals: PerContact<Vector3<f64>> = layout.rollers.iter().map(|r| r.frame().normal).collect();
-        let violation = violation + self.geometric_violation(&layout.rollers, |i| normals[i]);
+        let violation = violation + self.layout_violation(&layout);
         Evaluation { params: Vec::new(), layout, summary, objective, robust_objective: None, violation }
+    }
+
+    /// The holding and separation shortfalls of `layout` ([`Design::geometric_violation`]
+    /// with its rollers' normals).
+    fn layout_violation(&self, layout: &Layout) -> f64 {
+        let normals: PerContact<Vector3<f64>> = layout.rollers.iter().map(|r| r.frame().normal).collect();
+        self.geometric_violation(&layout.rollers, |i| normals[i])
     }
 
     /// The objective and the constraint violation that a summary decides (infeasible
