@@ -23,7 +23,7 @@ use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
 use super::certificate::{self, CertificateFailure, Flags};
 use crate::model::{Contact, Equilibrium, Kinematics};
-use span::{Span, pinv2, spd_solve};
+use span::{Basis, Span, pinv2};
 
 /// Contacts held inline (no heap allocation in the solve); larger layouts use a `Vec`.
 const INLINE: usize = 8;
@@ -233,8 +233,7 @@ impl Solver<'_> {
 
     /// The span of the sticking rows, from the cache while the sticking set is unchanged.
     fn basis(&mut self) -> Span {
-        let mask = (self.terms.len() <= 64)
-            .then(|| self.terms.iter().enumerate().fold(0u64, |m, (k, t)| m | (u64::from(t.stick) << k)));
+        let mask = self.mask();
         if let (Some(mask), Some((cached, span))) = (mask, self.cached)
             && mask == cached
         {
@@ -243,6 +242,12 @@ impl Solver<'_> {
         let span = self.span(None).0;
         self.cached = mask.map(|m| (m, span));
         span
+    }
+
+    /// The sticking set as a bit mask (`None` beyond 64 terms).
+    fn mask(&self) -> Option<u64> {
+        (self.terms.len() <= 64)
+            .then(|| self.terms.iter().enumerate().fold(0u64, |m, (k, t)| m | (u64::from(t.stick) << k)))
     }
 
     /// Newton step on the sticking set `span` plus term k, whose slip the step also zeroes
@@ -269,15 +274,13 @@ impl Solver<'_> {
             let q = t.b * zh.x - t.a * zh.y;
             h -= q * q.transpose() * (t.c / n);
         }
-        let p = span.free_projector();
         let sigma = 1e-12 * (h.trace().abs() + self.csum);
-        let hh = p * (h + Matrix3::identity() * sigma) * p + (Matrix3::identity() - p) * self.csum;
-        let y = spd_solve(&hh, &(-(p * (g + h * d0))))?;
-        Some(d0 + p * y)
+        let y = span.complement().solve(&(h + Matrix3::identity() * sigma), &(-(g + h * d0)))?;
+        Some(d0 + y)
     }
 
-    /// ‖P ∇‖ of the sliding sum at u (the sticking set unchanged).
-    fn free_gradient_at(&self, u: &Vector3<f64>, p: &Matrix3<f64>) -> f64 {
+    /// ‖P ∇‖ of the sliding sum at u (the sticking set unchanged; `free` spans P).
+    fn free_gradient_at(&self, u: &Vector3<f64>, free: &Basis) -> f64 {
         let mut g = Vector3::zeros();
         for t in self.terms.iter().filter(|t| !t.stick) {
             let z = t.slip(u);
@@ -286,7 +289,7 @@ impl Solver<'_> {
                 g += t.transpose(&(z / n)) * t.c;
             }
         }
-        (p * g).norm()
+        free.norm_of(&g)
     }
 
     /// Sets w = J d on every term.
@@ -304,7 +307,6 @@ impl Solver<'_> {
     /// contact; with dependent rows, look for other forces in the discs, and failing that
     /// descend along the steepest descent direction.
     fn multipliers(&mut self, span: &Span, g: &Vector3<f64>) -> Multipliers {
-        let pr = span.row_projector();
         let mut m = Matrix3::zeros();
         let mut rows = 0;
         for t in self.terms.iter().filter(|t| t.stick) {
@@ -314,8 +316,7 @@ impl Solver<'_> {
             }
             rows += t.rows().1;
         }
-        let mm = pr * m * pr + (Matrix3::identity() - pr) * self.csum;
-        let x = spd_solve(&mm, &(-(pr * g))).unwrap_or_else(Vector3::zeros);
+        let x = span.rows().solve(&m, &(-g)).unwrap_or_else(Vector3::zeros);
         let mut worst = (None, 1.0 + 1e-13);
         for (k, t) in self.terms.iter_mut().enumerate() {
             if !t.stick {
@@ -424,9 +425,9 @@ impl Solver<'_> {
                 self.evaluate();
             }
             let span = self.basis();
-            let p = span.free_projector();
+            let free = span.complement();
             let (g, h) = self.grad_hess(None);
-            let pg = (p * g).norm();
+            let pg = free.norm_of(&g);
             if let Some((f0, g0)) = last {
                 slow = if f0 - self.f <= self.resolution() && pg > 0.5 * g0 { slow + 1 } else { 0 };
                 stalled |= slow >= 2;
@@ -445,14 +446,12 @@ impl Solver<'_> {
                     }
                 }
             }
-            // Newton on the free directions: (P (H + σ) P + (I − P) Σc) y = −P ∇.
+            // Newton on the free directions Q: d = −Q (Qᵀ (H + σ) Q)⁻¹ Qᵀ ∇.
             let sigma = 1e-12 * (h.trace() + self.csum);
-            let hh = p * (h + Matrix3::identity() * sigma) * p + (Matrix3::identity() - p) * self.csum;
-            let Some(y) = spd_solve(&hh, &(-(p * g))) else {
+            let Some(d) = free.solve(&(h + Matrix3::identity() * sigma), &(-g)) else {
                 return Err(Uncertified::NonFinite);
             };
-            let d = p * y;
-            let slope = (p * g).dot(&d);
+            let slope = g.dot(&d);
             if slope.is_nan() || slope >= 0.0 {
                 stalled = true;
                 continue;
@@ -460,7 +459,7 @@ impl Solver<'_> {
             // A decrease below the round-off of f: take the step if it shrinks the gradient.
             if -slope <= self.resolution() {
                 let full = self.u + d;
-                if self.free_gradient_at(&full, &p) < pg {
+                if self.free_gradient_at(&full, &free) < pg {
                     self.u = full;
                 } else {
                     stalled = true;
@@ -633,15 +632,21 @@ fn start(s: &mut Solver<'_>, warm: bool) {
         t.z = t.slip(&s.u);
     }
     if warm {
-        let (_, d0) = s.span(None);
+        let (span, d0) = s.span(None);
         s.u += d0;
         // Drop contacts the projection could not make stick (inconsistent with the others).
         let zero = 1e-9 * (1.0 + s.u.norm());
         let u = s.u;
+        let mut dropped = false;
         for t in s.terms.iter_mut() {
             if t.stick && t.slip(&u).norm() > zero {
                 t.stick = false;
+                dropped = true;
             }
+        }
+        // The span holds for the iteration while the set is unchanged.
+        if !dropped {
+            s.cached = s.mask().map(|m| (m, span));
         }
         return;
     }

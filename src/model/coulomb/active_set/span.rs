@@ -52,10 +52,83 @@ impl Span {
         self.q[..self.n].iter().fold(Matrix3::identity(), |p, q| p - q * q.transpose())
     }
 
-    /// Projector onto the span of the constraint rows (without the undetermined directions).
+    /// An orthonormal basis of the orthogonal complement of the span: the free directions.
+    pub(super) fn complement(&self) -> Basis {
+        let mut b = Basis { q: [Vector3::zeros(); 3], k: 3 - self.n };
+        match self.n {
+            0 => b.q = [Vector3::x(), Vector3::y(), Vector3::z()],
+            1 => {
+                // Crossed with the axis it is least aligned with.
+                let q = self.q[0];
+                let (x, y, z) = (q.x.abs(), q.y.abs(), q.z.abs());
+                let e = if x <= y && x <= z {
+                    Vector3::x()
+                } else if y <= z {
+                    Vector3::y()
+                } else {
+                    Vector3::z()
+                };
+                let t = q.cross(&e).normalize();
+                b.q[0] = t;
+                b.q[1] = q.cross(&t);
+            }
+            2 => b.q[0] = self.q[0].cross(&self.q[1]),
+            _ => {}
+        }
+        b
+    }
+
+    /// An orthonormal basis of the constraint rows (without the undetermined directions).
+    pub(super) fn rows(&self) -> Basis {
+        let mut b = Basis { q: [Vector3::zeros(); 3], k: self.n - self.nu };
+        b.q[..b.k].copy_from_slice(&self.q[self.nu..self.n]);
+        b
+    }
+}
+
+/// An orthonormal basis Q of k ≤ 3 vectors: the free directions of a sticking set, or its rows.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Basis {
+    q: [Vector3<f64>; 3],
+    k: usize,
+}
+
+impl Basis {
+    /// ‖Qᵀ x‖: the norm of x's part in the span of Q.
     #[inline]
-    pub(super) fn row_projector(&self) -> Matrix3<f64> {
-        self.q[self.nu..self.n].iter().fold(Matrix3::zeros(), |p, q| p + q * q.transpose())
+    pub(super) fn norm_of(&self, x: &Vector3<f64>) -> f64 {
+        self.q[..self.k].iter().map(|q| q.dot(x).powi(2)).sum::<f64>().sqrt()
+    }
+
+    /// x = Q (Qᵀ A Q)⁻¹ Qᵀ b: the solution in span Q of P A P x = P b (P = Q Qᵀ), for a
+    /// symmetric A; `None` where Qᵀ A Q is not positive definite. A k × k solve in place of
+    /// the projected 3 × 3 one.
+    #[inline]
+    pub(super) fn solve(&self, a: &Matrix3<f64>, b: &Vector3<f64>) -> Option<Vector3<f64>> {
+        let [q0, q1, _] = &self.q;
+        let x = match self.k {
+            0 => return Some(Vector3::zeros()),
+            1 => {
+                let m = q0.dot(&(a * q0));
+                if m <= 0.0 {
+                    return None;
+                }
+                q0 * (q0.dot(b) / m)
+            }
+            2 => {
+                let (a0, a1) = (a * q0, a * q1);
+                let (m00, m01, m11) = (q0.dot(&a0), q0.dot(&a1), q1.dot(&a1));
+                let det = m00 * m11 - m01 * m01;
+                if m00 <= 0.0 || det <= 0.0 {
+                    return None;
+                }
+                let (b0, b1) = (q0.dot(b), q1.dot(b));
+                q0 * ((m11 * b0 - m01 * b1) / det) + q1 * ((m00 * b1 - m01 * b0) / det)
+            }
+            // The whole space: Q Qᵀ = I.
+            _ => return spd_solve(a, b),
+        };
+        x.iter().all(|t| t.is_finite()).then_some(x)
     }
 }
 
