@@ -3,6 +3,9 @@
 
 use super::{INLINE, Solver};
 
+/// 1D Newton corrections at most of the line search's fast path.
+const NEWTON_POLISH: usize = 4;
+
 impl Solver<'_> {
     /// φ'(t) and φ''(t) of φ(t) = Σ_sliding c ‖z + t w‖ (w set on the terms). A slip that is
     /// zero at t (to round-off) contributes its one-sided slope ±c ‖w‖ (`right` or left).
@@ -28,15 +31,29 @@ impl Solver<'_> {
     /// Minimises φ(t) = f(u + t d) over t > 0 (φ'(0+) < 0), from the trial step `t0`.
     /// The slips z and the images w = J d must be set on the terms.
     pub(super) fn line_min(&self, t0: f64, slope0: f64) -> f64 {
-        // Near the minimum the Newton step is nearly exact: one 1D Newton correction.
+        // Near the minimum the Newton step is nearly exact: 1D Newton corrections while they
+        // shrink φ', to the tolerance of the bracketed search below (on a one-dimensional free
+        // set this is the minimum on the sticking set, and spares an outer iteration).
         let (d1, d2) = self.line_derivatives(t0, true);
         let newton = t0 - d1 / d2;
-        if d1.abs() <= 0.1 * slope0.abs()
-            && d2 > 0.0
-            && newton > 0.0
-            && self.line_derivatives(newton, true).0.abs() <= d1.abs()
-        {
-            return newton;
+        let scale: f64 = self.terms.iter().filter(|s| !s.stick).map(|s| s.c * s.wn).sum();
+        if d1.abs() <= 0.1 * slope0.abs() && d2 > 0.0 && newton > 0.0 {
+            let (mut t, mut slope, mut next) = (t0, d1.abs(), newton);
+            for _ in 0..NEWTON_POLISH {
+                let (n1, n2) = self.line_derivatives(next, true);
+                // Kept only while |φ'| shrinks.
+                if n1.is_nan() || n1.abs() > slope {
+                    break;
+                }
+                (t, slope) = (next, n1.abs());
+                next = t - n1 / n2;
+                if slope <= 1e-14 * scale || n2 <= 0.0 || next <= 0.0 {
+                    break;
+                }
+            }
+            if t != t0 {
+                return t;
+            }
         }
         let slope = |t: f64| self.line_derivatives(t, true).0;
         let (mut lo, mut hi) = (0.0, t0);
@@ -93,7 +110,6 @@ impl Solver<'_> {
         }
         // Safeguarded Newton on φ' in (lo, hi) from the Newton point of t0, bisection (geometric
         // where the bracket is wide) where Newton leaves the bracket.
-        let scale: f64 = self.terms.iter().filter(|s| !s.stick).map(|s| s.c * s.wn).sum();
         let mut t = if d2 > 0.0 && newton > lo && newton < hi { newton } else { hi };
         // The step before last: Newton must at least halve it, else bisect (as in rtsafe).
         let mut older = hi - lo;

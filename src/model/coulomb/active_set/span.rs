@@ -31,11 +31,17 @@ impl Span {
         if self.n == 3 {
             return None;
         }
-        let mut p = *r;
-        for _ in 0..2 {
+        let project = |mut p: Vector3<f64>| {
             for q in &self.q[..self.n] {
                 p -= q * q.dot(&p);
             }
+            p
+        };
+        // Gram-Schmidt, repeated where the first pass cancelled more than half of the squared
+        // norm ("twice is enough", Kahan-Parlett): the part left is then orthogonal to round-off.
+        let mut p = project(*r);
+        if p.norm_squared() < 0.5 {
+            p = project(p);
         }
         let pn = p.norm();
         if pn <= DEPENDENT {
