@@ -523,9 +523,10 @@ fn the_certificate_rejects_answers_that_are_not_optimal() {
     assert!(certify(&kin, &v, &flagged).is_err());
 }
 
-/// A layout whose active-set answer from a cold start fails its certificate (found by the
-/// random test above): the simulation's answer is the cone program's, and `summary.fallbacks`
-/// counts it. The next command starts from the cone program's sticking set and is certified.
+/// A layout whose active-set answer from a cold start is not certified (found by the random
+/// test above, seed 7, 2·10⁵ cases; all seven contacts on the equator): the simulation's
+/// answer is the cone program's, and `summary.fallbacks` counts it. The next command starts
+/// from the cone program's sticking set and is certified.
 #[test]
 fn an_uncertified_answer_falls_back_to_the_cone_program_and_is_counted() {
     let contact = |azimuth, elevation, tilt, kind, weight| {
@@ -533,18 +534,26 @@ fn an_uncertified_answer_falls_back_to_the_cone_program_and_is_counted() {
     };
     let (r, o, s) = (ContactKind::Roller, ContactKind::Omni, ContactKind::Support);
     let layout = Layout::new(
-        0.14851651717912395,
+        0.20432998144912604,
         vec![
-            contact(1.0432408732228466, 1.2511878794140803, 0.6692868202837815, r, 2.143706264508312),
-            contact(-1.2331405869041516, -0.3286309158178452, 0.8686882125307853, r, 1.2527847518639519),
-            contact(-0.02720970378151709, -0.850862623624009, 2.3882604234181417, s, 1.9550817554330107),
-            contact(-1.7128164049853003, 0.5608530282805162, -0.510329933749839, o, 2.5847821493420398),
-            contact(-2.0962058150571563, 1.3232158923351534, -1.8174396283273788, r, 1.4762319993211388),
-            contact(-0.4946856427202663, -1.1682925140421705, 0.751598324674947, s, 1.5400597099098279),
-            contact(-1.8099388066510742, 1.4377734481615299, 1.0076451766151888, o, 1.0741275274440356),
+            contact(-0.6354496264915231, -0.0, 0.0, o, 2.227952999027828),
+            contact(0.39909832941018597, -0.0, 0.0, r, 1.5360081430163204),
+            contact(-2.8145316301077568, 0.0, 0.0, s, 1.8176345838588894),
+            contact(-0.10575940728469711, -0.0, 0.0, r, 1.7696326730859673),
+            contact(-1.894965074251482, 0.0, 0.0, o, 1.233687530608985),
+            contact(-3.0609772525962176, 0.0, 0.0, o, 1.5827072985381998),
+            contact(2.565607747012999, 0.0, 0.0, s, 0.34512290697319514),
         ],
     );
-    let v = [0.0, 0.0, 0.0, -1.3151748975620858, 1.4081692489769235, 0.0, 1.9070372291283704];
+    let v = [
+        -0.7821540228952055,
+        -1.369221360823375,
+        1.3725860147748137,
+        -1.2448771518591113,
+        -1.932792496892283,
+        -1.5710060048164367,
+        0.8478043113428226,
+    ];
     let kin = Kinematics::new(&layout);
     assert!(solve(&kin, &v, None).is_err(), "the active set certifies this case now: pick another");
     let clar = coulomb(&kin, &v).unwrap();
@@ -555,17 +564,22 @@ fn an_uncertified_answer_falls_back_to_the_cone_program_and_is_counted() {
     assert_eq!(sim.omega(0), clar.omega);
     assert_eq!(sim.sticking(0), Some(&clar.sticking[..]));
     assert_eq!(summarize(&kin, &once, model).unwrap().fallbacks, 1);
-    let twice = CommandSet::RollerSpeeds { rollers: v.len(), speeds: v.iter().chain(&v).copied().collect() };
+    // Then a command whose solve from the fallback's sticking set and ω is certified (the
+    // first omniwheel 10 % faster; from a cold start this layout stays uncertified).
+    let mut next = v;
+    next[0] *= 1.1;
+    let twice = CommandSet::RollerSpeeds { rollers: v.len(), speeds: v.iter().chain(&next).copied().collect() };
     let sim = Simulation::run(&kin, &twice, model).unwrap();
     assert_eq!(sim.summary.fallbacks, 1);
     // The second command starts from the first's answer: its sticking set and its ω.
     let mut warm = clar.sticking.clone();
-    let second = active_set::solve_from(&kin, &v, &mut warm, &[clar.omega]).unwrap();
-    assert_eq!(certify(&kin, &v, &second), Ok(()));
+    let second = active_set::solve_from(&kin, &next, &mut warm, &[clar.omega]).unwrap();
+    assert_eq!(certify(&kin, &next, &second), Ok(()));
     assert_eq!(sim.omega(1), second.omega);
+    let clar_next = coulomb(&kin, &next).unwrap();
     assert!(
-        (dissipation(&kin, &v, &second.omega) - dissipation(&kin, &v, &clar.omega)).abs()
-            <= 1e-10 * dissipation(&kin, &v, &clar.omega)
+        (dissipation(&kin, &next, &second.omega) - dissipation(&kin, &next, &clar_next.omega)).abs()
+            <= 1e-10 * dissipation(&kin, &next, &clar_next.omega)
     );
     // Under least squares nothing falls back.
     assert_eq!(summarize(&kin, &twice, Model::default()).unwrap().fallbacks, 0);

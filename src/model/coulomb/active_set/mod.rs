@@ -34,6 +34,8 @@ const MAX_ITER: u32 = 60;
 const GRAD_TOL: f64 = 2e-13;
 /// A slip at or below this (normalised units, times 1 + ‖u‖) is zero: the contact sticks.
 const ZERO_SLIP: f64 = 1e-14;
+/// A slip at or below this (as ZERO_SLIP) sticks where the iteration stalls beside it.
+const NEARLY_ZERO: f64 = 1e-12;
 /// A constraint row whose part outside the span of the others is below this is dependent.
 const DEPENDENT: f64 = 1e-9;
 
@@ -407,6 +409,21 @@ impl Solver<'_> {
         true
     }
 
+    /// Makes the sliding contact of least slip stick if that slip is at round-off (at most
+    /// NEARLY_ZERO, times 1 + ‖u‖) and its rows can be met with the others' (the iteration can
+    /// stall at such a kink without the slip falling below ZERO_SLIP); true if it did.
+    fn stick_nearly_zero(&mut self) -> bool {
+        let least = self.terms.iter().enumerate().filter(|(_, t)| !t.stick).min_by(|a, b| a.1.zn.total_cmp(&b.1.zn));
+        let Some((k, t)) = least else {
+            return false;
+        };
+        if t.zn > NEARLY_ZERO * (1.0 + self.u.norm()) {
+            return false;
+        }
+        self.terms[k].stick = true;
+        true
+    }
+
     /// Runs the active-set iteration from the current u and sticking set.
     fn run(&mut self) -> Result<(), Uncertified> {
         let mut stalled = false;
@@ -433,6 +450,12 @@ impl Solver<'_> {
                 stalled |= slow >= 2;
             }
             last = Some((self.f, pg));
+            if stalled && pg > GRAD_TOL * self.csum && self.stick_nearly_zero() {
+                // Stalled at a kink: the contact whose slip is round-off sticks.
+                stalled = false;
+                (last, slow) = (None, 0);
+                continue;
+            }
             if stalled || pg <= GRAD_TOL * self.csum {
                 match self.multipliers(&span, &g) {
                     Multipliers::Feasible => return Ok(()),
