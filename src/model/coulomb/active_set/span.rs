@@ -185,3 +185,50 @@ pub(super) fn pinv2(n: &Matrix2<f64>) -> Matrix2<f64> {
     let w = w / w.norm();
     w * w.transpose() / tr
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::rngs::StdRng;
+    use rand::{Rng, SeedableRng};
+
+    fn unit(rng: &mut StdRng) -> Vector3<f64> {
+        Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)).normalize()
+    }
+
+    /// The k × k solves on the free directions and on the rows against the projected 3 × 3
+    /// system (P A P + (I − P)) x = P b, solved by LU; the bases orthonormal and orthogonal to
+    /// each other.
+    #[test]
+    fn solves_on_a_basis_match_the_projected_system() {
+        let mut rng = StdRng::seed_from_u64(5);
+        for case in 0..2000 {
+            let m = nalgebra::Matrix3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            let a = m * m.transpose() + Matrix3::identity() * 0.1;
+            let b = Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+            let undetermined: Vec<Vector3<f64>> = (0..case % 2).map(|_| unit(&mut rng)).collect();
+            let mut span = Span::new(&undetermined);
+            for _ in 0..(case / 2) % 3 {
+                span.push(&unit(&mut rng));
+            }
+            let (free, rows) = (span.complement(), span.rows());
+            assert_eq!(free.k + span.n, 3);
+            assert_eq!(rows.k, span.n - span.nu);
+            let all: Vec<Vector3<f64>> = span.q[..span.n].iter().chain(&free.q[..free.k]).copied().collect();
+            for (i, p) in all.iter().enumerate() {
+                for (j, q) in all.iter().enumerate() {
+                    let want = if i == j { 1.0 } else { 0.0 };
+                    assert!((p.dot(q) - want).abs() < 1e-12, "case {case}: basis not orthonormal");
+                }
+            }
+            for basis in [free, rows] {
+                let p = basis.q[..basis.k].iter().fold(Matrix3::zeros(), |p, q| p + q * q.transpose());
+                let full = p * a * p + (Matrix3::identity() - p);
+                let want = full.lu().solve(&(p * b)).unwrap();
+                let got = basis.solve(&a, &b).unwrap();
+                assert!((got - want).norm() <= 1e-9 * (1.0 + want.norm()), "case {case}: {got} vs {want}");
+                assert!((basis.norm_of(&b) - (p * b).norm()).abs() <= 1e-12);
+            }
+        }
+    }
+}
