@@ -102,10 +102,11 @@ mod circle;
 mod mean;
 mod travel;
 
-use nalgebra::{Matrix2, Matrix3x2, Vector2, Vector3};
+use nalgebra::{Matrix2, Matrix3, Matrix3x2, Vector2, Vector3};
 
 use crate::commands::Motions;
 use crate::model::CircleResponse;
+use crate::simd::dispatch;
 use circle::{Trig2, axes_squared, circle_max};
 use mean::{EllipseLanes, mean_affine, slip_detail};
 pub use travel::travel_extrema;
@@ -242,7 +243,7 @@ impl Totals {
     /// A u = α e^{iφ} + β e^{−iφ} with α = ((a11 + a22) + i(a21 − a12))/2,
     /// β = ((a11 − a22) + i(a21 + a12))/2, the mean square is |α|² + |β|² and the ellipse
     /// goes to the lanes as it is.
-    #[inline]
+    #[inline(always)]
     fn add_plane(&mut self, a: &Matrix2<f64>, b: &Vector2<f64>) {
         if *b != Vector2::zeros() {
             let rows = |i: usize| [a[(i, 0)], a[(i, 1)]];
@@ -267,6 +268,7 @@ impl Totals {
 
     /// The summary at commanded speed |V| = `speed` with the travel's (min speed, max speed,
     /// heading error).
+    #[inline(always)]
     fn finish(&mut self, speed: f64, travel: (f64, f64, f64)) -> ContinuousSummary {
         if self.lanes.n > 0 {
             self.flush();
@@ -318,12 +320,30 @@ pub fn travel_map(response: &CircleResponse, speed: f64, spin: f64) -> (Matrix2<
 
 /// The summary over every heading of a layout's response at one speed and spin: what
 /// [`continuous_summary`] gives for [`slip_maps`] and [`travel_map`], from the 2×2 maps.
+/// Where M P = I (`exact` drive, D regular, spin fixed), V = |V| u: the speeds are |V| and the
+/// heading error 0, what [`travel_extrema`] gives there, without it. Computed on the widest
+/// vector unit (the same numbers on every processor).
 pub fn response_summary(response: &CircleResponse, speed: f64, spin: f64) -> Option<ContinuousSummary> {
+    dispatch!(response_summary_generic, response_summary_avx2, response, speed, spin)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn response_summary_avx2(response: &CircleResponse, speed: f64, spin: f64) -> Option<ContinuousSummary> {
+    response_summary_generic(response, speed, spin)
+}
+
+#[inline(always)]
+fn response_summary_generic(response: &CircleResponse, speed: f64, spin: f64) -> Option<ContinuousSummary> {
     if !(speed > 0.0 && speed.is_finite()) {
         return None;
     }
-    let (b, c) = travel_map(response, speed, spin);
-    let travel = travel_extrema(&b, &c);
+    let travel = if *response.omega_map() == Matrix3::identity() && spin.is_finite() {
+        (speed, speed, 0.0)
+    } else {
+        let (b, c) = travel_map(response, speed, spin);
+        travel_extrema(&b, &c)
+    };
     let mut totals = Totals::new();
     for (a, b) in plane_maps(response, speed, spin) {
         totals.add_plane(&a, &b);
