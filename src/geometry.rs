@@ -95,9 +95,10 @@ impl ContactFrame {
 pub fn frames(rollers: &[Roller]) -> impl Iterator<Item = ContactFrame> + '_ {
     let mut elevation = SharedSinCos::default();
     let mut tilt = SharedSinCos::default();
-    rollers
-        .iter()
-        .map(move |r| ContactFrame::of_sines(libm::sincos(r.azimuth), elevation.of(r.elevation), tilt.of(r.tilt)))
+    rollers.iter().map(
+        #[inline(always)]
+        move |r| ContactFrame::of_sines(libm::sincos(r.azimuth), elevation.of(r.elevation), tilt.of(r.tilt)),
+    )
 }
 
 /// The last angle whose sine and cosine were taken, and those.

@@ -12,21 +12,22 @@
 
 use std::cell::RefCell;
 
+use nalgebra::Vector3;
+
 use super::{Design, Memo, Objective, penalised};
 use crate::commands::CommandSet;
-use crate::geometry::Roller;
+use crate::geometry::{Roller, frames};
 use crate::inline::INLINE_CONTACTS;
 use crate::metrics::continuous::over_every_heading;
 use crate::metrics::infeasible_over_circle;
 use crate::metrics::lanes::linear_stats;
-use crate::model::contacts::contacts_of;
-use crate::model::{CircleResponse, Contact, DrivePolicy, Kinematics, LinearResponse, SlipLaw};
+use crate::model::{CircleResponse, DrivePolicy, Kinematics, LinearResponse, SlipLaw};
 
 /// One thread's storage for the design loop.
 struct Scratch {
     rollers: Vec<Roller>,
-    /// The contacts, where the circle response is built without K.
-    contacts: Vec<Contact>,
+    /// The contact normals q̂_i, where the circle response is built without K.
+    normals: Vec<Vector3<f64>>,
     kin: Kinematics,
     response: LinearResponse,
     circle: CircleResponse,
@@ -40,8 +41,8 @@ impl Scratch {
         let kin = Kinematics::of_rollers(1.0, &rollers);
         let response = LinearResponse::new(&kin, DrivePolicy::Tangent, false);
         let circle = CircleResponse::new(&kin, DrivePolicy::Tangent, false);
-        let contacts = Vec::with_capacity(INLINE_CONTACTS);
-        Scratch { rollers: Vec::with_capacity(INLINE_CONTACTS), contacts, kin, response, circle }
+        let normals = Vec::with_capacity(INLINE_CONTACTS);
+        Scratch { rollers: Vec::with_capacity(INLINE_CONTACTS), normals, kin, response, circle }
     }
 }
 
@@ -93,12 +94,12 @@ impl Design {
             let mut s = scratch.try_borrow_mut().ok()?;
             let s = &mut *s;
             self.rollers_into(params, &mut s.rollers);
-            // Under `exact` over the circle, without K where D is regular.
+            // Under `exact` over the circle, without K (nor the contacts) where D is regular.
             let (drive, free_spin) = (self.model.drive, motions.free_spin);
             let fused = drive == DrivePolicy::Exact && motions.circle().is_some() && {
-                s.contacts.clear();
-                s.contacts.extend(contacts_of(self.radius, &s.rollers));
-                s.circle.rebuild_exact(self.radius, &s.contacts, free_spin)
+                s.normals.clear();
+                let frames = frames(&s.rollers).inspect(|f| s.normals.push(f.normal));
+                s.circle.rebuild_exact_of_rollers(self.radius, &s.rollers, frames, free_spin)
             };
             if !fused {
                 s.kin.rebuild(self.radius, &s.rollers);
@@ -124,9 +125,9 @@ impl Design {
                     (self.objective.of_stats(&stats), stats.infeasible, stats.min_transmission())
                 }
             };
-            let contacts = if fused { &s.contacts } else { s.kin.contacts() };
-            let violation = self.motion_violation(infeasible, transmission)
-                + self.geometric_violation(&s.rollers, |i| contacts[i].frame.normal);
+            let normal = |i: usize| if fused { s.normals[i] } else { s.kin.contacts()[i].frame.normal };
+            let violation =
+                self.motion_violation(infeasible, transmission) + self.geometric_violation(&s.rollers, normal);
             Some(penalised(objective?, violation))
         })
     }

@@ -99,19 +99,41 @@ pub fn contacts_of(radius: f64, rollers: &[Roller]) -> impl Iterator<Item = Cont
 /// rollers (G / r² = D + E, docs/models.md, "Least squares"), summed in layout order.
 /// Each is symmetric: only its six entries are summed, each term (v_j v_k) c_i.
 pub fn grams(contacts: &[Contact]) -> (Matrix3<f64>, Matrix3<f64>) {
-    let add = |acc: &mut [f64; 6], v: &Vector3<f64>, w: f64| {
-        let terms = [v.x * v.x, v.x * v.y, v.x * v.z, v.y * v.y, v.y * v.z, v.z * v.z];
-        acc.iter_mut().zip(terms).for_each(|(a, t)| *a += t * w);
-    };
-    let (mut d, mut e) = ([0.0; 6], [0.0; 6]);
+    let mut sums = Grams::default();
     for c in contacts {
-        if c.is_driven() {
-            add(&mut d, &c.frame.axis, c.weight);
+        sums.add(c.kind, c.weight, &c.frame);
+    }
+    sums.matrices()
+}
+
+/// The running sums of [`grams`], contact by contact.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Grams {
+    drive: [f64; 6],
+    lateral: [f64; 6],
+}
+
+impl Grams {
+    /// Adds a contact of kind `kind`, weight c_i and frame `frame` (η_i, e_i): c_i η_i η_iᵀ to D
+    /// if it is driven, c_i e_i e_iᵀ to E if it is a constraint roller.
+    #[inline]
+    pub fn add(&mut self, kind: ContactKind, weight: f64, frame: &ContactFrame) {
+        let add = |acc: &mut [f64; 6], v: &Vector3<f64>| {
+            let terms = [v.x * v.x, v.x * v.y, v.x * v.z, v.y * v.y, v.y * v.z, v.z * v.z];
+            acc.iter_mut().zip(terms).for_each(|(a, t)| *a += t * weight);
+        };
+        if kind.carries_drive() {
+            add(&mut self.drive, &frame.axis);
         }
-        if c.has_lateral() {
-            add(&mut e, &c.frame.surface, c.weight);
+        if kind.carries_lateral() {
+            add(&mut self.lateral, &frame.surface);
         }
     }
-    let full = |g: [f64; 6]| Matrix3::new(g[0], g[1], g[2], g[1], g[3], g[4], g[2], g[4], g[5]);
-    (full(d), full(e))
+
+    /// (D, E) as full matrices.
+    #[inline]
+    pub fn matrices(&self) -> (Matrix3<f64>, Matrix3<f64>) {
+        let full = |g: [f64; 6]| Matrix3::new(g[0], g[1], g[2], g[1], g[3], g[4], g[2], g[4], g[5]);
+        (full(self.drive), full(self.lateral))
+    }
 }

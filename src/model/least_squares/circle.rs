@@ -17,9 +17,10 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::linear::{fold_spin, miss_of, spin_scale};
 use super::{Contact, Kinematics, speed_row};
+use crate::geometry::{ContactFrame, ContactKind, Roller};
 use crate::linalg::well_conditioned;
 use crate::model::DrivePolicy;
-use crate::model::contacts::grams;
+use crate::model::contacts::Grams;
 
 /// The linear response of a layout restricted to the slips' rows and ω's map (see the module
 /// docs); rebuilt in place without heap allocation once it has held as many contacts.
@@ -29,6 +30,8 @@ pub struct CircleResponse {
     /// (g_d, g_l) of each slipping contact (not a support), P folded in: d_i = ⟨g_d, ω_d⟩,
     /// l_i = ⟨g_l, ω_d⟩.
     rows: Vec<[Vector3<f64>; 2]>,
+    /// The weight c_i of each slipping contact.
+    weights: Vec<f64>,
     /// M P: ω = M P ω_d.
     omega: Matrix3<f64>,
     /// P (the identity unless the spin is free).
@@ -45,6 +48,7 @@ impl CircleResponse {
         let mut response = CircleResponse {
             radius: kin.radius(),
             rows: Vec::new(),
+            weights: Vec::new(),
             omega: Matrix3::identity(),
             target: Matrix3::identity(),
             free_spin,
@@ -65,11 +69,13 @@ impl CircleResponse {
         // Each driven contact's speed row h once, kept in its drive slot until M is known
         // (supports have h = 0 and add nothing to M).
         self.rows.clear();
+        self.weights.clear();
         let mut omega = Matrix3::zeros();
         for (c, k) in kin.contacts().iter().zip(kin.columns()).filter(|(c, _)| c.is_driven()) {
             let h = speed_row(c, &correction, r);
             omega += k * h.transpose();
             self.rows.push([h, Vector3::zeros()]);
+            self.weights.push(c.weight);
         }
         let mt = omega.transpose() * r;
         let driven = kin.contacts().iter().filter(|c| c.is_driven());
@@ -78,7 +84,7 @@ impl CircleResponse {
             *g = [-(mt * c.frame.axis) - g[0], lateral];
         }
         let miss = (drive == DrivePolicy::Exact).then(|| omega - Matrix3::identity());
-        self.finish(r, kin.contacts(), omega, miss, free_spin);
+        self.finish(r, omega, miss, free_spin);
     }
 
     /// The response under `exact` of the contacts `contacts` on a sphere of radius `radius`,
@@ -87,42 +93,65 @@ impl CircleResponse {
     /// response undefined, otherwise (then [`CircleResponse::rebuild`] takes M = K H as
     /// computed, whose miss shows when the speeds cannot reach ω_d in floating point).
     pub fn rebuild_exact(&mut self, radius: f64, contacts: &[Contact], free_spin: bool) -> bool {
-        let (drive_gram, lateral_gram) = grams(contacts);
+        self.rebuild_exact_of(radius, contacts.iter().map(|c| (c.kind, c.weight, c.frame)), free_spin)
+    }
+
+    /// [`CircleResponse::rebuild_exact`] of the contacts of `rollers` on a sphere of radius
+    /// `radius`, whose frames are `frames` (in order: [`crate::geometry::frames`]), without
+    /// building the [`Contact`]s: the same numbers.
+    pub fn rebuild_exact_of_rollers(
+        &mut self,
+        radius: f64,
+        rollers: &[Roller],
+        frames: impl Iterator<Item = ContactFrame>,
+        free_spin: bool,
+    ) -> bool {
+        self.rebuild_exact_of(radius, rollers.iter().zip(frames).map(|(r, f)| (r.kind, r.weight, f)), free_spin)
+    }
+
+    /// [`CircleResponse::rebuild_exact`] of the contacts given as (kind, weight c_i, frame), in
+    /// one pass over them (D, E and, per slipping contact, η_i and g_l = r e_i) and one over the
+    /// rows (see the module docs).
+    #[inline(always)]
+    fn rebuild_exact_of(&mut self, radius: f64, contacts: impl Iterator<Item = Part>, free_spin: bool) -> bool {
+        let r = radius;
+        let mut sums = Grams::default();
+        self.rows.clear();
+        self.weights.clear();
+        for (kind, weight, frame) in contacts {
+            sums.add(kind, weight, &frame);
+            if kind.carries_drive() {
+                let lateral = if kind.carries_lateral() { frame.surface * r } else { Vector3::zeros() };
+                self.rows.push([frame.axis, lateral]);
+                self.weights.push(weight);
+            }
+        }
+        let (drive_gram, lateral_gram) = sums.matrices();
         // The closed-form branch of the exact correction E D⁺ (`exact_correction` in K's module).
         let inverse = well_conditioned(&drive_gram).then(|| drive_gram.try_inverse()).flatten();
         let Some(inverse) = inverse else { return false };
         let correction = lateral_gram * inverse;
-        let r = radius;
-        // g_d = r C η_i (C = E D⁻¹; 0 at weight 0), g_l = r e_i.
-        let rows = contacts.iter().filter(|c| c.is_driven()).map(|c| {
-            let drive = if c.weight == 0.0 { Vector3::zeros() } else { correction * c.frame.axis * r };
-            [drive, if c.has_lateral() { c.frame.surface * r } else { Vector3::zeros() }]
-        });
-        self.rows.clear();
-        self.rows.extend(rows);
-        self.finish(r, contacts, Matrix3::identity(), Some(Matrix3::zeros()), free_spin);
+        // g_d = r C η_i (C = E D⁻¹; 0 at weight 0).
+        for (g, &w) in self.rows.iter_mut().zip(&self.weights) {
+            g[0] = if w == 0.0 { Vector3::zeros() } else { correction * g[0] * r };
+        }
+        self.finish(r, Matrix3::identity(), Some(Matrix3::zeros()), free_spin);
         true
     }
 
     /// Stores M and the miss with the spin chosen under `free_spin` folded in.
-    fn finish(
-        &mut self,
-        r: f64,
-        contacts: &[Contact],
-        omega: Matrix3<f64>,
-        miss: Option<Matrix3<f64>>,
-        free_spin: bool,
-    ) {
+    #[inline]
+    fn finish(&mut self, r: f64, omega: Matrix3<f64>, miss: Option<Matrix3<f64>>, free_spin: bool) {
         self.radius = r;
         self.free_spin = free_spin;
-        let weights = || contacts.iter().filter(|c| c.is_driven()).map(|c| c.weight);
+        let weights = || self.weights.iter().copied();
         let slip_z = || {
             let sum = |j: usize| -> f64 {
                 self.rows.iter().zip(weights()).map(|(g, w)| w * (g[0].z * g[0][j] + g[1].z * g[1][j])).sum()
             };
             [sum(0), sum(1), sum(2)]
         };
-        (self.omega, self.target, self.miss) = fold_spin(omega, miss, free_spin, slip_z, || spin_scale(r, contacts));
+        (self.omega, self.target, self.miss) = fold_spin(omega, miss, free_spin, slip_z, || spin_scale(r, weights()));
         if free_spin {
             // ⟨g, P ω_d⟩ = ⟨Pᵀ g, ω_d⟩.
             let target = self.target;
@@ -163,6 +192,9 @@ impl CircleResponse {
         miss_of(self.miss.as_ref()?, omega_d, &target)
     }
 }
+
+/// What the exact response reads of a contact: its kind, weight c_i and frame (η_i, e_i).
+type Part = (ContactKind, f64, ContactFrame);
 
 #[cfg(test)]
 mod tests {
@@ -223,5 +255,51 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The response from the rollers and their frames is the one from K's contacts, bit for
+    /// bit, on random layouts of every kind (weights 0 included), with and without free spin;
+    /// both refuse the same layouts (D singular when every axis is level).
+    #[test]
+    fn the_rollers_give_the_contacts_response() {
+        let mut rng = StdRng::seed_from_u64(29);
+        let bits = |m: &Matrix3<f64>| m.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let (mut exact, mut refused) = (0, 0);
+        for case in 0..400 {
+            let n = rng.random_range(1..=8);
+            let level = case % 7 == 0;
+            let rollers: Vec<Roller> = (0..n)
+                .map(|_| {
+                    let kind = [ContactKind::Roller, ContactKind::Roller, ContactKind::Omni, ContactKind::Support]
+                        [rng.random_range(0..4)];
+                    let tilt = if level { 0.0 } else { rng.random_range(-1.2..1.2) };
+                    let weight = if rng.random_range(0..8) == 0 { 0.0 } else { rng.random_range(0.2..2.0) };
+                    Roller::new(rng.random_range(0.0..6.3), rng.random_range(-1.2..1.2), tilt)
+                        .with_kind(kind)
+                        .with_weight(weight)
+                })
+                .collect();
+            let kin = Kinematics::of_rollers(0.1, &rollers);
+            for free_spin in [false, true] {
+                let mut from_contacts = CircleResponse::new(&kin, DrivePolicy::Tangent, false);
+                let mut from_rollers = from_contacts.clone();
+                let want = from_contacts.rebuild_exact(0.1, kin.contacts(), free_spin);
+                let got =
+                    from_rollers.rebuild_exact_of_rollers(0.1, &rollers, crate::geometry::frames(&rollers), free_spin);
+                assert_eq!(want, got, "case {case}");
+                if !want {
+                    refused += 1;
+                    continue;
+                }
+                exact += 1;
+                assert_eq!(bits(from_contacts.omega_map()), bits(from_rollers.omega_map()), "case {case}");
+                assert_eq!(bits(&from_contacts.target), bits(&from_rollers.target), "case {case}");
+                let rows = |r: &CircleResponse| {
+                    r.rows().iter().flatten().flat_map(|v| v.iter().map(|x| x.to_bits())).collect::<Vec<_>>()
+                };
+                assert_eq!(rows(&from_contacts), rows(&from_rollers), "case {case}");
+            }
+        }
+        assert!(exact > 200 && refused > 20, "{exact} {refused}");
     }
 }

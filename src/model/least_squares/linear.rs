@@ -77,7 +77,9 @@ impl LinearResponse {
             };
             [sum(0), sum(1), sum(2)]
         };
-        let folded = fold_spin(omega, miss, free_spin, slip_z, || spin_scale(r, kin.contacts()));
+        let folded = fold_spin(omega, miss, free_spin, slip_z, || {
+            spin_scale(r, kin.contacts().iter().filter(|c| c.is_driven()).map(|c| c.weight))
+        });
         (self.omega, self.target, self.miss) = folded;
         if free_spin {
             let target = self.target;
@@ -192,9 +194,10 @@ pub(super) fn fold_spin(
 /// Σ c_i ‖S_i z‖² below this fraction of Σ c_i r² is rounding (‖S_i z‖ ≤ 1e-10 r).
 pub(super) const SPIN_NOISE: f64 = 1e-20;
 
-/// Σ c_i r² over the driven `contacts` on a sphere of radius `r`: the scale of Σ c_i ‖S_i z‖².
-pub(super) fn spin_scale(r: f64, contacts: &[Contact]) -> f64 {
-    contacts.iter().filter(|c| c.is_driven()).map(|c| c.weight * r * r).sum()
+/// Σ c_i r² over the `weights` c_i of the driven contacts on a sphere of radius `r`: the scale
+/// of Σ c_i ‖S_i z‖².
+pub(super) fn spin_scale(r: f64, weights: impl Iterator<Item = f64>) -> f64 {
+    weights.map(|w| w * r * r).sum()
 }
 
 /// (M − I) P ω_d when its norm is more than [`FEASIBILITY_TOL`] of ‖P ω_d‖ = ‖`target`‖.
