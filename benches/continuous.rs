@@ -10,6 +10,7 @@ use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{Criterion, Throughput, criterion_main};
 use nalgebra::{Matrix2, Matrix3x2, Vector2, Vector3};
 use spheredrive::commands::{Headings, MotionSpec, Motions, Spin};
+use spheredrive::geometry::frames;
 use spheredrive::metrics::continuous::{continuous_summary, response_summary, slip_circle, slip_maps, travel_map};
 use spheredrive::model::contacts::contacts_of;
 use spheredrive::model::{CircleResponse, LinearResponse};
@@ -62,14 +63,13 @@ fn from_angles<M: Measurement + 'static>(c: &mut Criterion<M>) {
         (3, 2.0, "continuous summary, 3 rollers, spin 2 rad/s"),
     ] {
         // As the design loop does it (D is regular): the response rebuilt in place from the
-        // angles, without K or the contacts (and the normals kept), no allocation.
+        // frames, without K or the contacts, no allocation.
         let layout = layout(n);
         let mut response = CircleResponse::new(&Kinematics::new(&layout), DrivePolicy::Exact, false);
-        let mut normals = Vec::new();
         c.bench_function(name, |b| {
             b.iter(|| {
                 let rollers = black_box(&layout.rollers);
-                assert!(response.rebuild_exact_of_rollers(layout.radius, rollers, &mut normals, false));
+                assert!(response.rebuild_exact_of_rollers(layout.radius, rollers, frames(rollers), false));
                 response_summary(&response, 1.0, spin)
             })
         });

@@ -78,7 +78,7 @@ impl ContactFrame {
     }
 
     /// The frame from (sin, cos) of θ1, θ2 and ψ (eqs. 5-7).
-    #[inline(always)]
+    #[inline]
     pub fn of_sines((s1, c1): (f64, f64), (s2, c2): (f64, f64), (sp, cp): (f64, f64)) -> Self {
         let normal = Vector3::new(c2 * c1, c2 * s1, s2);
         let east = Vector3::new(-s1, c1, 0.0);
@@ -93,25 +93,12 @@ impl ContactFrame {
 /// of an elevation θ2 or tilt ψ equal to the previous contact's are reused (symmetric layouts
 /// share both), so N contacts of one ring cost N + 2 `sin_cos` instead of 3N.
 pub fn frames(rollers: &[Roller]) -> impl Iterator<Item = ContactFrame> + '_ {
-    let mut frames = Frames::default();
-    rollers.iter().map(move |r| frames.next(r))
-}
-
-/// The frames of a sequence of rollers, one at a time: [`frames`] without an iterator (for
-/// code compiled for another vector unit, into which the iterator would not be inlined).
-#[derive(Default)]
-pub struct Frames {
-    elevation: SharedSinCos,
-    tilt: SharedSinCos,
-}
-
-impl Frames {
-    /// The frame of the next roller, `roller`.
-    #[inline(always)]
-    pub fn next(&mut self, roller: &Roller) -> ContactFrame {
-        let (elevation, tilt) = (self.elevation.of(roller.elevation), self.tilt.of(roller.tilt));
-        ContactFrame::of_sines(libm::sincos(roller.azimuth), elevation, tilt)
-    }
+    let mut elevation = SharedSinCos::default();
+    let mut tilt = SharedSinCos::default();
+    rollers.iter().map(
+        #[inline(always)]
+        move |r| ContactFrame::of_sines(libm::sincos(r.azimuth), elevation.of(r.elevation), tilt.of(r.tilt)),
+    )
 }
 
 /// The last angle whose sine and cosine were taken, and those.
@@ -122,7 +109,7 @@ struct SharedSinCos {
 
 impl SharedSinCos {
     /// (sin x, cos x), taken again only when x differs (bitwise) from the last angle.
-    #[inline(always)]
+    #[inline]
     fn of(&mut self, x: f64) -> (f64, f64) {
         match self.last {
             Some((bits, sc)) if bits == x.to_bits() => sc,

@@ -31,7 +31,7 @@ pub const CLOSED_FORM_CONDITION: f64 = 100.0;
 /// True when the symmetric positive semi-definite G is provably well conditioned:
 /// λ_max ≤ tr G and λ_min ≥ det G / (tr G / 2)², so tr(G)³ ≤ 4 κ det G bounds κ(G) by
 /// [`CLOSED_FORM_CONDITION`].
-#[inline(always)]
+#[inline]
 pub fn well_conditioned(g: &Matrix3<f64>) -> bool {
     let (t, d) = (g.trace(), g.determinant());
     t > 0.0 && d > 0.0 && t * t * t <= 4.0 * CLOSED_FORM_CONDITION * d

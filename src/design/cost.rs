@@ -16,7 +16,7 @@ use nalgebra::Vector3;
 
 use super::{Design, Memo, Objective, penalised};
 use crate::commands::CommandSet;
-use crate::geometry::Roller;
+use crate::geometry::{Roller, frames};
 use crate::inline::INLINE_CONTACTS;
 use crate::metrics::continuous::over_every_heading;
 use crate::metrics::infeasible_over_circle;
@@ -97,7 +97,9 @@ impl Design {
             // Under `exact` over the circle, without K (nor the contacts) where D is regular.
             let (drive, free_spin) = (self.model.drive, motions.free_spin);
             let fused = drive == DrivePolicy::Exact && motions.circle().is_some() && {
-                s.circle.rebuild_exact_of_rollers(self.radius, &s.rollers, &mut s.normals, free_spin)
+                s.normals.clear();
+                let frames = frames(&s.rollers).inspect(|f| s.normals.push(f.normal));
+                s.circle.rebuild_exact_of_rollers(self.radius, &s.rollers, frames, free_spin)
             };
             if !fused {
                 s.kin.rebuild(self.radius, &s.rollers);

@@ -335,7 +335,7 @@ fn response_summary_avx2(response: &CircleResponse, speed: f64, spin: f64) -> Op
 
 #[inline(always)]
 fn response_summary_generic(response: &CircleResponse, speed: f64, spin: f64) -> Option<ContinuousSummary> {
-    if !(speed > 0.0 && speed < f64::INFINITY) {
+    if !(speed > 0.0 && speed.is_finite()) {
         return None;
     }
     let travel = if *response.omega_map() == Matrix3::identity() && spin.is_finite() {

@@ -116,7 +116,7 @@ pub struct Grams {
 impl Grams {
     /// Adds a contact of kind `kind`, weight c_i and frame `frame` (η_i, e_i): c_i η_i η_iᵀ to D
     /// if it is driven, c_i e_i e_iᵀ to E if it is a constraint roller.
-    #[inline(always)]
+    #[inline]
     pub fn add(&mut self, kind: ContactKind, weight: f64, frame: &ContactFrame) {
         let add = |acc: &mut [f64; 6], v: &Vector3<f64>| {
             let terms = [v.x * v.x, v.x * v.y, v.x * v.z, v.y * v.y, v.y * v.z, v.z * v.z];
@@ -131,7 +131,7 @@ impl Grams {
     }
 
     /// (D, E) as full matrices.
-    #[inline(always)]
+    #[inline]
     pub fn matrices(&self) -> (Matrix3<f64>, Matrix3<f64>) {
         let full = |g: [f64; 6]| Matrix3::new(g[0], g[1], g[2], g[1], g[3], g[4], g[2], g[4], g[5]);
         (full(self.drive), full(self.lateral))

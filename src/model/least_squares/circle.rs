@@ -17,11 +17,10 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::linear::{fold_spin, miss_of, spin_scale};
 use super::{Contact, Kinematics, speed_row};
-use crate::geometry::{ContactFrame, ContactKind, Frames, Roller};
+use crate::geometry::{ContactFrame, ContactKind, Roller};
 use crate::linalg::well_conditioned;
 use crate::model::DrivePolicy;
 use crate::model::contacts::Grams;
-use crate::simd::dispatch;
 
 /// The linear response of a layout restricted to the slips' rows and ω's map (see the module
 /// docs); rebuilt in place without heap allocation once it has held as many contacts.
@@ -94,56 +93,45 @@ impl CircleResponse {
     /// response undefined, otherwise (then [`CircleResponse::rebuild`] takes M = K H as
     /// computed, whose miss shows when the speeds cannot reach ω_d in floating point).
     pub fn rebuild_exact(&mut self, radius: f64, contacts: &[Contact], free_spin: bool) -> bool {
-        let mut sums = self.start_exact();
-        for c in contacts {
-            self.add_exact(&mut sums, radius, c.kind, c.weight, &c.frame);
-        }
-        self.finish_exact(&sums, radius, free_spin)
+        self.rebuild_exact_of(radius, contacts.iter().map(|c| (c.kind, c.weight, c.frame)), free_spin)
     }
 
     /// [`CircleResponse::rebuild_exact`] of the contacts of `rollers` on a sphere of radius
-    /// `radius` straight from the angles, without building the [`Contact`]s (the same numbers),
-    /// on the widest vector unit (the same numbers on every processor); their normals q̂_i go
-    /// to `normals`.
+    /// `radius`, whose frames are `frames` (in order: [`crate::geometry::frames`]), without
+    /// building the [`Contact`]s: the same numbers.
     pub fn rebuild_exact_of_rollers(
         &mut self,
         radius: f64,
         rollers: &[Roller],
-        normals: &mut Vec<Vector3<f64>>,
+        frames: impl Iterator<Item = ContactFrame>,
         free_spin: bool,
     ) -> bool {
-        dispatch!(of_rollers_generic, of_rollers_avx2, self, radius, rollers, normals, free_spin)
+        self.rebuild_exact_of(radius, rollers.iter().zip(frames).map(|(r, f)| (r.kind, r.weight, f)), free_spin)
     }
 
-    /// Starts [`CircleResponse::rebuild_exact`]: no rows yet, D = E = 0.
+    /// [`CircleResponse::rebuild_exact`] of the contacts given as (kind, weight c_i, frame), in
+    /// one pass over them (D, E and, per slipping contact, η_i and g_l = r e_i) and one over the
+    /// rows (see the module docs).
     #[inline(always)]
-    fn start_exact(&mut self) -> Grams {
+    fn rebuild_exact_of(&mut self, radius: f64, contacts: impl Iterator<Item = Part>, free_spin: bool) -> bool {
+        let r = radius;
+        let mut sums = Grams::default();
         self.rows.clear();
         self.weights.clear();
-        Grams::default()
-    }
-
-    /// Adds a contact of kind `kind`, weight c_i and frame `frame` to the sums and, if it
-    /// slips, its row (η_i, g_l = r e_i).
-    #[inline(always)]
-    fn add_exact(&mut self, sums: &mut Grams, r: f64, kind: ContactKind, weight: f64, frame: &ContactFrame) {
-        sums.add(kind, weight, frame);
-        if kind.carries_drive() {
-            let lateral = if kind.carries_lateral() { frame.surface * r } else { Vector3::zeros() };
-            self.rows.push([frame.axis, lateral]);
-            self.weights.push(weight);
+        for (kind, weight, frame) in contacts {
+            sums.add(kind, weight, &frame);
+            if kind.carries_drive() {
+                let lateral = if kind.carries_lateral() { frame.surface * r } else { Vector3::zeros() };
+                self.rows.push([frame.axis, lateral]);
+                self.weights.push(weight);
+            }
         }
-    }
-
-    /// Ends [`CircleResponse::rebuild_exact`]: C = E D⁻¹, g_d = r C η_i in place of η_i
-    /// (0 at weight 0) and M = I; false where D is not provably well conditioned.
-    #[inline(always)]
-    fn finish_exact(&mut self, sums: &Grams, r: f64, free_spin: bool) -> bool {
         let (drive_gram, lateral_gram) = sums.matrices();
         // The closed-form branch of the exact correction E D⁺ (`exact_correction` in K's module).
         let inverse = well_conditioned(&drive_gram).then(|| drive_gram.try_inverse()).flatten();
         let Some(inverse) = inverse else { return false };
         let correction = lateral_gram * inverse;
+        // g_d = r C η_i (C = E D⁻¹; 0 at weight 0).
         for (g, &w) in self.rows.iter_mut().zip(&self.weights) {
             g[0] = if w == 0.0 { Vector3::zeros() } else { correction * g[0] * r };
         }
@@ -152,7 +140,7 @@ impl CircleResponse {
     }
 
     /// Stores M and the miss with the spin chosen under `free_spin` folded in.
-    #[inline(always)]
+    #[inline]
     fn finish(&mut self, r: f64, omega: Matrix3<f64>, miss: Option<Matrix3<f64>>, free_spin: bool) {
         self.radius = r;
         self.free_spin = free_spin;
@@ -205,36 +193,8 @@ impl CircleResponse {
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn of_rollers_avx2(
-    response: &mut CircleResponse,
-    radius: f64,
-    rollers: &[Roller],
-    normals: &mut Vec<Vector3<f64>>,
-    free_spin: bool,
-) -> bool {
-    of_rollers_generic(response, radius, rollers, normals, free_spin)
-}
-
-/// [`CircleResponse::rebuild_exact_of_rollers`]: the frames one by one ([`Frames`]).
-#[inline(always)]
-fn of_rollers_generic(
-    response: &mut CircleResponse,
-    radius: f64,
-    rollers: &[Roller],
-    normals: &mut Vec<Vector3<f64>>,
-    free_spin: bool,
-) -> bool {
-    let (mut frames, mut sums) = (Frames::default(), response.start_exact());
-    normals.clear();
-    for roller in rollers {
-        let frame = frames.next(roller);
-        normals.push(frame.normal);
-        response.add_exact(&mut sums, radius, roller.kind, roller.weight, &frame);
-    }
-    response.finish_exact(&sums, radius, free_spin)
-}
+/// What the exact response reads of a contact: its kind, weight c_i and frame (η_i, e_i).
+type Part = (ContactKind, f64, ContactFrame);
 
 #[cfg(test)]
 mod tests {
@@ -297,7 +257,7 @@ mod tests {
         }
     }
 
-    /// The response (and the normals) from the rollers is the one from K's contacts, bit for
+    /// The response from the rollers and their frames is the one from K's contacts, bit for
     /// bit, on random layouts of every kind (weights 0 included), with and without free spin;
     /// both refuse the same layouts (D singular when every axis is level).
     #[test]
@@ -324,11 +284,9 @@ mod tests {
                 let mut from_contacts = CircleResponse::new(&kin, DrivePolicy::Tangent, false);
                 let mut from_rollers = from_contacts.clone();
                 let want = from_contacts.rebuild_exact(0.1, kin.contacts(), free_spin);
-                let mut normals = Vec::new();
-                let got = from_rollers.rebuild_exact_of_rollers(0.1, &rollers, &mut normals, free_spin);
+                let got =
+                    from_rollers.rebuild_exact_of_rollers(0.1, &rollers, crate::geometry::frames(&rollers), free_spin);
                 assert_eq!(want, got, "case {case}");
-                let same_normals = normals.iter().eq(kin.contacts().iter().map(|c| &c.frame.normal));
-                assert!(same_normals, "case {case}");
                 if !want {
                     refused += 1;
                     continue;

@@ -176,7 +176,7 @@ pub(super) fn spin_choice(miss: Option<&Matrix3<f64>>, slip_z: impl FnOnce() -> 
 /// (M P, P, (M − I) P): M and the miss `miss` with the spin choice P of [`spin_choice`]
 /// folded in under `free_spin` (`slip_z` and `scale` as there, each evaluated only then),
 /// P = I otherwise.
-#[inline(always)]
+#[inline]
 pub(super) fn fold_spin(
     omega: Matrix3<f64>,
     miss: Option<Matrix3<f64>>,
