@@ -106,7 +106,6 @@ use nalgebra::{Matrix2, Matrix3, Matrix3x2, Vector2, Vector3};
 
 use crate::commands::Motions;
 use crate::model::CircleResponse;
-use crate::simd::dispatch;
 use circle::{Trig2, axes_squared, circle_max};
 use mean::{EllipseLanes, mean_affine, slip_detail};
 pub use travel::travel_extrema;
@@ -321,21 +320,9 @@ pub fn travel_map(response: &CircleResponse, speed: f64, spin: f64) -> (Matrix2<
 /// The summary over every heading of a layout's response at one speed and spin: what
 /// [`continuous_summary`] gives for [`slip_maps`] and [`travel_map`], from the 2×2 maps.
 /// Where M P = I (`exact` drive, D regular, spin fixed), V = |V| u: the speeds are |V| and the
-/// heading error 0, what [`travel_extrema`] gives there, without it. Computed on the widest
-/// vector unit (the same numbers on every processor).
+/// heading error 0, what [`travel_extrema`] gives there, without it.
 pub fn response_summary(response: &CircleResponse, speed: f64, spin: f64) -> Option<ContinuousSummary> {
-    dispatch!(response_summary_generic, response_summary_avx2, response, speed, spin)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn response_summary_avx2(response: &CircleResponse, speed: f64, spin: f64) -> Option<ContinuousSummary> {
-    response_summary_generic(response, speed, spin)
-}
-
-#[inline(always)]
-fn response_summary_generic(response: &CircleResponse, speed: f64, spin: f64) -> Option<ContinuousSummary> {
-    if !(speed > 0.0 && speed.is_finite()) {
+    if !(speed > 0.0 && speed < f64::INFINITY) {
         return None;
     }
     let travel = if *response.omega_map() == Matrix3::identity() && spin.is_finite() {
