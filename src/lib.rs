@@ -5,8 +5,7 @@
 //! before it, never from one after it, and no two modules import each other:
 //!
 //! 1. [`names`], [`linalg`], [`geometry`]: choice names, the rank rule, and the layout
-//!    (contacts, their frames and kinds, angle helpers); `simd`, the vector unit picked at
-//!    run time.
+//!    (contacts, their frames and kinds, angle helpers).
 //! 2. [`commands`]: what the machine must do (wanted motions or roller speeds).
 //! 3. [`model`]: the slip laws, one file each (forward and inverse), behind one trait; the
 //!    layout matrix K and the linear fast path of least squares.
@@ -43,7 +42,6 @@
 
 pub mod inline;
 pub mod names;
-mod simd;
 
 pub mod geometry;
 pub mod linalg;

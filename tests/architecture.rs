@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 /// The floors of `src/lib.rs`, ground floor first. Modules on one floor do not import each other.
 const FLOORS: &[&[&str]] = &[
-    &["names", "inline", "simd"],
+    &["names", "inline"],
     &["geometry", "linalg"],
     &["commands"],
     &["model"],

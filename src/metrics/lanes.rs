@@ -9,7 +9,6 @@ use nalgebra::{Matrix3, Vector3};
 use super::{SlipStats, SlipSums, TravelSums};
 use crate::commands::{MotionBatch, Motions};
 use crate::model::LinearResponse;
-use crate::simd::dispatch;
 
 /// Metric sums of a linear response over wanted motions without storing anything (the
 /// optimiser's path where the commands do not stand for the whole circle).
@@ -50,6 +49,20 @@ fn cut(v: &[f64]) -> Cut<'_> {
 /// A remainder padded to a full block with `fill`.
 fn padded(rest: &[f64], fill: f64) -> [f64; LANES] {
     std::array::from_fn(|l| rest.get(l).copied().unwrap_or(fill))
+}
+
+/// Picks the widest vector unit the processor has at run time (same results on every path).
+macro_rules! dispatch {
+    ($generic:ident, $avx2:ident, $($arg:expr),*) => {{
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") {
+                // SAFETY: the processor supports AVX2, checked just above.
+                return unsafe { $avx2($($arg),*) };
+            }
+        }
+        $generic($($arg),*)
+    }};
 }
 
 /// Slip and slip-ratio sums of one contact with (1/r-scaled) slip map `s` over a batch.
