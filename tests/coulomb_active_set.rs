@@ -498,6 +498,51 @@ fn degenerate_inputs_get_certified_answers() {
     assert!(solve(&kin, &[f64::NAN, 0.0, 1.0], None).is_err());
 }
 
+/// Two solves that stalled beside a contact whose slip was at round-off (4e-14 of the speeds:
+/// above the zero-slip level, so the contact slid with an undefined direction), uncertified
+/// before the stall rule made such a contact stick: the design holder at tilt −58.39° warm
+/// from a sweep's guess (60 iterations without converging), and a seven-contact random case
+/// (the fallback test's earlier case). Both are now certified, with clarabel's dissipation.
+#[test]
+fn a_stall_beside_a_round_off_slip_is_certified() {
+    let deg = f64::to_radians;
+    let holder = Layout::symmetric(0.1, 3, Roller::new(deg(30.0), deg(37.118991261), deg(-58.394510965)));
+    let contact = |azimuth, elevation, tilt, kind, weight| {
+        Roller::new(azimuth, elevation, tilt).with_kind(kind).with_weight(weight)
+    };
+    let (r, o, s) = (ContactKind::Roller, ContactKind::Omni, ContactKind::Support);
+    let random = Layout::new(
+        0.14851651717912395,
+        vec![
+            contact(1.0432408732228466, 1.2511878794140803, 0.6692868202837815, r, 2.143706264508312),
+            contact(-1.2331405869041516, -0.3286309158178452, 0.8686882125307853, r, 1.2527847518639519),
+            contact(-0.02720970378151709, -0.850862623624009, 2.3882604234181417, s, 1.9550817554330107),
+            contact(-1.7128164049853003, 0.5608530282805162, -0.510329933749839, o, 2.5847821493420398),
+            contact(-2.0962058150571563, 1.3232158923351534, -1.8174396283273788, r, 1.4762319993211388),
+            contact(-0.4946856427202663, -1.1682925140421705, 0.751598324674947, s, 1.5400597099098279),
+            contact(-1.8099388066510742, 1.4377734481615299, 1.0076451766151888, o, 1.0741275274440356),
+        ],
+    );
+    let cases = [
+        (
+            holder,
+            vec![0.5653528658485071, -0.6881217357254887, 0.12276886987698149],
+            vec![Vector3::new(-1.5068580836742553, -3.090646492669889, 2.709595521397397)],
+        ),
+        (random, vec![0.0, 0.0, 0.0, -1.3151748975620858, 1.4081692489769235, 0.0, 1.9070372291283704], vec![]),
+    ];
+    for (layout, v, guesses) in cases {
+        let kin = Kinematics::new(&layout);
+        let clar = coulomb(&kin, &v).unwrap();
+        let least = dissipation(&kin, &v, &clar.omega);
+        let mut active = Vec::new();
+        let fast =
+            active_set::solve_from(&kin, &v, &mut active, &guesses).unwrap_or_else(|e| panic!("{e}: {layout:?}"));
+        assert_eq!(certify(&kin, &v, &fast), Ok(()));
+        assert!(dissipation(&kin, &v, &fast.omega) <= least * (1.0 + 1e-10), "{layout:?}");
+    }
+}
+
 #[test]
 fn the_certificate_rejects_answers_that_are_not_optimal() {
     let kin = Kinematics::new(&Layout::symmetric(0.1, 3, Roller::new(30f64.to_radians(), 30f64.to_radians(), 0.0)));
@@ -565,7 +610,7 @@ fn an_uncertified_answer_falls_back_to_the_cone_program_and_is_counted() {
     assert_eq!(sim.sticking(0), Some(&clar.sticking[..]));
     assert_eq!(summarize(&kin, &once, model).unwrap().fallbacks, 1);
     // Then a command whose solve from the fallback's sticking set and ω is certified (the
-    // first omniwheel 10 % faster; from a cold start this layout stays uncertified).
+    // first omniwheel 10 % faster; for `v` itself that warm start is not certified either).
     let mut next = v;
     next[0] *= 1.1;
     let twice = CommandSet::RollerSpeeds { rollers: v.len(), speeds: v.iter().chain(&next).copied().collect() };

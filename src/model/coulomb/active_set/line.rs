@@ -38,13 +38,18 @@ impl Solver<'_> {
         let newton = t0 - d1 / d2;
         let scale: f64 = self.terms.iter().filter(|s| !s.stick).map(|s| s.c * s.wn).sum();
         if d1.abs() <= 0.1 * slope0.abs() && d2 > 0.0 && newton > 0.0 {
-            let (mut t, mut slope, mut next) = (t0, d1.abs(), newton);
-            for _ in 0..NEWTON_POLISH {
+            let (mut t, mut slope, mut next, mut sign) = (t0, d1.abs(), newton, d1 > 0.0);
+            for polish in 0..NEWTON_POLISH {
                 let (n1, n2) = self.line_derivatives(next, true);
-                // Kept only while |φ'| shrinks.
+                // Kept only while |φ'| shrinks; after the first correction, a step across the
+                // minimum (φ' changes sign: maybe over a kink) only where φ does not rise.
                 if n1.is_nan() || n1.abs() > slope {
                     break;
                 }
+                if polish > 0 && (n1 > 0.0) != sign && self.line_value(next) > self.line_value(t) {
+                    break;
+                }
+                sign = n1 > 0.0;
                 (t, slope) = (next, n1.abs());
                 next = t - n1 / n2;
                 if slope <= 1e-14 * scale || n2 <= 0.0 || next <= 0.0 {

@@ -5,9 +5,11 @@
 //! In speed units u = r ω / V (V the largest roller speed), contact i has the slip
 //! z_i = J_i u − g_i with orthonormal rows J_i = [−η_i; e_i] (omniwheel: [−η_i]) and
 //! g_i = (v_i / V, 0). A set S of sticking contacts (z_i = 0) fixes u on an affine set of
-//! 0-3 free dimensions; on it the sliding sum is smooth and Newton with a line search
-//! minimises it. A contact whose slip a step drives (nearly) to zero is tried as sticking
-//! (the step then also solves its rows) and kept if that lowers the dissipation; at a
+//! k = 0-3 free dimensions; on it the sliding sum is smooth and Newton with a line search
+//! minimises it, each step a k × k solve on an orthonormal basis of the free directions. A
+//! contact whose slip a step drives (nearly) to zero is tried as sticking (the step then also
+//! solves its rows) and kept if that lowers the dissipation; where the iteration stalls beside
+//! a contact whose slip is at round-off (NEARLY_ZERO), that contact sticks, once; at a
 //! stationary point the sticking forces λ_i solve Σ_sliding c_i J_iᵀ ẑ_i + Σ_S J_iᵀ λ_i = 0
 //! (weighted minimum norm), and a contact whose λ_i leaves its disc (segment) is released
 //! along the direction that lowers the dissipation. Where the minimum is flat, `face` moves
@@ -410,16 +412,20 @@ impl Solver<'_> {
     }
 
     /// Makes the sliding contact of least slip stick if that slip is at round-off (at most
-    /// NEARLY_ZERO, times 1 + ‖u‖) and its rows can be met with the others' (the iteration can
-    /// stall at such a kink without the slip falling below ZERO_SLIP); true if it did.
-    fn stick_nearly_zero(&mut self) -> bool {
+    /// NEARLY_ZERO, times 1 + ‖u‖) and this rule has not made it stick before in this solve
+    /// (`done`, a mask of the first 64 terms): the iteration can stall at such a kink without
+    /// the slip falling below ZERO_SLIP. A row of the contact that depends on the sticking
+    /// set's keeps its round-off slip (the drift correction then meets the others'); true if it
+    /// did.
+    fn stick_nearly_zero(&mut self, done: &mut u64) -> bool {
         let least = self.terms.iter().enumerate().filter(|(_, t)| !t.stick).min_by(|a, b| a.1.zn.total_cmp(&b.1.zn));
         let Some((k, t)) = least else {
             return false;
         };
-        if t.zn > NEARLY_ZERO * (1.0 + self.u.norm()) {
+        if k >= 64 || *done >> k & 1 == 1 || t.zn > NEARLY_ZERO * (1.0 + self.u.norm()) {
             return false;
         }
+        *done |= 1 << k;
         self.terms[k].stick = true;
         true
     }
@@ -431,6 +437,8 @@ impl Solver<'_> {
         // iterations in a row changed f only at round-off without halving the gradient.
         let mut last: Option<(f64, f64)> = None;
         let mut slow = 0;
+        // Contacts the stall rule made stick (once each).
+        let mut nearly = 0u64;
         while self.iterations < MAX_ITER {
             self.iterations += 1;
             self.evaluate();
@@ -450,7 +458,7 @@ impl Solver<'_> {
                 stalled |= slow >= 2;
             }
             last = Some((self.f, pg));
-            if stalled && pg > GRAD_TOL * self.csum && self.stick_nearly_zero() {
+            if stalled && pg > GRAD_TOL * self.csum && self.stick_nearly_zero(&mut nearly) {
                 // Stalled at a kink: the contact whose slip is round-off sticks.
                 stalled = false;
                 (last, slow) = (None, 0);

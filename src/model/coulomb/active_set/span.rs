@@ -1,5 +1,5 @@
-//! Small linear algebra of the active-set solver: orthonormal bases of the sticking rows,
-//! 3×3 Cholesky, the 2×2 pseudo-inverse.
+//! Small linear algebra of the active-set solver: orthonormal bases of the sticking rows and
+//! of the free directions, k × k solves on them, 3×3 Cholesky, the 2×2 pseudo-inverse.
 
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
@@ -39,6 +39,7 @@ impl Span {
         };
         // Gram-Schmidt, repeated where the first pass cancelled more than half of the squared
         // norm ("twice is enough", Kahan-Parlett): the part left is then orthogonal to round-off.
+        debug_assert!((r.norm() - 1.0).abs() < 1e-9, "rows are unit vectors");
         let mut p = project(*r);
         if p.norm_squared() < 0.5 {
             p = project(p);
@@ -208,7 +209,7 @@ mod tests {
             let b = Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
             let undetermined: Vec<Vector3<f64>> = (0..case % 2).map(|_| unit(&mut rng)).collect();
             let mut span = Span::new(&undetermined);
-            for _ in 0..(case / 2) % 3 {
+            for _ in 0..(case / 2) % 4 {
                 span.push(&unit(&mut rng));
             }
             let (free, rows) = (span.complement(), span.rows());
@@ -228,6 +229,8 @@ mod tests {
                 let got = basis.solve(&a, &b).unwrap();
                 assert!((got - want).norm() <= 1e-9 * (1.0 + want.norm()), "case {case}: {got} vs {want}");
                 assert!((basis.norm_of(&b) - (p * b).norm()).abs() <= 1e-12);
+                // Not positive definite on the basis: no answer (the empty basis always has one).
+                assert_eq!(basis.solve(&(-a), &b).is_none(), basis.k > 0, "case {case}");
             }
         }
     }
