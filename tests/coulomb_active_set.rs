@@ -51,6 +51,11 @@ fn random_contact(rng: &mut StdRng, azimuth: f64, elevation: f64, tilt: f64) -> 
     Roller::new(azimuth, elevation, tilt).with_kind(kind(rng)).with_weight(weight(rng))
 }
 
+/// A contact of a recorded case (angles in radians).
+fn contact(azimuth: f64, elevation: f64, tilt: f64, kind: ContactKind, weight: f64) -> Roller {
+    Roller::new(azimuth, elevation, tilt).with_kind(kind).with_weight(weight)
+}
+
 fn angle(rng: &mut StdRng, half: f64) -> f64 {
     rng.random_range(-half..half).to_radians()
 }
@@ -507,9 +512,6 @@ fn degenerate_inputs_get_certified_answers() {
 fn a_stall_beside_a_round_off_slip_is_certified() {
     let deg = f64::to_radians;
     let holder = Layout::symmetric(0.1, 3, Roller::new(deg(30.0), deg(37.118991261), deg(-58.394510965)));
-    let contact = |azimuth, elevation, tilt, kind, weight| {
-        Roller::new(azimuth, elevation, tilt).with_kind(kind).with_weight(weight)
-    };
     let (r, o, s) = (ContactKind::Roller, ContactKind::Omni, ContactKind::Support);
     let random = Layout::new(
         0.14851651717912395,
@@ -574,9 +576,6 @@ fn the_certificate_rejects_answers_that_are_not_optimal() {
 /// from the cone program's sticking set and is certified.
 #[test]
 fn an_uncertified_answer_falls_back_to_the_cone_program_and_is_counted() {
-    let contact = |azimuth, elevation, tilt, kind, weight| {
-        Roller::new(azimuth, elevation, tilt).with_kind(kind).with_weight(weight)
-    };
     let (r, o, s) = (ContactKind::Roller, ContactKind::Omni, ContactKind::Support);
     let layout = Layout::new(
         0.20432998144912604,

@@ -204,6 +204,21 @@ mod tests {
     use rand::rngs::StdRng;
     use rand::{Rng, SeedableRng};
 
+    /// n random contacts of every kind (weights 0 included; every axis level when `level`).
+    fn random_rollers(rng: &mut StdRng, n: usize, level: bool) -> Vec<Roller> {
+        (0..n)
+            .map(|_| {
+                let kind = [ContactKind::Roller, ContactKind::Roller, ContactKind::Omni, ContactKind::Support]
+                    [rng.random_range(0..4)];
+                let tilt = if level { 0.0 } else { rng.random_range(-1.2..1.2) };
+                let weight = if rng.random_range(0..8) == 0 { 0.0 } else { rng.random_range(0.2..2.0) };
+                Roller::new(rng.random_range(0.0..6.3), rng.random_range(-1.2..1.2), tilt)
+                    .with_kind(kind)
+                    .with_weight(weight)
+            })
+            .collect()
+    }
+
     /// The rows give each contact's slip S_i P ω_d as e_i d_i + η_i l_i, and M P and
     /// (M − I) P are those of the linear response, on random layouts of every kind (weights 0
     /// included, D singular when every axis is level), both policies, with and without free spin.
@@ -213,17 +228,7 @@ mod tests {
         for case in 0..400 {
             let n = rng.random_range(1..=8);
             let level = case % 5 == 0;
-            let rollers: Vec<Roller> = (0..n)
-                .map(|_| {
-                    let kind = [ContactKind::Roller, ContactKind::Roller, ContactKind::Omni, ContactKind::Support]
-                        [rng.random_range(0..4)];
-                    let tilt = if level { 0.0 } else { rng.random_range(-1.2..1.2) };
-                    let weight = if rng.random_range(0..8) == 0 { 0.0 } else { rng.random_range(0.2..2.0) };
-                    Roller::new(rng.random_range(0.0..6.3), rng.random_range(-1.2..1.2), tilt)
-                        .with_kind(kind)
-                        .with_weight(weight)
-                })
-                .collect();
+            let rollers = random_rollers(&mut rng, n, level);
             let kin = Kinematics::of_rollers(0.1, &rollers);
             for drive in [DrivePolicy::Tangent, DrivePolicy::Exact] {
                 // The free spin is ill-posed where no slip depends on it (Σ c_i ‖S_i z‖ ≈ 0).
@@ -268,17 +273,7 @@ mod tests {
         for case in 0..400 {
             let n = rng.random_range(1..=8);
             let level = case % 7 == 0;
-            let rollers: Vec<Roller> = (0..n)
-                .map(|_| {
-                    let kind = [ContactKind::Roller, ContactKind::Roller, ContactKind::Omni, ContactKind::Support]
-                        [rng.random_range(0..4)];
-                    let tilt = if level { 0.0 } else { rng.random_range(-1.2..1.2) };
-                    let weight = if rng.random_range(0..8) == 0 { 0.0 } else { rng.random_range(0.2..2.0) };
-                    Roller::new(rng.random_range(0.0..6.3), rng.random_range(-1.2..1.2), tilt)
-                        .with_kind(kind)
-                        .with_weight(weight)
-                })
-                .collect();
+            let rollers = random_rollers(&mut rng, n, level);
             let kin = Kinematics::of_rollers(0.1, &rollers);
             for free_spin in [false, true] {
                 let mut from_contacts = CircleResponse::new(&kin, DrivePolicy::Tangent, false);
