@@ -322,7 +322,7 @@ pub fn travel_map(response: &CircleResponse, speed: f64, spin: f64) -> (Matrix2<
 /// Where M P = I (`exact` drive, D regular, spin fixed), V = |V| u: the speeds are |V| and the
 /// heading error 0, what [`travel_extrema`] gives there, without it.
 pub fn response_summary(response: &CircleResponse, speed: f64, spin: f64) -> Option<ContinuousSummary> {
-    if !(speed > 0.0 && speed < f64::INFINITY) {
+    if !(speed > 0.0 && speed.is_finite()) {
         return None;
     }
     let travel = if *response.omega_map() == Matrix3::identity() && spin.is_finite() {
