@@ -41,7 +41,22 @@ fn cases() -> Vec<(&'static str, String, usize, usize, &'static str)> {
             44,
             "layout.rollers[0].elevation",
         ),
-        ("range lo > hi", format!("{s}design: {{symmetric: {{count: 3, elevation: [60, 20]}}}}\n"), 2, 43, "lo > hi"),
+        (
+            "range lo > hi",
+            format!("{s}design: {{symmetric: {{count: 3, elevation: [60, 25]}}}}\n"),
+            2,
+            43,
+            "range [60, 25] has lo > hi",
+        ),
+        (
+            "holding out of every elevation's reach",
+            format!(
+                "{s}design: {{symmetric: {{count: 3, elevation: [25, 60]}}, constraints: {{holding: [70, 80]}}}}\n"
+            ),
+            2,
+            77,
+            "design.constraints.holding [70, 80] cannot be met: design.symmetric.elevation is [25, 60]",
+        ),
         (
             "range outside design",
             format!("{s}layout: {{symmetric: {{count: 3, elevation: [10, 20]}}}}\n"),
@@ -253,7 +268,8 @@ fn cases() -> Vec<(&'static str, String, usize, usize, &'static str)> {
             136,
             "did you mean `p95`",
         ),
-        ("empty file", String::new(), 1, 1, ""),
+        ("empty file", String::new(), 1, 1, "the file has no keys: a problem needs `sphere:`"),
+        ("only comments", "# nothing yet\n\n".into(), 3, 1, "the file has no keys"),
         // The strict schema refuses both before any alias is expanded or any depth is reached.
         ("alias bomb", alias_bomb(), 1, 1, "unknown field `a0`"),
         (

@@ -85,3 +85,17 @@ fn omniwheels_are_refused_with_a_reason() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("omniwheel"), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(out.stdout.is_empty());
 }
+
+#[test]
+fn a_negative_speed_scale_gets_the_tools_own_message() {
+    // Written as two arguments (`--speed-scale -1`), not only as `--speed-scale=-1`.
+    let out = Command::cargo_bin("spheredrive")
+        .unwrap()
+        .args(["export", "mjcf", &problem("paper.yaml"), "--speed-scale", "-1"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--speed-scale -1: must be a positive number"), "{err}");
+    assert!(out.stdout.is_empty());
+}

@@ -170,6 +170,11 @@ fn compare_takes_optimisation_results_and_checks_the_design_constraints() {
     let alone: Value = serde_json::from_slice(&run_ok(&["compare", result.to_str().unwrap(), "--json"])).unwrap();
     assert_eq!(alone["model"]["drive"], "exact");
     assert_eq!(alone["commands"], 360);
+    // ... but no design: nothing to rank robustly by, and the message says what to give.
+    let out = bin().args(["compare", result.to_str().unwrap(), "--by", "robust"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("an optimize result carries no `design:`"), "{err}");
     // Design-only files have nothing to compare.
     let out = bin().args(["compare", &problem("design-paper-holder.yaml")]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));

@@ -384,3 +384,29 @@ fn the_report_has_its_figures_and_every_mark_inside_its_axes() {
         }
     }
 }
+
+/// The warning that the sensitivities do not describe the worst case stands exactly where the
+/// JSON's own numbers say so (worst − nominal > 10 Σ effect and > 10 % of nominal): on the
+/// `exact` holder at ψ = 0 (K of rank 2), not on the robust optimum.
+#[test]
+fn the_sensitivities_are_flagged_where_the_worst_case_outgrows_them() {
+    let f = format!("{}/problems/holder-tolerances.yaml", env!("CARGO_MANIFEST_DIR"));
+    let out = bin().args(["tolerance", &f, "--samples", "200", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let mut flagged = Vec::new();
+    for c in v["candidates"].as_array().unwrap() {
+        let bound: f64 = c["sensitivities"].as_array().unwrap().iter().map(|s| s["effect"].as_f64().unwrap()).sum();
+        let nominal = c["nominal"]["peak_slip"].as_f64().unwrap();
+        let growth = c["worst_case"]["peak_slip"].as_f64().unwrap() - nominal;
+        let warnings = c["warnings"].as_array().unwrap();
+        assert_eq!(!warnings.is_empty(), growth > 10.0 * bound && growth > 0.1 * nominal, "{}", c["name"]);
+        if !warnings.is_empty() {
+            flagged.push(c["name"].as_str().unwrap().to_string());
+            assert!(warnings[0].as_str().unwrap().contains("K has rank 2 there"), "{warnings:?}");
+        }
+    }
+    assert_eq!(flagged, ["nominal optimum"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("warning: ") && stderr.contains("nominal optimum: the worst case is"), "{stderr}");
+}

@@ -11,8 +11,8 @@ use super::io::{OutDir, is_result, load, out, to_json};
 use super::{Failure, Output};
 
 /// Runs `compare`; the command set, model and design come from the first problem file (YAML),
-/// or from the first result when there is none; `by` ranks by the design's nominal or robust
-/// objective.
+/// or, when there is none, the command set and model from the first result (which carries no
+/// design); `by` ranks by the design's nominal or robust objective.
 pub fn run(files: &[PathBuf], output: &Output, by: Ranking, wide: bool) -> Result<(), Failure> {
     let mut base: Option<(Problem, bool)> = None;
     let mut candidates: Vec<Candidate> = Vec::new();
@@ -53,7 +53,7 @@ pub fn run(files: &[PathBuf], output: &Output, by: Ranking, wide: bool) -> Resul
     }
     if by == Ranking::Robust && base.design().is_none_or(|d| d.robust.is_none()) {
         return Err(Failure::Input(
-            "--by robust needs `design.robust` (with `design.tolerances`) in the first problem file".into(),
+            "--by robust needs `design.robust` (with `design.tolerances`) in the first YAML problem file; an optimize result carries no `design:`, so give the design's problem file first".into(),
         ));
     }
     let dir = OutDir::open(output)?;

@@ -26,7 +26,7 @@ pub enum Export {
         candidate: Option<String>,
         /// Multiply the roller speeds (and so every slip) by this factor: dry friction scales
         /// with speed, while MuJoCo's contacts behave best at slips of centimetres per second.
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
         speed_scale: f64,
         /// Output file (written atomically); stdout without it.
         #[arg(short, long, value_name = "FILE")]

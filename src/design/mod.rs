@@ -444,7 +444,11 @@ impl fmt::Display for Violation {
                 deg(angle)
             ),
             Violation::Transmission { achieved, min } => {
-                write!(f, "min_transmission: transmission {achieved:.4} < {min:.4}, {by:.4} short")
+                // Enough decimals (4 to 12) that the two numbers read apart.
+                let text = |x: f64, d: usize| format!("{x:.d$}");
+                let d = (4..12).find(|&d| text(achieved, d) != text(min, d)).unwrap_or(12);
+                let short = if by >= 1e-4 { format!("{by:.4}") } else { format!("{by:.2e}") };
+                write!(f, "min_transmission: transmission {} < {}, {short} short", text(achieved, d), text(min, d))
             }
             Violation::Infeasible { commands } => {
                 write!(
@@ -714,5 +718,20 @@ impl Design {
             Sweepable::MinSeparation => c.min_separation = Some(value.to_radians()),
             Sweepable::MinTransmission => c.min_transmission = Some(value),
         }
+    }
+}
+
+#[cfg(test)]
+mod violation_text {
+    use super::Violation;
+
+    /// A shortfall below the fourth decimal still reads as one: the numbers apart, the
+    /// amount in e-notation.
+    #[test]
+    fn a_tiny_transmission_shortfall_reads_apart() {
+        let text = Violation::Transmission { achieved: 0.5 - 3e-9, min: 0.5 }.to_string();
+        assert_eq!(text, "min_transmission: transmission 0.499999997 < 0.500000000, 3.00e-9 short");
+        let text = Violation::Transmission { achieved: 0.45, min: 0.5 }.to_string();
+        assert_eq!(text, "min_transmission: transmission 0.4500 < 0.5000, 0.0500 short");
     }
 }

@@ -45,7 +45,8 @@ pub enum ProblemExportError {
 /// speeds of command `command` (0-based, as in the JSON `commands` list) under the file's
 /// model, times `speed_scale` (dry friction scales with speed, while MuJoCo's contacts behave
 /// best at slips of centimetres per second). The model is titled
-/// `PROBLEM / LAYOUT / command K`.
+/// `PROBLEM / LAYOUT / command K` (`PROBLEM / command K` where the layout bears the problem's
+/// name: a `layout:` file).
 pub fn problem_mjcf(
     problem: &Problem,
     command: usize,
@@ -70,7 +71,11 @@ pub fn problem_mjcf(
     }
     let kin = Kinematics::new(&named.layout);
     let sim = Simulation::run(&kin, &problem.commands, problem.model)?;
-    let title = format!("{} / {} / command {command}", problem.name, named.name);
+    let title = if named.name == problem.name {
+        format!("{} / command {command}", problem.name)
+    } else {
+        format!("{} / {} / command {command}", problem.name, named.name)
+    };
     let speeds: Vec<f64> = sim.roller_speeds(command).iter().map(|v| v * speed_scale).collect();
     Ok(export(&title, &named.layout, &speeds, settings)?)
 }
@@ -93,5 +98,9 @@ mod tests {
         let e = problem_mjcf(&p, 2, None, &s, 1.0).unwrap_err();
         assert_eq!(e.to_string(), "command 2: the file has 2 commands (0 to 1)");
         assert!(matches!(problem_mjcf(&p, 0, None, &s, 0.0), Err(ProblemExportError::SpeedScale(_))));
+        // One `layout:` is named as its problem: the name once.
+        let one = parse("name: q\nsphere: {radius: 0.1}\nlayout: {symmetric: {count: 3, elevation: 10}}\n").unwrap();
+        let xml = problem_mjcf(&one, 0, None, &s, 1.0).unwrap();
+        assert!(xml.contains("model=\"spheredrive: q / command 0\""), "{xml}");
     }
 }

@@ -56,6 +56,9 @@ pub fn validate(spec: &Spanned<DesignSpec>) -> Result<DesignParts, ProblemError>
     let objective = objective(d.objective.as_ref())?;
     let constraints = constraints(d.constraints.as_ref())?.defaulted(objective);
     let solver = solver(d.solver.as_ref())?;
+    if let (Some(holding), Some(at)) = (constraints.holding, d.constraints.as_ref().and_then(|c| c.holding.as_ref())) {
+        holding_reachable(&template, holding, at)?;
+    }
     let robust = robust(spec, &template, &constraints, solver.seed)?;
     Ok(DesignParts { template, constraints, objective, solver, robust })
 }
@@ -109,14 +112,8 @@ fn fits_holding(
     spec: &Spanned<DesignSpec>,
 ) -> Result<(), ProblemError> {
     let k = Quantity::CONTACT.iter().position(|q| *q == Quantity::Elevation).unwrap_or(1);
-    let elevations: Vec<(Angle, String)> = match template {
-        Template::Symmetric { count, first } => vec![(first.elevation, "design.symmetric.elevation".into()); *count],
-        Template::Rollers(list) => {
-            list.iter().enumerate().map(|(i, t)| (t.elevation, format!("design.rollers[{i}].elevation"))).collect()
-        }
-    };
     let rollers = spec.value.rollers.as_ref().map_or(&[][..], |l| &l.value[..]);
-    for (i, ((e, range), b)) in elevations.iter().zip(written).enumerate() {
+    for (i, ((e, range), b)) in elevations(template).iter().zip(written).enumerate() {
         let (b, at) = (b[k].value, b[k].at.unwrap_or(spec.referenced));
         let own = rollers.get(i).and_then(|r| r.value.tolerances.as_ref()).is_some_and(|t| t.value.elevation.is_some());
         let field = if own {
@@ -140,6 +137,38 @@ fn fits_holding(
                 deg(hi)
             );
             return Err(located_at(at, message));
+        }
+    }
+    Ok(())
+}
+
+/// Each template contact's elevation (fixed or a range) with its field name.
+fn elevations(template: &Template) -> Vec<(Angle, String)> {
+    match template {
+        Template::Symmetric { count, first } => vec![(first.elevation, "design.symmetric.elevation".into()); *count],
+        Template::Rollers(list) => {
+            list.iter().enumerate().map(|(i, t)| (t.elevation, format!("design.rollers[{i}].elevation"))).collect()
+        }
+    }
+}
+
+/// Every contact has an elevation θ2 in its range within `holding` (else no layout of the
+/// design can meet the constraint): the error is located at `design.constraints.holding`.
+fn holding_reachable(template: &Template, (lo, hi): (f64, f64), at: &Spanned<AngleSpec>) -> Result<(), ProblemError> {
+    for (e, field) in elevations(template) {
+        let (from, to) = match e {
+            Angle::Fixed(x) => (x, x),
+            Angle::Free(a, z) => (a, z),
+        };
+        if from.max(lo) > to.min(hi) + 1e-12 {
+            let deg = crate::geometry::reported_degrees;
+            let range = if from == to { format!("{}", deg(from)) } else { format!("[{}, {}]", deg(from), deg(to)) };
+            let message = format!(
+                "design.constraints.holding [{}, {}] cannot be met: {field} is {range}, outside it; widen one of the two",
+                deg(lo),
+                deg(hi)
+            );
+            return Err(located(at, message));
         }
     }
     Ok(())
@@ -182,11 +211,10 @@ fn angle(s: &Spanned<AngleSpec>, field: &str, elevation: bool, ranges: bool) -> 
     };
     match s.value {
         AngleSpec::Fixed(x) => Ok(Angle::Fixed(check(x)?)),
-        AngleSpec::Range(lo, hi) => {
-            let (lo, hi) = (check(lo)?, check(hi)?);
+        AngleSpec::Range(lo_deg, hi_deg) => {
+            let (lo, hi) = (check(lo_deg)?, check(hi_deg)?);
             if lo > hi {
-                let (a, b) = (lo.to_degrees(), hi.to_degrees());
-                return Err(located(s, format!("{field}: range [{a}, {b}] has lo > hi")));
+                return Err(located(s, format!("{field}: range [{lo_deg}, {hi_deg}] has lo > hi")));
             }
             Ok(if lo == hi { Angle::Fixed(lo) } else { Angle::Free(lo, hi) })
         }

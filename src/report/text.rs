@@ -69,26 +69,31 @@ pub fn simulation_text(
     let s = &sim.summary;
     writeln!(out, "== {name}: {} contacts, r = {} m", layout.len(), layout.radius).unwrap();
     out.push_str(&contact_lines(layout));
-    writeln!(
-        out,
-        "   slip: peak {:.4} m/s, mean {:.4}, rms {:.4}; slip ratio peak {}, mean {}",
-        s.peak_slip,
-        s.mean_slip,
-        s.rms_slip,
-        fmt_opt(s.peak_slip_ratio, 4),
-        fmt_opt(s.mean_slip_ratio, 4)
-    )
-    .unwrap();
-    writeln!(
-        out,
-        "   speed {:.4}..{:.4} m/s, transmission {}..{}, max heading error {}°",
-        s.min_speed,
-        s.max_speed,
-        fmt_opt(s.min_transmission, 4),
-        fmt_opt(s.max_transmission, 4),
-        fmt_opt(s.max_heading_error, 3)
-    )
-    .unwrap();
+    let (p, m) = (s.peak_slip_ratio, s.mean_slip_ratio);
+    let travel = [s.min_transmission, s.max_transmission, s.max_heading_error];
+    write!(out, "   slip: peak {:.4} m/s, mean {:.4}, rms {:.4}", s.peak_slip, s.mean_slip, s.rms_slip).unwrap();
+    if p.is_some() || m.is_some() {
+        write!(out, "; slip ratio peak {}, mean {}", fmt_opt(p, 4), fmt_opt(m, 4)).unwrap();
+    }
+    write!(out, "\n   speed {:.4}..{:.4} m/s", s.min_speed, s.max_speed).unwrap();
+    if travel.iter().any(Option::is_some) {
+        let [lo, hi, heading] = travel;
+        write!(
+            out,
+            ", transmission {}..{}, max heading error {}°",
+            fmt_opt(lo, 4),
+            fmt_opt(hi, 4),
+            fmt_opt(heading, 3)
+        )
+        .unwrap();
+    }
+    if [p, m].iter().chain(&travel).all(Option::is_none) {
+        // Measured roller speeds (docs/problem-files.md): no wanted motion to compare with.
+        out.push_str(
+            " (no slip ratio, transmission or heading error: the rows give roller speeds, not a wanted motion)",
+        );
+    }
+    out.push('\n');
     writeln!(
         out,
         "   K: rank {}, condition {}; no-slip input space dimension {}",

@@ -119,6 +119,8 @@ pub struct CandidateJson {
     pub vertices: usize,
     pub worst_case: WorstJson,
     pub sensitivities: Vec<SensitivityJson>,
+    /// What to know before trusting the sensitivities ([`Analysed::warnings`]).
+    pub warnings: Vec<String>,
 }
 
 /// The `tolerance --json` document.
@@ -140,6 +142,14 @@ pub struct Analysed<'a> {
     pub layout: &'a Layout,
     pub tolerances: &'a Tolerances,
     pub analysis: &'a Analysis,
+}
+
+impl Analysed<'_> {
+    /// What to know before trusting the analysis: the worst case far beyond the sensitivities'
+    /// first-order bound ([`crate::tolerance::FirstOrderMiss`]). Empty when nothing.
+    pub fn warnings(&self) -> Vec<String> {
+        self.analysis.first_order_miss().map(|m| m.to_string()).into_iter().collect()
+    }
 }
 
 fn contact_json(d: &crate::tolerance::RollerDeviation) -> ContactJson {
@@ -174,6 +184,7 @@ pub fn candidate_json(a: &Analysed) -> CandidateJson {
             evaluations: w.evaluations,
         },
         sensitivities: a.analysis.sensitivities.iter().map(SensitivityJson::from).collect(),
+        warnings: a.warnings(),
     }
 }
 
@@ -348,6 +359,9 @@ pub fn tolerance_text_report(name: &str, model: &Model, analysed: &[Analysed], e
         let head: Vec<String> = SPREAD_COLUMNS.iter().map(|s| s.to_string()).collect();
         out.push_str(&indent(&text_table(&head, &spread_rows(&a.analysis.nominal, &a.analysis.spread))));
         let _ = writeln!(out, "   {}", worst_line(a));
+        for w in a.warnings() {
+            let _ = writeln!(out, "   warning: {w}");
+        }
         let head: Vec<String> = WORST_COLUMNS.iter().map(|s| s.to_string()).collect();
         out.push_str(&indent(&text_table(&head, &worst_rows(a))));
         let _ = writeln!(out, "   sensitivities of the peak slip at the nominal layout, largest effect first:");
@@ -516,7 +530,11 @@ pub fn tolerance_document(title: &str, model: &Model, samples: usize, seed: u64,
         });
         doc.push(Block::Text(format!("{}.", capitalised(&worst_line(a)))));
         doc.push(Block::Table { head: head(&WORST_COLUMNS), rows: worst_rows(a) });
-        doc.push(Block::Text("Sensitivities of the peak slip at the nominal layout (central differences), largest effect (|∂P/∂x| × tolerance) first: the error to control first is on top.".into()));
+        let sensitivities = match a.warnings().first() {
+            Some(w) => format!("Sensitivities of the peak slip at the nominal layout (central differences), largest effect (|∂P/∂x| × tolerance) first. Warning: {w}."),
+            None => "Sensitivities of the peak slip at the nominal layout (central differences), largest effect (|∂P/∂x| × tolerance) first: the error to control first is on top.".into(),
+        };
+        doc.push(Block::Text(sensitivities));
         doc.push(Block::Table { head: head(&SENSITIVITY_COLUMNS), rows: sensitivity_rows(a, usize::MAX) });
         let n = k + 1;
         doc.figure(

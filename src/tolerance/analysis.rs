@@ -12,7 +12,7 @@ use rayon::prelude::*;
 use super::bounds::{Axis, Tolerances};
 use super::deviation::{clamp, deviate, samples, vertices};
 use super::evaluate;
-use super::sensitivity::{Sensitivity, sensitivities};
+use super::sensitivity::{FirstOrderMiss, Sensitivity, sensitivities};
 use super::stats::{Metrics, SummarySpread};
 use super::worst::{Refinement, Scored, WorstCase, refine};
 use crate::commands::CommandSet;
@@ -95,6 +95,14 @@ pub struct Analysis {
     pub worst: WorstCase,
     /// ∂(peak slip)/∂ each axis (every axis, bound 0 included), largest effect first.
     pub sensitivities: Vec<Sensitivity>,
+}
+
+impl Analysis {
+    /// Whether the worst case grew far beyond the sensitivities' first-order bound
+    /// ([`FirstOrderMiss`]).
+    pub fn first_order_miss(&self) -> Option<FirstOrderMiss> {
+        FirstOrderMiss::of(self.nominal.peak_slip, self.worst.summary.peak_slip, self.nominal.rank, &self.sensitivities)
+    }
 }
 
 /// The metrics at every point, evaluated in parallel and gathered in order (`None` where the

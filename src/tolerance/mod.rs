@@ -25,7 +25,7 @@ pub mod worst;
 pub use analysis::{Analysis, AnalysisError, Settings, analyze};
 pub use bounds::{Axis, Bounds, Distribution, Quantity, ToleranceError, Tolerances};
 pub use deviation::{RollerDeviation, deviate, deviations, samples, vertices};
-pub use sensitivity::{Sensitivity, sensitivities};
+pub use sensitivity::{FirstOrderMiss, Sensitivity, sensitivities};
 pub use stats::{Spread, Statistic, SummarySpread};
 pub use worst::WorstCase;
 
