@@ -276,6 +276,80 @@ fn optimize_report_shows_convergence_and_the_trade_off() {
     }
 }
 
+/// The Markdown tables of a report: header cells and rows of cells.
+fn md_tables(md: &str) -> Vec<(Vec<String>, Vec<Vec<String>>)> {
+    let cells = |l: &str| l.trim().trim_matches('|').split(" | ").map(|c| c.trim().to_string()).collect::<Vec<_>>();
+    let lines: Vec<&str> = md.lines().collect();
+    let mut tables = Vec::new();
+    let mut k = 0;
+    while k + 1 < lines.len() {
+        if lines[k].starts_with('|') && lines[k + 1].starts_with("|---") {
+            let rows: Vec<Vec<String>> =
+                lines[k + 2..].iter().take_while(|l| l.starts_with('|')).map(|l| cells(l)).collect();
+            k += 2 + rows.len();
+            tables.push((cells(lines[k - 2 - rows.len()]), rows));
+        } else {
+            k += 1;
+        }
+    }
+    tables
+}
+
+#[test]
+fn sweep_report_has_one_row_per_point_in_order_and_says_which_point_the_figures_show() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    let spec = "holding.min=25:45:10";
+    run_ok(&["optimize", &problem("design-paper-holder.yaml"), "--quiet", "--sweep", spec, "--out", d]);
+    let json: Value = serde_json::from_str(&fs::read_to_string(dir.path().join("sweep.json")).unwrap()).unwrap();
+    let points = json["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3, "25, 35, 45");
+    let md = fs::read_to_string(dir.path().join("report.md")).unwrap();
+    let html = fs::read_to_string(dir.path().join("report.html")).unwrap();
+    // The table: the swept value first, one row per point in the JSON's order, no rank.
+    let tables = md_tables(&md);
+    assert_eq!(tables.len(), 1);
+    let (head, rows) = &tables[0];
+    assert_eq!(head[0], "holding.min");
+    assert!(!head.iter().any(|h| h == "rank"), "{head:?}");
+    assert_eq!(rows.len(), points.len());
+    for (row, p) in rows.iter().zip(points) {
+        assert_eq!(row[0].parse::<f64>().unwrap(), p["value"].as_f64().unwrap());
+    }
+    // Its caption says what the rows are, not "best first".
+    let caption = md.lines().find(|l| l.starts_with("Objective")).unwrap();
+    assert!(caption.contains("One row per sweep point") && caption.contains("holding.min"), "{caption}");
+    assert!(!md.contains("runners-up") && !html.contains("runners-up"));
+    // The figures show the feasible point of least objective, and every caption but the
+    // trade-off's (which has every point) names it.
+    let best = points
+        .iter()
+        .filter(|p| p["feasible"].as_bool().unwrap())
+        .min_by(|a, b| a["objective"].as_f64().unwrap().total_cmp(&b["objective"].as_f64().unwrap()))
+        .unwrap();
+    let name = format!("holding.min={}", best["value"].as_f64().unwrap());
+    let shown = format!("Shown: {name}");
+    let captions: Vec<&str> = md.lines().filter(|l| l.starts_with('*') && l.ends_with('*')).collect();
+    let figures = fs::read_dir(dir.path())
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "svg"))
+        .count();
+    assert_eq!(captions.len(), figures);
+    for c in &captions {
+        assert!(c.contains("trade-off") || c.contains(&shown), "{c} lacks {shown}");
+    }
+    assert_eq!(captions.iter().filter(|c| c.contains(&shown)).count(), figures - 1);
+    assert_eq!(panels(&svg(dir.path(), "omega.svg"))[0], vec![name]);
+    // The single search's figures say they show the best layout.
+    run_ok(&["optimize", &problem("design-paper-holder.yaml"), "--quiet", "--out", d]);
+    let md = fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(
+        md.contains(
+            "*Trajectory of the end point of the travel velocity V (paper Fig. 5). Shown: #1, the best layout*"
+        )
+    );
+}
+
 #[test]
 fn an_out_folder_is_created_and_each_file_announced() {
     let dir = tempfile::tempdir().unwrap();

@@ -227,7 +227,7 @@ impl Search<'_> {
             let feasible: Vec<[f64; 2]> =
                 doc.points.iter().filter(|p| p.feasible).map(|p| [p.value, p.objective]).collect();
             let range = [values[0], values[values.len() - 1]];
-            let curve = SweepCurve { setting: parameter.name(), range, points: feasible };
+            let curve = SweepCurve { setting: parameter.name(), range, points: feasible, values: values.to_vec() };
             let search = SearchFigures { history: &[], sweep: Some(curve) };
             self.write_runs(dir, &found, &search)?;
         }

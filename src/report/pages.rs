@@ -1,6 +1,7 @@
 //! The `--out DIR` reports of `simulate`, `paper`, `compare` and `optimize` as documents:
 //! a summary table per candidate and the figures of [`super::figures`].
 
+use super::csv::number;
 use super::document::{Block, Document, text_table};
 use super::figures::{self, Run};
 use super::text::fixed;
@@ -97,10 +98,14 @@ fn model_text(model: &Model, commands: usize) -> String {
     format!("Slip model {}, drive {}; {} commands per candidate.", model.slip.name(), model.drive.name(), commands)
 }
 
-/// The figures of a set of runs, with captions, appended to `doc`.
-fn push_figures(doc: &mut Document, runs: &[Run]) {
+/// The figures of a set of runs, with captions, appended to `doc`; `shown` (when given) is
+/// appended to every caption to say which layout the figures show.
+fn push_figures(doc: &mut Document, runs: &[Run], shown: Option<&str>) {
     for (stem, svg) in figures::simulation_figures(runs) {
-        let caption = caption(&stem, runs);
+        let caption = match shown {
+            Some(s) => format!("{}. {s}", caption(&stem, runs)),
+            None => caption(&stem, runs),
+        };
         doc.figure(&stem, &caption, svg);
     }
 }
@@ -138,7 +143,7 @@ pub fn simulation_document(title: &str, model: &Model, runs: &[Run]) -> Document
         })
         .collect();
     doc.push(Block::Table { head: CANDIDATE_COLUMNS[1..].iter().map(|s| s.to_string()).collect(), rows });
-    push_figures(&mut doc, runs);
+    push_figures(&mut doc, runs, None);
     doc
 }
 
@@ -162,7 +167,7 @@ pub fn paper_document(patterns: &[PatternResult], runs: &[Run]) -> Document {
         })
         .collect();
     doc.push(Block::Table { head, rows });
-    push_figures(&mut doc, runs);
+    push_figures(&mut doc, runs, None);
     doc
 }
 
@@ -180,7 +185,7 @@ pub fn comparison_document(title: &str, model: &Model, cmp: &Comparison) -> Docu
         rows: comparison_rows(cmp),
     });
     let runs: Vec<Run> = cmp.entries.iter().map(|e| Run { name: &e.name, layout: &e.layout, sim: &e.sim }).collect();
-    push_figures(&mut doc, &runs);
+    push_figures(&mut doc, &runs, None);
     doc
 }
 
@@ -310,6 +315,8 @@ pub struct SweepCurve<'a> {
     pub range: [f64; 2],
     /// (value, best objective) of the feasible points.
     pub points: Vec<[f64; 2]>,
+    /// The swept value of each row of the table (each [`Found`]), in the order swept.
+    pub values: Vec<f64>,
 }
 
 /// One row of the `optimize` table: a layout found, its free parameters in words and what it
@@ -324,14 +331,16 @@ pub struct Found<'a> {
     pub violations: Vec<Violation>,
 }
 
-/// The `optimize --out` report: the best layouts, convergence, trade-off, and the best
-/// layout's figures.
+/// The `optimize --out` report. One search: the best layouts (best first), convergence and the
+/// best layout's figures. A sweep (`search.sweep`): one row per sweep point in the order swept,
+/// the swept value as the first column, the trade-off, and the figures of the sweep point with
+/// the lowest objective among the feasible ones (the first point when none is feasible); every
+/// figure's caption names the layout it shows.
 pub fn optimize_document(title: &str, objective: &str, found: &[Found], search: &SearchFigures) -> Document {
     let mut doc = Document::new(title);
-    doc.push(Block::Text(format!("Objective {objective}. The best layout first, then the runners-up.")));
     let mut head: Vec<String> = CANDIDATE_COLUMNS.iter().map(|s| s.to_string()).collect();
     head.insert(2, "free parameters".into());
-    let rows = found
+    let mut rows: Vec<Vec<String>> = found
         .iter()
         .enumerate()
         .map(|(k, f)| {
@@ -340,17 +349,56 @@ pub fn optimize_document(title: &str, objective: &str, found: &[Found], search: 
             row
         })
         .collect();
+    let (shown, note) = match &search.sweep {
+        None => {
+            doc.push(Block::Text(format!("Objective {objective}. The best layout first, then the runners-up.")));
+            let note = found.first().map(|f| format!("Shown: {}, the best layout", f.run.name));
+            (0, note)
+        }
+        Some(sweep) => {
+            let shown = best_point(sweep).filter(|&k| k < found.len()).unwrap_or(0);
+            let name = found.get(shown).map_or("", |f| f.run.name);
+            let why = if sweep.points.is_empty() {
+                "the first sweep point (no sweep point is feasible)".to_string()
+            } else {
+                format!("the feasible sweep point with the lowest {objective}")
+            };
+            doc.push(Block::Text(format!(
+                "Objective {objective}. One row per sweep point, in the order swept ({} from {} to {}): each row is \
+                 the best layout found with {} set to the value in the first column; its constraints are those of \
+                 that point. The figures after the trade-off show {name}, {why}.",
+                sweep.setting,
+                number(sweep.range[0]),
+                number(sweep.range[1]),
+                sweep.setting,
+            )));
+            // The swept value replaces the rank and the candidate name (`holding.min=25`).
+            head.splice(0..2, [sweep.setting.to_string()]);
+            for (row, v) in rows.iter_mut().zip(&sweep.values) {
+                row.splice(0..2, [number(*v)]);
+            }
+            (shown, (!found.is_empty()).then(|| format!("Shown: {name}, {why}")))
+        }
+    };
     doc.push(Block::Table { head, rows });
     if !search.history.is_empty() {
         let fig = figures::convergence_figure(search.history, objective);
         let caption = "Best objective of a feasible layout against the number of evaluations (before the first feasible layout: the shaded band)";
         doc.figure("convergence", caption, fig.to_svg());
     }
-    if let Some(SweepCurve { setting, range, points }) = &search.sweep {
+    if let Some(SweepCurve { setting, range, points, .. }) = &search.sweep {
         let fig = figures::tradeoff_figure(setting, objective, *range, points);
-        doc.figure("tradeoff", &format!("Best objective against {setting} (trade-off)"), fig.to_svg());
+        let caption = format!("Best objective against {setting} (trade-off), one point per feasible sweep point");
+        doc.figure("tradeoff", &caption, fig.to_svg());
     }
-    let runs: Vec<Run> = found.iter().take(1).map(|f| f.run).collect();
-    push_figures(&mut doc, &runs);
+    let runs: Vec<Run> = found.iter().skip(shown).take(1).map(|f| f.run).collect();
+    push_figures(&mut doc, &runs, note.as_deref());
     doc
+}
+
+/// The row (index into [`SweepCurve::values`]) of the feasible sweep point with the lowest
+/// objective, the first of equals; `None` when no point is feasible.
+fn best_point(sweep: &SweepCurve) -> Option<usize> {
+    let best = sweep.points.iter().filter(|p| p[1].is_finite()).min_by(|a, b| a[1].total_cmp(&b[1]))?;
+    sweep.values.iter().position(|v| *v == best[0])
 }
