@@ -89,15 +89,15 @@ impl Document {
                 Block::Heading(h) => _ = writeln!(out, "<h2>{}</h2>", esc(h)),
                 Block::Text(t) => _ = writeln!(out, "<p>{}</p>", esc(t)),
                 Block::Table { head, rows } => {
-                    out.push_str("<table>\n<tr>");
+                    out.push_str("<div class=\"table\">\n<table>\n<tr>");
                     head.iter().for_each(|h| _ = write!(out, "<th>{}</th>", esc(h)));
                     out.push_str("</tr>\n");
                     for r in rows {
                         out.push_str("<tr>");
-                        r.iter().for_each(|c| _ = write!(out, "<td>{}</td>", esc(c)));
+                        r.iter().for_each(|c| _ = write!(out, "<td>{}</td>", cell(c)));
                         out.push_str("</tr>\n");
                     }
-                    out.push_str("</table>\n");
+                    out.push_str("</table>\n</div>\n");
                 }
                 Block::Figure { caption, svg, .. } => {
                     // Inline SVG needs no namespace declaration in HTML.
@@ -122,11 +122,31 @@ impl Document {
     }
 }
 
-const STYLE: &str = "<style>\nbody { font-family: sans-serif; max-width: 1100px; margin: 2em auto; color: #222; }\n\
-table { border-collapse: collapse; margin: 1em 0; font-size: 13px; display: block; overflow-x: auto; }\n\
-th, td { border: 1px solid #ccc; padding: 3px 8px; text-align: right; }\n\
-th { background: #f2f2f2; }\nfigure { margin: 1.5em 0; overflow-x: auto; }\n\
+/// The page style. Text and figures keep a 1100 px column; a table may use the whole window
+/// (less 2em a side, centred) and scrolls sideways only when even that is too narrow. Table
+/// text is small; headers wrap between words, cells only after `, ` or `; ` (see [`cell`]).
+const STYLE: &str = "<style>\nbody { font-family: sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }\n\
+.table { width: calc(100vw - 4em); margin: 1em 0 1em calc(50% - 50vw + 2em); overflow-x: auto; }\n\
+table { border-collapse: collapse; margin: 0 auto; font-size: 12px; }\n\
+th, td { border: 1px solid #ccc; padding: 2px 4px; text-align: right; }\n\
+th { background: #f2f2f2; vertical-align: bottom; }\nfigure { margin: 1.5em 0; overflow-x: auto; }\n\
 figcaption { font-style: italic; color: #555; }\n</style>\n";
+
+/// A table cell as HTML: escaped, and breakable only after `, ` and `; `, so that a number
+/// with its unit (`20.00°`, `holding by 10.00°`) stays on one line while a list may wrap.
+fn cell(text: &str) -> String {
+    let mut out = String::new();
+    let mut prev = ' ';
+    for ch in text.chars() {
+        if ch == ' ' && prev != ',' && prev != ';' {
+            out.push('\u{a0}');
+        } else {
+            out.push(ch);
+        }
+        prev = ch;
+    }
+    esc(&out)
+}
 
 /// A table as fixed-width text (terminal output), columns padded to their widest cell: names
 /// (the `candidate` column) flush left, numbers flush right.
