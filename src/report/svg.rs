@@ -133,6 +133,10 @@ pub struct Polar {
     pub series: Vec<Series>,
 }
 
+/// Direction (degrees) of the ray along which a polar chart's radial labels are written:
+/// between the angle labels at 60° and 90°.
+const POLAR_LABEL_RAY: f64 = 75.0;
+
 impl Polar {
     /// The chart as a standalone SVG document.
     pub fn to_svg(&self) -> String {
@@ -151,14 +155,18 @@ impl Polar {
             r#"<g class="panel" data-polar="1" data-r="0 {}" data-center="{cx:.2} {cy:.2}" data-radius="{rad:.2}">"#,
             number(top)
         );
+        // Radial labels along the 75° ray, just inside the 75°-90° sector (right-aligned, above
+        // their ring): 15° from the nearest angle label's direction and below the 90° label,
+        // whatever their length; successive labels are a ring spacing apart (≥ 18 px) vertically.
+        let (rs, rc) = POLAR_LABEL_RAY.to_radians().sin_cos();
         for t in ticks.iter().filter(|t| **t > 0.0) {
             let pr = rad * t / top;
             let _ = writeln!(out, r##"<circle cx="{cx:.2}" cy="{cy:.2}" r="{pr:.2}" fill="none" stroke="#ddd"/>"##);
             let _ = writeln!(
                 out,
-                r##"<text x="{:.2}" y="{:.2}" font-size="10" fill="#555">{}</text>"##,
-                cx + 3.0,
-                cy - pr - 2.0,
+                r##"<text x="{:.2}" y="{:.2}" font-size="10" fill="#555" text-anchor="end" stroke="white" stroke-width="3" paint-order="stroke">{}</text>"##,
+                cx + pr * rc - 2.0,
+                cy - pr * rs - 2.0,
                 num(*t)
             );
         }
@@ -494,5 +502,74 @@ mod tests {
         assert_eq!(num(-0.0), "0");
         assert_eq!(num(100.0), "100");
         assert_eq!(num(0.000125), "0.000125");
+    }
+
+    /// The `<text>` elements of an SVG: (x, y, font size, anchor, text).
+    fn texts(svg: &str) -> Vec<(f64, f64, f64, String, String)> {
+        let attr = |tag: &str, name: &str| -> Option<String> {
+            let start = tag.find(&format!(" {name}=\""))? + name.len() + 3;
+            Some(tag[start..start + tag[start..].find('"')?].to_string())
+        };
+        svg.split("<text")
+            .skip(1)
+            .map(|t| {
+                let (tag, rest) = t.split_once('>').unwrap();
+                let f = |n: &str| attr(tag, n).map_or(0.0, |v| v.parse().unwrap());
+                let anchor = attr(tag, "text-anchor").unwrap_or_else(|| "start".into());
+                (f("x"), f("y"), f("font-size"), anchor, rest.split('<').next().unwrap().to_string())
+            })
+            .collect()
+    }
+
+    /// A generous box of a label: 0.6 em a character, from 0.8 em above the baseline to 0.2 em
+    /// below (digits and `°` are narrower than 0.6 em in any sans-serif font).
+    fn label_box(x: f64, y: f64, size: f64, anchor: &str, text: &str) -> [f64; 4] {
+        let w = 0.6 * size * text.chars().count() as f64;
+        let x0 = match anchor {
+            "end" => x - w,
+            "middle" => x - w / 2.0,
+            _ => x,
+        };
+        [x0, y - 0.8 * size, x0 + w, y + 0.2 * size]
+    }
+
+    #[test]
+    fn polar_radial_labels_never_touch_the_angle_labels_or_each_other() {
+        for r_max in [1e-6, 3.3e-5, 0.0125, 0.3420, 0.42, 0.5, 1.0, 7.7, 123.4, 98_765.4, 1.23e7] {
+            let points = (0..360).map(|d| [d as f64, r_max * (0.75 + 0.25 * (3.0 * (d as f64).to_radians()).cos())]);
+            let polar = Polar {
+                title: "t".into(),
+                r_label: "r".into(),
+                series: vec![Series::line("a", PALETTE[0], points.collect())],
+            };
+            let svg = polar.to_svg();
+            // The outer ring covers the data.
+            let top: f64 = svg.split("data-r=\"0 ").nth(1).unwrap().split('"').next().unwrap().parse().unwrap();
+            assert!(top >= r_max, "{r_max}: outer ring {top}");
+            let all = texts(&svg);
+            let boxes = |size: f64| -> Vec<([f64; 4], String)> {
+                all.iter()
+                    .filter(|t| t.2 == size)
+                    .map(|(x, y, s, a, text)| (label_box(*x, *y, *s, a, text), text.clone()))
+                    .collect()
+            };
+            let (radial, angles) = (boxes(10.0), boxes(11.0));
+            assert!(
+                radial.len() >= 2 && angles.len() == 12,
+                "{r_max}: {} radial, {} angle labels",
+                radial.len(),
+                angles.len()
+            );
+            let apart = |a: &[f64; 4], b: &[f64; 4]| a[2] <= b[0] || b[2] <= a[0] || a[3] <= b[1] || b[3] <= a[1];
+            for (k, (r, rt)) in radial.iter().enumerate() {
+                assert!(r[0] >= 0.0 && r[1] >= 0.0, "{r_max}: {rt} inside the figure");
+                for (a, at) in &angles {
+                    assert!(apart(r, a), "{r_max}: radial label {rt} {r:?} touches angle label {at} {a:?}");
+                }
+                for (q, qt) in &radial[k + 1..] {
+                    assert!(apart(r, q), "{r_max}: radial labels {rt} and {qt} touch");
+                }
+            }
+        }
     }
 }
