@@ -123,8 +123,9 @@ impl Document {
 }
 
 /// The page style. Text and figures keep a 1100 px column; a table may use the whole window
-/// (less 2em a side, centred) and scrolls sideways only when even that is too narrow. Table
-/// text is small; headers wrap between words, cells only after `, ` or `; ` (see [`cell`]).
+/// (less 2em a side), centred on the page, and scrolls sideways only when even that is too
+/// narrow. Table text is small; headers wrap between words, cells only after `, ` or `; ` (see
+/// [`cell`]).
 const STYLE: &str = "<style>\nbody { font-family: sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }\n\
 .table { width: calc(100vw - 4em); margin: 1em 0 1em calc(50% - 50vw + 2em); overflow-x: auto; }\n\
 table { border-collapse: collapse; margin: 0 auto; font-size: 12px; }\n\
@@ -166,4 +167,21 @@ pub fn text_table(head: &[String], rows: &[Vec<String>]) -> String {
     let mut out = line(head);
     rows.iter().for_each(|r| out.push_str(&line(r)));
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn html_cells_break_only_after_commas_and_semicolons() {
+        assert_eq!(cell("elevation 20.00°, tilt 0.00°"), "elevation\u{a0}20.00°, tilt\u{a0}0.00°");
+        assert_eq!(cell("holding by 10.00°; a < b"), "holding\u{a0}by\u{a0}10.00°; a\u{a0}&lt;\u{a0}b");
+        let mut doc = Document::new("t");
+        doc.push(Block::Table { head: vec!["a b".into()], rows: vec![vec!["1 m".into()], vec!["2".into()]] });
+        let html = doc.html();
+        assert!(html.contains("<div class=\"table\">\n<table>\n<tr><th>a b</th></tr>"), "{html}");
+        assert_eq!(html.matches("<td>").count(), 2);
+        assert!(html.contains("<td>1\u{a0}m</td>"));
+    }
 }
