@@ -3,13 +3,15 @@
 //!
 //! A [`Design`] names a layout template whose angles are fixed or free in a range, the
 //! constraints, the objective and the solver settings. [`Design::evaluate`] scores one
-//! parameter vector; [`search::optimize`] finds the best. With `design.robust` every design
+//! parameter vector; [`search::optimize`] finds the best, and [`snap`] moves the best few to
+//! round values where that costs nothing (docs/models.md, "Snapping to round values"). With `design.robust` every design
 //! is also scored over its tolerance box ([`robust`]).
 
 mod cost;
 mod dry;
 pub mod robust;
 pub mod search;
+pub mod snap;
 pub mod swarm;
 mod symmetry;
 

@@ -13,6 +13,7 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 
+use super::snap::{SNAP_STEP_DEGREES, snap};
 use super::swarm::particle_swarm;
 use super::{Design, Evaluation, Memo, Method, SettingsError};
 
@@ -24,7 +25,8 @@ pub const CANDIDATES: usize = 5;
 pub struct DesignResult {
     /// The best design found (feasible if any was).
     pub best: Evaluation,
-    /// The best few distinct designs, best first.
+    /// The best few distinct designs, best first ([`ranked`]): the feasible ones by their
+    /// (robust) objective, then the infeasible ones by their violation.
     pub candidates: Vec<Evaluation>,
     /// Objective evaluations made.
     pub evaluations: usize,
@@ -161,7 +163,14 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
     // in order.
     let ends = runs.iter().map(|(x, _)| x.as_slice()).chain(starts.iter().map(Vec::as_slice)).collect::<Vec<_>>();
     let best = distinct_best(design, &ends);
-    let candidates: Vec<Evaluation> = best.par_iter().map(|(x, cost)| design.reported(x, Some(*cost))).collect();
+    let reported: Vec<Evaluation> = best.par_iter().map(|(x, cost)| design.reported(x, Some(*cost))).collect();
+    let snapped: Vec<Evaluation> = reported.par_iter().map(|e| snap(design, e)).collect();
+    let moved = reported.iter().zip(&snapped).filter(|(a, b)| a.params != b.params).count();
+    status.push(format!(
+        "snap: {moved} of {} candidates moved to round values (multiples of {SNAP_STEP_DEGREES}° or a bound)",
+        snapped.len()
+    ));
+    let candidates = ranked(snapped);
     Ok(DesignResult {
         best: candidates.first().cloned().unwrap_or_else(|| design.evaluate(&centre(&bounds))),
         candidates,
@@ -199,6 +208,28 @@ fn nelder_mead(cost: Cost, x0: &[f64], bounds: &[(f64, f64)], iterations: u64) -
         }
         Err(e) => (x0.to_vec(), format!("failed: {e}")),
     }
+}
+
+/// The evaluations in the order a result reports them (docs/models.md, "Design
+/// optimisation"): by [`Evaluation::cost`], so the feasible ones first by their (robust)
+/// objective and then the infeasible ones by their violation, ties by objective and then by
+/// parameters; without near-duplicates (every parameter within 1e-4 of one before it, as in
+/// [`distinct_best`]: snapping can bring two together).
+pub fn ranked(mut list: Vec<Evaluation>) -> Vec<Evaluation> {
+    list.sort_by(|a, b| {
+        a.cost()
+            .total_cmp(&b.cost())
+            .then_with(|| a.objective.total_cmp(&b.objective))
+            .then_with(|| a.params.partial_cmp(&b.params).unwrap_or(std::cmp::Ordering::Equal))
+    });
+    let mut out: Vec<Evaluation> = Vec::new();
+    for e in list {
+        let near = |o: &Evaluation| o.params.iter().zip(&e.params).all(|(a, b)| (a - b).abs() < 1e-4);
+        if !out.iter().any(near) {
+            out.push(e);
+        }
+    }
+    out
 }
 
 /// The first [`CANDIDATES`] of `ends` sorted by the search's cost ([`Design::cost`], the full
