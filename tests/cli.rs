@@ -464,7 +464,10 @@ fn a_closed_stdout_ends_the_command_quietly() {
 fn text_output_names_what_it_shows() {
     let out = bin().args(["optimize", &problem("design-paper-holder.yaml"), "--quiet"]).output().unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("other distinct candidates (peak-slip; lower is better):"), "{text}");
+    assert!(
+        text.contains("other distinct candidates (feasible ones by peak-slip, lower is better; then infeasible ones by violation):"),
+        "{text}"
+    );
     let runner = text.lines().find(|l| l.contains("elevation") && l.contains(", tilt ")).expect("runners-up by name");
     let fields: Vec<&str> = runner.trim_start().split("  ").collect();
     assert!(fields[1].starts_with("transmission 1.0000") && fields[2].starts_with("elevation "), "{runner}");

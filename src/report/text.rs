@@ -280,9 +280,15 @@ pub fn optimize_text(name: &str, design: &Design, result: &DesignResult, elapsed
         writeln!(out, "   violated: {v}").unwrap();
     }
     if result.candidates.len() > 1 {
-        writeln!(out, "   other distinct candidates ({}; lower is better):", design.objective.name()).unwrap();
+        let by = design.objective.name();
+        writeln!(
+            out,
+            "   other distinct candidates (feasible ones by {by}, lower is better; then infeasible ones by violation):"
+        )
+        .unwrap();
         for c in &result.candidates[1..] {
-            let state = if c.feasible() { "" } else { " (infeasible)" };
+            let state =
+                if c.feasible() { String::new() } else { format!(" (infeasible, violation {:.3})", c.violation) };
             let robust = c.robust_objective.map_or(String::new(), |r| format!(" (robust {r:.6})"));
             let t = fmt_opt(c.summary.as_ref().and_then(|s| s.min_transmission), 4);
             let params = parameters(design, &c.params);
