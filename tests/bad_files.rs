@@ -270,6 +270,7 @@ fn cases() -> Vec<(&'static str, String, usize, usize, &'static str)> {
         ),
         ("empty file", String::new(), 1, 1, "the file has no keys: a problem needs `sphere:`"),
         ("only comments", "# nothing yet\n\n".into(), 3, 1, "the file has no keys"),
+        ("only a document marker", "---\n".into(), 1, 4, "the file has no keys"),
         // The strict schema refuses both before any alias is expanded or any depth is reached.
         ("alias bomb", alias_bomb(), 1, 1, "unknown field `a0`"),
         (

@@ -367,6 +367,13 @@ fn sweep_warnings_name_inactive_values_and_failing_constraints() {
         .args(["optimize", &problem("design-paper-holder.yaml"), "--sweep", "holding.min=60:70:10"])
         .output()
         .unwrap();
+    // The sweep says beforehand which of its points no layout can meet (above the 60° range).
+    let err = String::from_utf8_lossy(&text.stderr);
+    assert!(
+        err.contains("warning: --sweep holding.min = 70: no layout meets holding there: holding.min above 60°"),
+        "{err}"
+    );
+    assert!(!err.contains("holding.min = 60"), "60 is reachable: {err}");
     let text = String::from_utf8_lossy(&text.stdout);
     assert!(
         text.contains("no feasible layout: the closest violates holding: 3 contact(s) outside [70.00°, 60.00°]"),

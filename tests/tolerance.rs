@@ -400,7 +400,12 @@ fn the_sensitivities_are_flagged_where_the_worst_case_outgrows_them() {
         let nominal = c["nominal"]["peak_slip"].as_f64().unwrap();
         let growth = c["worst_case"]["peak_slip"].as_f64().unwrap() - nominal;
         let warnings = c["warnings"].as_array().unwrap();
-        assert_eq!(!warnings.is_empty(), growth > 10.0 * bound && growth > 0.1 * nominal, "{}", c["name"]);
+        assert_eq!(
+            !warnings.is_empty(),
+            growth > 10.0 * bound && growth > 0.1 * nominal && growth > 1e-12,
+            "{}",
+            c["name"]
+        );
         if !warnings.is_empty() {
             flagged.push(c["name"].as_str().unwrap().to_string());
             assert!(warnings[0].as_str().unwrap().contains("K has rank 2 there"), "{warnings:?}");

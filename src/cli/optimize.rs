@@ -1,5 +1,6 @@
 //! `spheredrive optimize`: one search, or a trade-off sweep over a constraint.
 
+use std::f64::consts::FRAC_PI_2;
 use std::path::Path;
 use std::time::Instant;
 
@@ -151,12 +152,17 @@ impl Search<'_> {
     fn write_runs(&self, dir: &OutDir, found: &[Found], search: &SearchFigures) -> Result<(), Failure> {
         let entries: Vec<(&str, &Simulation)> = found.iter().map(|f| (f.run.name, f.run.sim)).collect();
         dir.write("commands.csv", &report::commands_csv(&entries))?;
-        dir.write_report(&pages::optimize_document(self.name, self.design.objective.name(), found, search))
+        // Under `design.robust` the search (its history, the sweep's curve) minimised the robust
+        // objective.
+        let robust = if self.design.robust.is_some() { "robust " } else { "" };
+        let objective = format!("{robust}{}", self.design.objective.name());
+        dir.write_report(&pages::optimize_document(self.name, &objective, found, search))
     }
 
     fn swept(&self, parameter: Sweepable, values: &[f64]) -> Result<(), Failure> {
         let start = Instant::now();
         let mut warnings = inactive(self.design, parameter, values);
+        warnings.extend(unreachable(self.design, parameter, values));
         let say = |list: &[String]| list.iter().for_each(|w| eprintln!("warning: {w}"));
         say(&warnings);
         let designs: Vec<Design> = values
@@ -224,8 +230,12 @@ impl Search<'_> {
                 .collect();
             let sims = simulate_all(self.design, &named)?;
             let found = found(&named, &sims, |k| &designs[k]);
-            let feasible: Vec<[f64; 2]> =
-                doc.points.iter().filter(|p| p.feasible).map(|p| [p.value, p.objective]).collect();
+            let feasible: Vec<[f64; 2]> = results
+                .iter()
+                .zip(values)
+                .filter(|(r, _)| r.best.feasible())
+                .map(|(r, v)| [*v, r.best.robust_objective.unwrap_or(r.best.objective)])
+                .collect();
             let range = [values[0], values[values.len() - 1]];
             let curve = SweepCurve { setting: parameter.name(), range, points: feasible, values: values.to_vec() };
             let search = SearchFigures { history: &[], sweep: Some(curve) };
@@ -301,6 +311,48 @@ fn inactive(design: &Design, parameter: Sweepable, values: &[f64]) -> Vec<String
         number((hi * 1e9).round() / 1e9),
         number((edge * 1e9).round() / 1e9),
         number((edge * 1e9).round() / 1e9)
+    )]
+}
+
+/// Warnings for swept values that make `holding` unreachable: above the highest elevation of
+/// some contact's range or the file's `holding.max` (for `holding.min`), below the lowest
+/// elevation of some contact's range or the file's `holding.min` (for `holding.max`). Every
+/// layout of those points violates holding.
+fn unreachable(design: &Design, parameter: Sweepable, values: &[f64]) -> Vec<String> {
+    let (top, bottom) = design.holding_limits();
+    // Without `holding` in the file, the swept bound's partner is ±90° ([`Design::set`]).
+    let (min, max) = design.constraints.holding.unwrap_or((-FRAC_PI_2, FRAC_PI_2));
+    let round = |x: f64| number((x.to_degrees() * 1e9).round() / 1e9);
+    let (list, text): (Vec<f64>, String) = match parameter {
+        Sweepable::HoldingMin => (
+            values.iter().copied().filter(|v| *v > top.min(max).to_degrees() + 1e-9).collect(),
+            format!(
+                "above {}° (a contact's elevations reach {}° at most; holding.max is {}°)",
+                round(top.min(max)),
+                round(top),
+                round(max)
+            ),
+        ),
+        Sweepable::HoldingMax => (
+            values.iter().copied().filter(|v| *v < bottom.max(min).to_degrees() - 1e-9).collect(),
+            format!(
+                "below {}° (a contact's elevations reach down to {}° only; holding.min is {}°)",
+                round(bottom.max(min)),
+                round(bottom),
+                round(min)
+            ),
+        ),
+        _ => return Vec::new(),
+    };
+    if list.is_empty() {
+        return Vec::new();
+    }
+    let shown: Vec<String> = list.iter().map(|v| number(*v)).collect();
+    vec![format!(
+        "--sweep {} = {}: no layout meets holding there: {} {text}",
+        parameter.name(),
+        shown.join(", "),
+        parameter.name()
     )]
 }
 

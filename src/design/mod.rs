@@ -428,10 +428,12 @@ impl fmt::Display for Violation {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
         let deg = |x: f64| format!("{:.2}°", x.to_degrees() + 0.0);
         let by = self.amount();
+        // An amount that rounds to 0.00 (a rounding-level miss) in e-notation.
+        let by_deg = if by >= 0.005 { format!("{by:.2}") } else { format!("{by:.2e}") };
         match *self {
             Violation::Holding { contact, elevation, min, max, outside } => write!(
                 f,
-                "holding: {outside} contact(s) outside [{}, {}]; contact {} at {} is {by:.2}° outside",
+                "holding: {outside} contact(s) outside [{}, {}]; contact {} at {} is {by_deg}° outside",
                 deg(min),
                 deg(max),
                 contact + 1,
@@ -439,7 +441,7 @@ impl fmt::Display for Violation {
             ),
             Violation::Separation { contacts: (i, j), angle, min, pairs } => write!(
                 f,
-                "min_separation: {pairs} pair(s) closer than {}; contacts {} and {} are {} apart, {by:.2}° too close",
+                "min_separation: {pairs} pair(s) closer than {}; contacts {} and {} are {} apart, {by_deg}° too close",
                 deg(min),
                 i + 1,
                 j + 1,
@@ -539,15 +541,28 @@ impl Design {
     /// The lowest and the highest elevation (radians) any layout of the template can have,
     /// over every contact.
     pub fn elevation_range(&self) -> (f64, f64) {
+        let all = self.elevation_bounds();
+        all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), b| (lo.min(b.0), hi.max(b.1)))
+    }
+
+    /// The largest `holding.min` and the smallest `holding.max` (radians) that every contact
+    /// can still meet: the least of the contacts' highest elevations and the greatest of their
+    /// lowest ones. A holding range above the first or below the second cannot be met.
+    pub fn holding_limits(&self) -> (f64, f64) {
+        let all = self.elevation_bounds();
+        all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(top, bottom), b| (top.min(b.1), bottom.max(b.0)))
+    }
+
+    /// Each template contact's elevation range (lo, hi) in radians (one for a symmetric one).
+    fn elevation_bounds(&self) -> Vec<(f64, f64)> {
         let bounds = |t: &RollerTemplate| match t.elevation {
             Angle::Fixed(x) => (x, x),
             Angle::Free(lo, hi) => (lo, hi),
         };
-        let all: Vec<(f64, f64)> = match &self.template {
+        match &self.template {
             Template::Symmetric { first, .. } => vec![bounds(first)],
             Template::Rollers(list) => list.iter().map(bounds).collect(),
-        };
-        all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), b| (lo.min(b.0), hi.max(b.1)))
+        }
     }
 
     /// The name of each free parameter, in the order of [`Design::bounds`]: `elevation`,
@@ -735,5 +750,13 @@ mod violation_text {
         assert_eq!(text, "min_transmission: transmission 0.499999997 < 0.500000000, 3.00e-9 short");
         let text = Violation::Transmission { achieved: 0.45, min: 0.5 }.to_string();
         assert_eq!(text, "min_transmission: transmission 0.4500 < 0.5000, 0.0500 short");
+        let (min, max) = (20f64.to_radians(), 60f64.to_radians());
+        let holding = |e: f64| Violation::Holding { contact: 0, elevation: e, min, max, outside: 1 }.to_string();
+        assert!(holding(min - 1e-11).ends_with("contact 1 at 20.00° is 5.73e-10° outside"), "{}", holding(min - 1e-11));
+        assert!(
+            holding(min - 10f64.to_radians()).ends_with("is 10.00° outside"),
+            "{}",
+            holding(min - 10f64.to_radians())
+        );
     }
 }

@@ -242,7 +242,8 @@ fn yaml_error(e: &serde_saphyr::Error, path: &str, text: &str) -> ProblemError {
     let path = path.replace(".value", "");
     let path: Vec<&str> = path.split('.').filter(|s| *s != "value" && *s != "?" && !s.is_empty()).collect();
     let mut field = path.join(".");
-    if text.lines().all(|l| l.trim().is_empty() || l.trim_start().starts_with('#')) {
+    let blank = |l: &str| matches!(l.trim(), "" | "---" | "...") || l.trim_start().starts_with('#');
+    if text.lines().all(blank) {
         let message = "the file has no keys: a problem needs `sphere:` and one of `layout:`, `candidates:` or `design:` (docs/problem-files.md)";
         return ProblemError { line, column, field: String::new(), message: message.into() };
     }

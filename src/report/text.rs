@@ -287,8 +287,8 @@ pub fn optimize_text(name: &str, design: &Design, result: &DesignResult, elapsed
         )
         .unwrap();
         for c in &result.candidates[1..] {
-            let state =
-                if c.feasible() { String::new() } else { format!(" (infeasible, violation {:.3})", c.violation) };
+            let worst = design.violations(&c.layout, c.summary.as_ref()).into_iter().next();
+            let state = worst.map_or(String::new(), |v| format!(" (infeasible: {v})"));
             let robust = c.robust_objective.map_or(String::new(), |r| format!(" (robust {r:.6})"));
             let t = fmt_opt(c.summary.as_ref().and_then(|s| s.min_transmission), 4);
             let params = parameters(design, &c.params);

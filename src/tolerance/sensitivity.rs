@@ -66,8 +66,8 @@ pub fn sensitivities(
 pub const FIRST_ORDER_MISS: f64 = 10.0;
 
 /// The worst case grew far beyond what the sensitivities predict: worst − nominal peak slip
-/// exceeds both [`FIRST_ORDER_MISS`] × Σ_k |∂P/∂x_k| b_k (the first-order bound of the change
-/// over the box, the sum of the effects) and 10 % of the nominal peak slip. The peak slip is
+/// exceeds [`FIRST_ORDER_MISS`] × Σ_k |∂P/∂x_k| b_k (the first-order bound of the change
+/// over the box, the sum of the effects), 10 % of the nominal peak slip and 1e-12 m/s. The peak slip is
 /// then not smooth at the nominal layout, and the ranking by effect does not tell which error
 /// to control (docs/models.md, "Tolerances and robust design").
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,11 +86,9 @@ impl FirstOrderMiss {
     pub fn of(nominal: f64, worst: f64, rank: usize, sensitivities: &[Sensitivity]) -> Option<Self> {
         let bound: f64 = sensitivities.iter().map(|s| s.effect).sum();
         let increase = worst - nominal;
-        (increase > FIRST_ORDER_MISS * bound && increase > 0.1 * nominal).then_some(FirstOrderMiss {
-            increase,
-            bound,
-            rank,
-        })
+        // 1e-12 m/s: growth at round-off level (a layout that does not slip) is no miss.
+        let grown = increase > FIRST_ORDER_MISS * bound && increase > 0.1 * nominal && increase > 1e-12;
+        grown.then_some(FirstOrderMiss { increase, bound, rank })
     }
 }
 
@@ -130,5 +128,7 @@ mod tests {
         assert!(miss.to_string().contains("K has rank 2 there"), "{miss}");
         // No first-order change at all (a smooth minimum): any growth above 10 % is a miss.
         assert!(FirstOrderMiss::of(0.3, 0.34, 3, &effects(&[0.0])).is_some());
+        // A layout that does not slip grows by round-off only.
+        assert_eq!(FirstOrderMiss::of(9.8e-18, 2.6e-16, 3, &effects(&[0.0])), None);
     }
 }
