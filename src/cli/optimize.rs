@@ -299,19 +299,24 @@ fn inactive(design: &Design, parameter: Sweepable, values: &[f64]) -> Vec<String
         Sweepable::HoldingMax => (values.iter().copied().filter(|v| *v > hi + 1e-9).collect(), hi, "above"),
         _ => return Vec::new(),
     };
+    let round = |x: f64| number((x * 1e9).round() / 1e9);
+    let what = format!(
+        "inactive: the template's elevations lie within [{}, {}] degrees, so a value {side} {} gives the answer of {}",
+        round(lo),
+        round(hi),
+        round(edge),
+        round(edge)
+    );
+    sweep_warning(parameter, &list, &what)
+}
+
+/// `--sweep NAME = V1, V2: WHAT` for the swept values `list`; nothing when it is empty.
+fn sweep_warning(parameter: Sweepable, list: &[f64], what: &str) -> Vec<String> {
     if list.is_empty() {
         return Vec::new();
     }
     let shown: Vec<String> = list.iter().map(|v| number(*v)).collect();
-    vec![format!(
-        "--sweep {} = {}: inactive: the template's elevations lie within [{}, {}] degrees, so a value {side} {} gives the answer of {}",
-        parameter.name(),
-        shown.join(", "),
-        number((lo * 1e9).round() / 1e9),
-        number((hi * 1e9).round() / 1e9),
-        number((edge * 1e9).round() / 1e9),
-        number((edge * 1e9).round() / 1e9)
-    )]
+    vec![format!("--sweep {} = {}: {what}", parameter.name(), shown.join(", "))]
 }
 
 /// Warnings for swept values that make `holding` unreachable: above the highest elevation of
@@ -344,16 +349,7 @@ fn unreachable(design: &Design, parameter: Sweepable, values: &[f64]) -> Vec<Str
         ),
         _ => return Vec::new(),
     };
-    if list.is_empty() {
-        return Vec::new();
-    }
-    let shown: Vec<String> = list.iter().map(|v| number(*v)).collect();
-    vec![format!(
-        "--sweep {} = {}: no layout meets holding there: {} {text}",
-        parameter.name(),
-        shown.join(", "),
-        parameter.name()
-    )]
+    sweep_warning(parameter, &list, &format!("no layout meets holding there: {} {text}", parameter.name()))
 }
 
 /// `NAME=FROM:TO:STEP` → the setting and the values FROM, FROM+STEP, … ≤ TO.
