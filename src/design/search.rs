@@ -214,7 +214,7 @@ fn nelder_mead(cost: Cost, x0: &[f64], bounds: &[(f64, f64)], iterations: u64) -
 /// optimisation"): by [`Evaluation::cost`], so the feasible ones first by their (robust)
 /// objective and then the infeasible ones by their violation, ties by objective and then by
 /// parameters; without near-duplicates (every parameter within 1e-4 of one before it, as in
-/// [`distinct_best`]: snapping can bring two together).
+/// `distinct_best`: snapping can bring two together).
 pub fn ranked(mut list: Vec<Evaluation>) -> Vec<Evaluation> {
     list.sort_by(|a, b| {
         a.cost()
