@@ -123,3 +123,17 @@ fn candidates_are_feasible_first_by_objective_then_by_violation() {
     assert!(in_order(&out));
     assert_eq!(out.len(), list.len(), "random points are 1e-4 apart");
 }
+
+/// An infeasible evaluation is left exactly as it is, even a hair from round values.
+#[test]
+fn an_infeasible_candidate_is_not_snapped() {
+    // Three contacts 120° apart in azimuth are never 170° apart: every layout violates it.
+    let d = design(&MY_HOLDER.replace("holding: [25, 60]", "holding: [25, 60], min_separation: 170"));
+    let x = [25.00001f64.to_radians(), 1e-7f64.to_radians()];
+    let e = d.reported(&x, None);
+    assert!(!e.feasible(), "the point violates min_separation");
+    assert_ne!(x.to_vec(), [25f64.to_radians(), 0.0], "round values differ from the point");
+    let s = snap(&d, &e);
+    assert_eq!(s.params, e.params);
+    assert_eq!(s.objective.to_bits(), e.objective.to_bits());
+}
