@@ -8,7 +8,7 @@ fn main() -> ExitCode {
     match cli::run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(failure) => {
-            eprintln!("error: {}", failure.message());
+            cli::say(&format!("error: {}", failure.message()));
             ExitCode::from(failure.code())
         }
     }

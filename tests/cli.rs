@@ -467,6 +467,29 @@ fn a_closed_stdout_ends_the_command_quietly() {
     }
 }
 
+/// `2>&1 | head`: stderr closed before the files are announced. No panic, exit 0, and every
+/// file of `--out` written (as many as with stderr open).
+#[test]
+fn a_closed_stderr_still_writes_every_file() {
+    use std::process::{Command as Process, Stdio};
+    let path = assert_cmd::cargo::cargo_bin("spheredrive");
+    let (open, closed) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let file = problem("design-paper-holder.yaml");
+    let status = bin().args(["optimize", &file, "--out", open.path().to_str().unwrap()]).output().unwrap().status;
+    assert!(status.success());
+    let mut child = Process::new(&path)
+        .args(["optimize", &file, "--out", closed.path().to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stderr.take()); // the reader is gone before the first line
+    assert_eq!(child.wait().unwrap().code(), Some(0));
+    let count = |d: &tempfile::TempDir| fs::read_dir(d.path()).unwrap().count();
+    assert!(count(&open) > 5, "report, JSON, best.yaml, figures");
+    assert_eq!(count(&closed), count(&open));
+}
+
 #[test]
 fn text_output_names_what_it_shows() {
     let out = bin().args(["optimize", &problem("design-paper-holder.yaml"), "--quiet"]).output().unwrap();

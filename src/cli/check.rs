@@ -18,10 +18,10 @@ pub fn run(files: &[PathBuf]) -> Result<(), Failure> {
                     Subject::Layouts(layouts, Some(_)) => format!("{} layout(s) and a design", layouts.len()),
                     Subject::Design(_) => "a design".to_string(),
                 };
-                eprintln!("{}: ok ({}: {what}, {} commands)", f.display(), p.name, p.commands.len());
+                super::say(&format!("{}: ok ({}: {what}, {} commands)", f.display(), p.name, p.commands.len()));
             }
             Err(e) => {
-                eprintln!("{}", e.message());
+                super::say(e.message());
                 first_error.get_or_insert(e);
             }
         }

@@ -29,7 +29,7 @@ pub fn load(path: &Path) -> Result<Problem, Failure> {
         .and_then(|text| if is_result(path) { problem::parse_result(text) } else { problem::parse(text) });
     let problem = parsed.map_err(|e| Failure::Input(format!("{shown}:{e}")))?;
     for w in &problem.warnings {
-        eprintln!("warning: {shown}:{w}");
+        super::say(&format!("warning: {shown}:{w}"));
     }
     Ok(problem)
 }
@@ -105,7 +105,7 @@ impl OutDir {
     /// Says on stderr that `name` was written (unless quiet).
     pub fn wrote(&self, name: &str) {
         if self.announce {
-            eprintln!("wrote {}", self.path.join(name).display());
+            super::say(&format!("wrote {}", self.path.join(name).display()));
         }
     }
 }

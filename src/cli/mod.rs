@@ -156,6 +156,13 @@ fn ranking(name: &str) -> Result<Ranking, String> {
         .ok_or_else(|| format!("`{name}` is not a ranking; allowed: {}", Ranking::names().join(", ")))
 }
 
+/// Writes one line to stderr. A closed stderr (`2>&1 | head`) is not an error, and never a
+/// panic as `eprintln!` would make it: the command goes on writing its files.
+pub fn say(line: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "{line}");
+}
+
 /// Parses the arguments and runs the command.
 pub fn run() -> Result<(), Failure> {
     let cli = match Cli::try_parse() {

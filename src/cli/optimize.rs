@@ -96,7 +96,7 @@ impl Search<'_> {
         let (result, elapsed) = search(design, self.show)?;
         let doc = report::optimize_json(self.name, design, &result, elapsed);
         for w in &doc.warnings {
-            eprintln!("warning: {}: {w}", self.source.display());
+            super::say(&format!("warning: {}: {w}", self.source.display()));
         }
         let json = to_json(&doc)?;
         if self.output.json {
@@ -163,7 +163,7 @@ impl Search<'_> {
         let start = Instant::now();
         let mut warnings = inactive(self.design, parameter, values);
         warnings.extend(unreachable(self.design, parameter, values));
-        let say = |list: &[String]| list.iter().for_each(|w| eprintln!("warning: {w}"));
+        let say = |list: &[String]| list.iter().for_each(|w| super::say(&format!("warning: {w}")));
         say(&warnings);
         let designs: Vec<Design> = values
             .iter()

@@ -66,7 +66,7 @@ pub fn run(file: &Path, output: &Output, rows: usize, direction: Direction) -> R
             }
         }
         for w in report::warnings(kin) {
-            eprintln!("warning: {}: {}", named.name, w);
+            super::say(&format!("warning: {}: {}", named.name, w));
         }
     }
     if !streamed {

@@ -48,7 +48,7 @@ pub fn run(file: &Path, output: &Output, samples: usize, seed: u64) -> Result<()
     let elapsed = start.elapsed().as_secs_f64();
     let analysed = run.analysed();
     for a in &analysed {
-        a.warnings().iter().for_each(|w| eprintln!("warning: {}: {}: {w}", file.display(), a.name));
+        a.warnings().iter().for_each(|w| super::say(&format!("warning: {}: {}: {w}", file.display(), a.name)));
     }
     let doc = tolerance::tolerance_json(&problem.name, &problem.model, samples, seed, &analysed, elapsed);
     let json = to_json(&doc)?;
