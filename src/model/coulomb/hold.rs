@@ -402,17 +402,17 @@ fn balance(kin: &Kinematics, slots: &[Slot], beta: &[f64], free: &[f64]) -> (Vec
     (res, jac)
 }
 
-/// Speeds v_i = −r⟨η_i, ω_d⟩ − d_i with d_i = l_i a_i / b_i for sliding rollers, 0 otherwise.
+/// Speeds v_i = −r⟨η_i, ω_d⟩ − d_i with d_i = l_i a_i / b_i for sliding rollers, 0 otherwise,
+/// and the power Σ c_i ‖Π_i ζ_i‖ they dissipate at ω_d, taken from every contact's slip (a
+/// sticking contact's slip is 0 only to the solver's tolerance).
 fn finish(kin: &Kinematics, omega_d: &Vector3<f64>, slots: &[Slot], x: &[f64], least_power: bool) -> Hold {
-    let mut power = 0.0;
     let mut speeds = kin.tangent_speeds(omega_d);
     for s in slots {
         if let Role::Arc(l) = s.role {
-            let d = l * x[s.a] / x[s.a + 1];
-            power += kin.contacts()[s.contact].weight * d.hypot(l);
-            speeds[s.contact] -= d;
+            speeds[s.contact] -= l * x[s.a] / x[s.a + 1];
         }
     }
+    let power = kin.contacts().iter().zip(&speeds).map(|(c, v)| c.weight * c.slip(omega_d, *v).norm()).sum();
     Hold { speeds, power, least_power }
 }
 
