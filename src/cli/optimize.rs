@@ -1,6 +1,5 @@
 //! `spheredrive optimize`: one search, or a trade-off sweep over a constraint.
 
-use std::f64::consts::FRAC_PI_2;
 use std::path::Path;
 use std::time::Instant;
 
@@ -8,6 +7,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::Serialize;
 use spheredrive::design::search::{DesignResult, optimize};
 use spheredrive::design::{Design, Evaluation, Sweepable};
+use spheredrive::geometry::reported_degrees;
 use spheredrive::report::figures::Run;
 use spheredrive::report::pages::{self, Found, SearchFigures, SweepCurve};
 use spheredrive::report::text::{fixed, fmt_opt, parameters};
@@ -325,9 +325,8 @@ fn sweep_warning(parameter: Sweepable, list: &[f64], what: &str) -> Vec<String> 
 /// layout of those points violates holding.
 fn unreachable(design: &Design, parameter: Sweepable, values: &[f64]) -> Vec<String> {
     let (top, bottom) = design.holding_limits();
-    // Without `holding` in the file, the swept bound's partner is ±90° ([`Design::set`]).
-    let (min, max) = design.constraints.holding.unwrap_or((-FRAC_PI_2, FRAC_PI_2));
-    let round = |x: f64| number((x.to_degrees() * 1e9).round() / 1e9);
+    let (min, max) = design.holding_range();
+    let round = |x: f64| number(reported_degrees(x));
     let (list, text): (Vec<f64>, String) = match parameter {
         Sweepable::HoldingMin => (
             values.iter().copied().filter(|v| *v > top.min(max).to_degrees() + 1e-9).collect(),

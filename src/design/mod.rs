@@ -62,6 +62,14 @@ impl Angle {
             Angle::Fixed(x) | Angle::Free(x, _) => x,
         }
     }
+
+    /// [lo, hi]: the range, or [x, x] for a fixed value.
+    pub fn range(self) -> (f64, f64) {
+        match self {
+            Angle::Fixed(x) => (x, x),
+            Angle::Free(lo, hi) => (lo, hi),
+        }
+    }
 }
 
 impl RollerTemplate {
@@ -553,15 +561,17 @@ impl Design {
         all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(top, bottom), b| (top.min(b.1), bottom.max(b.0)))
     }
 
+    /// The holding range [min, max] (radians); [−90°, 90°] without `holding`, the range a
+    /// sweep of one bound starts from ([`Design::set`]).
+    pub fn holding_range(&self) -> (f64, f64) {
+        self.constraints.holding.unwrap_or((-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2))
+    }
+
     /// Each template contact's elevation range (lo, hi) in radians (one for a symmetric one).
     fn elevation_bounds(&self) -> Vec<(f64, f64)> {
-        let bounds = |t: &RollerTemplate| match t.elevation {
-            Angle::Fixed(x) => (x, x),
-            Angle::Free(lo, hi) => (lo, hi),
-        };
         match &self.template {
-            Template::Symmetric { first, .. } => vec![bounds(first)],
-            Template::Rollers(list) => list.iter().map(bounds).collect(),
+            Template::Symmetric { first, .. } => vec![first.elevation.range()],
+            Template::Rollers(list) => list.iter().map(|t| t.elevation.range()).collect(),
         }
     }
 
@@ -727,8 +737,8 @@ keywords! {
 impl Design {
     /// Sets one constraint (angles in degrees), for trade-off sweeps.
     pub fn set(&mut self, parameter: Sweepable, value: f64) {
+        let holding = self.holding_range();
         let c = &mut self.constraints;
-        let holding = c.holding.unwrap_or((-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2));
         match parameter {
             Sweepable::HoldingMin => c.holding = Some((value.to_radians(), holding.1)),
             Sweepable::HoldingMax => c.holding = Some((holding.0, value.to_radians())),

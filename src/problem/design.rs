@@ -121,11 +121,8 @@ fn fits_holding(
         } else {
             "design.tolerances.elevation".into()
         };
-        let (from, to) = match *e {
-            Angle::Fixed(x) => (x, x),
-            Angle::Free(a, z) => (a, z),
-        };
-        if from.max(lo + b) > to.min(hi - b) + 1e-12 {
+        let (from, to) = e.range();
+        if !overlap((from, to), (lo + b, hi - b)) {
             let deg = crate::geometry::reported_degrees;
             let message = format!(
                 "{field} ±{}° is larger than the design range allows: no elevation of {range} [{}, {}] keeps ±{}° within design.constraints.holding [{}, {}]",
@@ -142,6 +139,11 @@ fn fits_holding(
     Ok(())
 }
 
+/// Whether two ranges (radians) share a point, to 1e-12.
+fn overlap((a, b): (f64, f64), (c, d): (f64, f64)) -> bool {
+    a.max(c) <= b.min(d) + 1e-12
+}
+
 /// Each template contact's elevation (fixed or a range) with its field name.
 fn elevations(template: &Template) -> Vec<(Angle, String)> {
     match template {
@@ -156,11 +158,8 @@ fn elevations(template: &Template) -> Vec<(Angle, String)> {
 /// design can meet the constraint): the error is located at `design.constraints.holding`.
 fn holding_reachable(template: &Template, (lo, hi): (f64, f64), at: &Spanned<AngleSpec>) -> Result<(), ProblemError> {
     for (e, field) in elevations(template) {
-        let (from, to) = match e {
-            Angle::Fixed(x) => (x, x),
-            Angle::Free(a, z) => (a, z),
-        };
-        if from.max(lo) > to.min(hi) + 1e-12 {
+        let (from, to) = e.range();
+        if !overlap((from, to), (lo, hi)) {
             let deg = crate::geometry::reported_degrees;
             let range = if from == to { format!("{}", deg(from)) } else { format!("[{}, {}]", deg(from), deg(to)) };
             let message = format!(
