@@ -82,6 +82,24 @@ fn from_angles<M: Measurement + 'static>(c: &mut Criterion<M>) {
             response_summary(&response, 1.0, 0.0)
         })
     });
+    // The same with K: the contacts and K rebuilt in place, the circle response from them
+    // (under `exact` with D regular from the contacts' D and E, as in the design loop's K path)
+    // and the summary. No allocation.
+    for (n, name) in [
+        (3, "continuous summary, 3 rollers, K rebuilt in place"),
+        (8, "continuous summary, 8 rollers, K rebuilt in place"),
+    ] {
+        let layout = self::layout(n);
+        let mut kin = Kinematics::new(&layout);
+        let mut circle = CircleResponse::new(&kin, DrivePolicy::Exact, false);
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                kin.rebuild(layout.radius, black_box(&layout.rollers));
+                circle.rebuild(&kin, DrivePolicy::Exact, false);
+                response_summary(&circle, 1.0, 0.0)
+            })
+        });
+    }
     let mut kin = Kinematics::new(&layout);
     let mut response = LinearResponse::new(&kin, DrivePolicy::Exact, false);
     c.bench_function("K + linear response rebuilt in place, 3 rollers, exact", |b| {

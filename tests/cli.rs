@@ -541,3 +541,48 @@ fn csv_numbers_are_shortest_round_trip_with_e_notation_for_tiny_ones() {
     let v2: f64 = row.split(',').nth(4).unwrap().parse().unwrap();
     assert_eq!(v2, json["candidates"][3]["commands"][7]["roller_speeds"][1].as_f64().unwrap());
 }
+
+/// `summary.exact` in the JSON (docs/json.md): true for `headings: all` under least squares
+/// (a fixed spin or `spin: free`), where the 360 per-command results are still written and
+/// none exceeds the summary's peak slip nor falls below its least speed (the exact extrema
+/// over the circle bound every sample); false for the same circle under `creep` and for
+/// sampled headings.
+#[test]
+fn simulate_json_says_when_the_summary_is_over_every_heading() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, model: &str, commands: &str| {
+        let path = dir.path().join(name);
+        let text = format!(
+            "name: exact flag\nsphere: {{radius: 0.1}}\nmodel: {model}\ncommands: {commands}\n\
+             layout:\n  symmetric: {{count: 3, azimuth: 30, elevation: 30, tilt: 10}}\n"
+        );
+        fs::write(&path, text).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    let (lsq, all) = ("{slip: least-squares, drive: exact}", "{speed: 1.0, spin: 0.5, headings: all}");
+    let cases = [
+        ("lsq-all.yaml", lsq, all, true),
+        ("lsq-tangent.yaml", "{slip: least-squares, drive: tangent}", all, true),
+        ("lsq-free.yaml", lsq, "{speed: 1.0, spin: free, headings: all}", true),
+        ("creep-all.yaml", "{slip: creep, creep_speed: 0.05}", all, false),
+        ("lsq-sampled.yaml", lsq, "{speed: 1.0, spin: 0.5, headings: {from: 0, to: 360, count: 360}}", false),
+    ];
+    for (name, model, commands, exact) in cases {
+        let doc = json_of(&["simulate", &write(name, model, commands), "--json"]);
+        // One `layout:` gives one result document (no `candidates` list).
+        let summary = &doc["summary"];
+        assert_eq!(summary["exact"], Value::Bool(exact), "{name}: {summary}");
+        let commands = doc["commands"].as_array().unwrap();
+        assert_eq!(commands.len(), 360, "{name}");
+        if exact {
+            let (peak, least) = (summary["peak_slip"].as_f64().unwrap(), summary["min_speed"].as_f64().unwrap());
+            for k in commands {
+                for slip in k["slip_speed"].as_array().unwrap() {
+                    let slip = slip.as_f64().unwrap();
+                    assert!(slip <= peak * (1.0 + 1e-12), "{name}: a slip {slip} above the peak {peak}");
+                }
+                assert!(k["speed"].as_f64().unwrap() >= least * (1.0 - 1e-12), "{name}: {k}");
+            }
+        }
+    }
+}

@@ -110,6 +110,9 @@ struct Worst {
     heading: f64,
     /// Cases where the sphere nearly stops at some heading (heading error not compared tightly).
     stopping: usize,
+    /// Cases whose slips are at rounding level (peak below 1e3 times the floor): their slip
+    /// errors are compared to the floor and left out of the relative errors above.
+    not_slipping: usize,
 }
 
 /// Tolerances: extrema against the refined best sample, RMS and mean against the sample means.
@@ -117,9 +120,11 @@ const EXTREMA: f64 = 1e-9;
 const RMS: f64 = 1e-12;
 
 /// Slips at rounding level: below this fraction of the slip scale |V| + r|Ω| a slip is
-/// rounding noise (a layout that can follow every heading without slip has slips of 1e-16
-/// on the per-command path), so slips compare to it absolutely.
-const SLIP_FLOOR: f64 = 1e-13;
+/// rounding noise (a layout that can follow every heading without slip has slips up to
+/// 4.3e-16 of the scale on the per-command path, on the 300 layouts of seed 14), so slips
+/// compare to it absolutely (looser than [`RMS`]'s relative allowance only where the RMS is
+/// below 1 % of the scale).
+const SLIP_FLOOR: f64 = 1e-14;
 
 /// Relative rounding of the per-command speeds that the exact extrema may cross.
 const SAMPLE_NOISE: f64 = 1e-12;
@@ -173,7 +178,12 @@ fn check(kin: &Kinematics, config: Config, headings: usize, mean_tol: f64, worst
         let bound = peak + EXTREMA * slip_scale + floor;
         assert!(exact.peak_slip <= bound, "{label}: peak {} vs sample {peak}", exact.peak_slip);
     }
-    worst.peak = worst.peak.max((exact.peak_slip - refined).abs() / slip_scale);
+    let slipping = exact.peak_slip > 1e3 * floor;
+    if slipping {
+        worst.peak = worst.peak.max((exact.peak_slip - refined).abs() / slip_scale);
+    } else {
+        worst.not_slipping += 1;
+    }
 
     let speed_scale = exact.max_speed.max(1e-300);
     let refined = sweep.refine(at_max, step, |s| s.speed).max(max_speed);
@@ -212,8 +222,10 @@ fn check(kin: &Kinematics, config: Config, headings: usize, mean_tol: f64, worst
         let (mean, rms) = (sum.total() / n, (sum_sq.total() / n).sqrt());
         assert!(near(exact.rms_slip, rms, RMS, floor), "{label}: rms {} vs {rms}", exact.rms_slip);
         assert!(near(exact.mean_slip, mean, mean_tol, floor), "{label}: mean {} vs {mean}", exact.mean_slip);
-        worst.rms = worst.rms.max(rel(exact.rms_slip, rms));
-        worst.mean = worst.mean.max(rel(exact.mean_slip, mean));
+        if slipping {
+            worst.rms = worst.rms.max(rel(exact.rms_slip, rms));
+            worst.mean = worst.mean.max(rel(exact.mean_slip, mean));
+        }
     } else {
         assert_eq!((exact.peak_slip, exact.mean_slip, exact.rms_slip), (0.0, 0.0, 0.0));
     }
@@ -279,9 +291,8 @@ fn kind(rng: &mut StdRng) -> ContactKind {
     }
 }
 
-/// 1-8 contacts of every kind with random angles and weights.
-fn random_layout(rng: &mut StdRng) -> Layout {
-    let n = rng.random_range(1..=8);
+/// `n` contacts of every kind with random angles and weights.
+fn random_layout(rng: &mut StdRng, n: usize) -> Layout {
     let rollers = (0..n)
         .map(|_| {
             let (a, e, t) = (
@@ -313,7 +324,8 @@ fn run(seed: u64, layouts_per_config: usize, headings: usize, mean_tol: f64) -> 
     let mut worst = Worst::default();
     for k in 0..layouts_per_config {
         for config in configs(&mut rng) {
-            let layout = random_layout(&mut rng);
+            // 1, 2, …, 8 contacts in turn, so that every count is run (18 cases cover all).
+            let layout = random_layout(&mut rng, 1 + worst.cases % 8);
             let kin = Kinematics::new(&layout);
             let label = format!("{config:?} layout {k}: {layout:?}");
             check(&kin, config, headings, mean_tol, &mut worst, &label);
@@ -407,7 +419,8 @@ fn a_list_of_spins_is_each_spin_over_every_heading() {
     for (k, drive) in
         [DrivePolicy::Tangent, DrivePolicy::Exact, DrivePolicy::Tangent, DrivePolicy::Exact].into_iter().enumerate()
     {
-        let layout = random_layout(&mut rng);
+        let n = rng.random_range(1..=8);
+        let layout = random_layout(&mut rng, n);
         let kin = Kinematics::new(&layout);
         let label = format!("{drive:?} layout {k}: {layout:?}");
         let speed = rng.random_range(0.2..2.0);

@@ -39,6 +39,7 @@ pub struct DesignResult {
 }
 
 /// The objective as the searches see it, counting evaluations and reporting progress.
+#[derive(Clone, Copy)]
 struct Cost<'a> {
     design: &'a Design,
     evaluations: &'a AtomicUsize,
@@ -135,7 +136,7 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
         starts.push(centre(&bounds));
     }
     let logs: Vec<Mutex<Vec<f64>>> = starts.iter().map(|_| Mutex::new(Vec::new())).collect();
-    let runs: Vec<(Vec<f64>, String)> = starts
+    let runs: Vec<(Vec<f64>, String, usize)> = starts
         .par_iter()
         .zip(&logs)
         .map(|(x0, log)| {
@@ -146,12 +147,20 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
     for log in logs {
         record(&mut history, &mut count, &log.into_inner().unwrap_or_default(), 1);
     }
-    let converged = runs.iter().filter(|(_, st)| st.starts_with("converged")).count();
-    let stopped = runs.iter().filter(|(_, st)| st.starts_with("stopped")).count();
+    let converged = runs.iter().filter(|(_, st, _)| st.starts_with("converged")).count();
+    let stopped = runs.iter().filter(|(_, st, _)| st.starts_with("stopped")).count();
+    let restarted = runs.iter().filter(|(_, _, k)| *k > 0).count();
     let mut polish =
         format!("nelder-mead: {} runs, {converged} converged (spread of the simplex's costs below 1e-13)", runs.len());
     if stopped > 0 {
         polish.push_str(&format!(", {stopped} stopped at the limit of {} iterations", s.polish_iterations()));
+    }
+    if restarted > 0 {
+        let restarts: usize = runs.iter().map(|(_, _, k)| k).sum();
+        polish.push_str(&format!(
+            " (counted by their last run), {restarted} restarted from their best with a fresh simplex \
+             ({restarts} restarts in all, at most {POLISH_RESTARTS} a run)"
+        ));
     }
     let other = runs.len() - converged - stopped;
     if other > 0 {
@@ -161,7 +170,7 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
     // The runs' ends and their starts ranked by the search's cost; the distinct best are
     // evaluated over every command (under dry friction a whole circle): in parallel, gathered
     // in order.
-    let ends = runs.iter().map(|(x, _)| x.as_slice()).chain(starts.iter().map(Vec::as_slice)).collect::<Vec<_>>();
+    let ends = runs.iter().map(|(x, _, _)| x.as_slice()).chain(starts.iter().map(Vec::as_slice)).collect::<Vec<_>>();
     let best = distinct_best(design, &ends);
     let reported: Vec<Evaluation> = best.par_iter().map(|(x, cost)| design.reported(x, Some(*cost))).collect();
     let snapped: Vec<Evaluation> = reported.par_iter().map(|e| snap(design, e)).collect();
@@ -185,8 +194,36 @@ fn centre(bounds: &[(f64, f64)]) -> Vec<f64> {
     bounds.iter().map(|(lo, hi)| 0.5 * (lo + hi)).collect()
 }
 
-/// One Nelder-Mead run from `x0` with a simplex of 10 % of each range, at most `iterations`.
-fn nelder_mead(cost: Cost, x0: &[f64], bounds: &[(f64, f64)], iterations: u64) -> (Vec<f64>, String) {
+/// Fresh starts of a Nelder-Mead polish that stopped at its iteration limit (see
+/// [`nelder_mead`]).
+pub const POLISH_RESTARTS: usize = 4;
+
+/// A Nelder-Mead polish from `x0`: a run of at most `iterations`, and where it stops at that
+/// limit without converging (at a kink of a minimax objective the simplex shrinks onto a
+/// ridge and crawls), up to [`POLISH_RESTARTS`] more runs, each from the best point so far
+/// with a fresh simplex, while each lowers the best cost by more than 1e-12 of it. The best
+/// point, what the last run reported, and how many restarts were made.
+fn nelder_mead(cost: Cost, x0: &[f64], bounds: &[(f64, f64)], iterations: u64) -> (Vec<f64>, String, usize) {
+    let (mut x, mut best) = (x0.to_vec(), None::<f64>);
+    let mut restarts = 0;
+    loop {
+        let (end, end_cost, status) = match one_run(cost, &x, bounds, iterations) {
+            Ok(run) => run,
+            Err(status) => return (x, status, restarts),
+        };
+        let progress = best.is_none_or(|b| end_cost < b - 1e-12 * b.abs());
+        (x, best) = (end, Some(best.map_or(end_cost, |b| b.min(end_cost))));
+        if status.starts_with("converged") || !progress || restarts == POLISH_RESTARTS {
+            return (x, status, restarts);
+        }
+        restarts += 1;
+    }
+}
+
+/// One Nelder-Mead run from `x0` with a simplex of 10 % of each range, at most `iterations`:
+/// its best point and cost and what it reported ("converged …" or "stopped …"), or why it
+/// did not run.
+fn one_run(cost: Cost, x0: &[f64], bounds: &[(f64, f64)], iterations: u64) -> Result<(Vec<f64>, f64, String), String> {
     let mut simplex = vec![x0.to_vec()];
     for (k, (lo, hi)) in bounds.iter().enumerate() {
         let mut x = x0.to_vec();
@@ -194,20 +231,18 @@ fn nelder_mead(cost: Cost, x0: &[f64], bounds: &[(f64, f64)], iterations: u64) -
         x[k] = if x[k] + step <= *hi { x[k] + step } else { x[k] - step };
         simplex.push(x);
     }
-    let solver = match NelderMead::new(simplex).with_sd_tolerance(1e-13) {
-        Ok(solver) => solver,
-        Err(e) => return (x0.to_vec(), format!("not started: {e}")),
-    };
-    match Executor::new(cost, solver).configure(|st| st.max_iters(iterations)).run() {
-        Ok(res) => {
-            let best = res.state().get_best_param().cloned().unwrap_or_else(|| x0.to_vec());
-            let reason = res.state().get_termination_status().to_string();
-            // Nelder-Mead converges where the spread of the simplex's costs is below tolerance.
-            let converged = res.state().get_termination_reason() == Some(&TerminationReason::SolverConverged);
-            (best, format!("{} ({reason})", if converged { "converged" } else { "stopped" }))
-        }
-        Err(e) => (x0.to_vec(), format!("failed: {e}")),
-    }
+    let solver = NelderMead::new(simplex).with_sd_tolerance(1e-13).map_err(|e| format!("not started: {e}"))?;
+    let res = Executor::new(cost, solver)
+        .configure(|st| st.max_iters(iterations))
+        .run()
+        .map_err(|e| format!("failed: {e}"))?;
+    let state = res.state();
+    let best = state.get_best_param().cloned().unwrap_or_else(|| x0.to_vec());
+    let reason = state.get_termination_status().to_string();
+    // Nelder-Mead converges where the spread of the simplex's costs is below tolerance.
+    let converged = state.get_termination_reason() == Some(&TerminationReason::SolverConverged);
+    let status = format!("{} ({reason})", if converged { "converged" } else { "stopped" });
+    Ok((best, state.get_best_cost(), status))
 }
 
 /// The evaluations in the order a result reports them (docs/models.md, "Design
