@@ -92,3 +92,15 @@ fn the_ballbot_finds_the_isotropic_zenith_angle() {
     let s = simulated(&e, &problem.commands, problem.model);
     assert!(close(s.condition.unwrap(), 1.0, 1e-9), "{s:?}");
 }
+
+/// A polish whose runs converge is not restarted (the paper holder: every run converges), and
+/// one whose runs stop at their limit is (the four-roller holder), as the status says.
+#[test]
+fn only_runs_that_stop_at_their_limit_are_restarted() {
+    let (_, holder) = shipped("design-paper-holder.yaml");
+    let status = optimize(&holder, &|_| {}).unwrap().status;
+    assert!(status.contains("5 runs, 5 converged") && !status.contains("restarted"), "{status}");
+    let (_, four) = shipped("design-four-roller.yaml");
+    let status = optimize(&four, &|_| {}).unwrap().status;
+    assert!(status.contains("0 converged") && status.contains("the 2 that stopped lowest restarted"), "{status}");
+}

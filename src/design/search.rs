@@ -1,6 +1,7 @@
 //! The search (docs/models.md, "Design optimisation"): a particle swarm over the parameter box
 //! ([`super::swarm`]), polished by argmin's Nelder-Mead from the swarm's best and from seeded
-//! random starts, in parallel (rayon).
+//! random starts, in parallel (rayon), the two lowest runs that stop at their iteration limit
+//! restarted with a fresh simplex ([`RESTARTED_RUNS`], [`POLISH_RESTARTS`]).
 //! Every random choice comes from the seed, and results are gathered in a fixed order, so the
 //! same design and seed give the same answer.
 
@@ -136,41 +137,17 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
         starts.push(centre(&bounds));
     }
     let logs: Vec<Mutex<Vec<f64>>> = starts.iter().map(|_| Mutex::new(Vec::new())).collect();
-    let runs: Vec<(Vec<f64>, String, usize)> = starts
-        .par_iter()
-        .zip(&logs)
-        .map(|(x0, log)| {
-            let cost = Cost { design, evaluations: &evaluations, progress, log };
-            nelder_mead(cost, x0, &bounds, s.polish_iterations())
-        })
-        .collect();
+    let counted = |log| Cost { design, evaluations: &evaluations, progress, log };
+    let runs = polish(&starts, &logs, &bounds, s.polish_iterations(), counted);
     for log in logs {
         record(&mut history, &mut count, &log.into_inner().unwrap_or_default(), 1);
     }
-    let converged = runs.iter().filter(|(_, st, _)| st.starts_with("converged")).count();
-    let stopped = runs.iter().filter(|(_, st, _)| st.starts_with("stopped")).count();
-    let restarted = runs.iter().filter(|(_, _, k)| *k > 0).count();
-    let mut polish =
-        format!("nelder-mead: {} runs, {converged} converged (spread of the simplex's costs below 1e-13)", runs.len());
-    if stopped > 0 {
-        polish.push_str(&format!(", {stopped} stopped at the limit of {} iterations", s.polish_iterations()));
-    }
-    if restarted > 0 {
-        let restarts: usize = runs.iter().map(|(_, _, k)| k).sum();
-        polish.push_str(&format!(
-            " (counted by their last run), {restarted} restarted from their best with a fresh simplex \
-             ({restarts} restarts in all, at most {POLISH_RESTARTS} a run)"
-        ));
-    }
-    let other = runs.len() - converged - stopped;
-    if other > 0 {
-        polish.push_str(&format!(", {other} failed"));
-    }
+    let polish = polish_status(&runs, s.polish_iterations());
     status.push(polish);
     // The runs' ends and their starts ranked by the search's cost; the distinct best are
     // evaluated over every command (under dry friction a whole circle): in parallel, gathered
     // in order.
-    let ends = runs.iter().map(|(x, _, _)| x.as_slice()).chain(starts.iter().map(Vec::as_slice)).collect::<Vec<_>>();
+    let ends = runs.iter().map(|run| run.end.as_slice()).chain(starts.iter().map(Vec::as_slice)).collect::<Vec<_>>();
     let best = distinct_best(design, &ends);
     let reported: Vec<Evaluation> = best.par_iter().map(|(x, cost)| design.reported(x, Some(*cost))).collect();
     let snapped: Vec<Evaluation> = reported.par_iter().map(|e| snap(design, e)).collect();
@@ -194,36 +171,100 @@ fn centre(bounds: &[(f64, f64)]) -> Vec<f64> {
     bounds.iter().map(|(lo, hi)| 0.5 * (lo + hi)).collect()
 }
 
-/// Fresh starts of a Nelder-Mead polish that stopped at its iteration limit (see
-/// [`nelder_mead`]).
-pub const POLISH_RESTARTS: usize = 4;
+/// How many of the polish's runs that stop at their iteration limit are restarted: the best
+/// two (one per core of the project's machine; a fixed number, so that the answer does not
+/// depend on the thread count).
+pub const RESTARTED_RUNS: usize = 2;
 
-/// A Nelder-Mead polish from `x0`: a run of at most `iterations`, and where it stops at that
-/// limit without converging (at a kink of a minimax objective the simplex shrinks onto a
-/// ridge and crawls), up to [`POLISH_RESTARTS`] more runs, each from the best point so far
-/// with a fresh simplex, while each lowers the best cost by more than 1e-12 of it. The best
-/// point, what the last run reported, and how many restarts were made.
-fn nelder_mead(cost: Cost, x0: &[f64], bounds: &[(f64, f64)], iterations: u64) -> (Vec<f64>, String, usize) {
-    let (mut x, mut best) = (x0.to_vec(), None::<f64>);
-    let mut restarts = 0;
-    loop {
-        let (end, end_cost, status) = match one_run(cost, &x, bounds, iterations) {
-            Ok(run) => run,
-            Err(status) => return (x, status, restarts),
-        };
-        let progress = best.is_none_or(|b| end_cost < b - 1e-12 * b.abs());
-        (x, best) = (end, Some(best.map_or(end_cost, |b| b.min(end_cost))));
-        if status.starts_with("converged") || !progress || restarts == POLISH_RESTARTS {
-            return (x, status, restarts);
-        }
-        restarts += 1;
+/// Fresh starts of each restarted run at most (see [`polish`]).
+pub const POLISH_RESTARTS: usize = 2;
+
+/// One Nelder-Mead polish: where it ended, at what cost, what its last run reported
+/// ("converged …", "stopped …", or why it did not run) and how often it was restarted.
+#[derive(Clone)]
+struct Run {
+    end: Vec<f64>,
+    cost: f64,
+    status: String,
+    restarts: usize,
+}
+
+impl Run {
+    fn stopped(&self) -> bool {
+        self.status.starts_with("stopped")
     }
 }
 
+/// The Nelder-Mead polish from every start, in parallel, each logging into its own log (see
+/// [`one_run`]). At a kink of a minimax objective (the `peak-slip` of several contacts and
+/// commands at once) the simplex shrinks onto a ridge and crawls, and a run stops at its
+/// iteration limit still descending: the [`RESTARTED_RUNS`] that stopped at the lowest costs
+/// are then restarted from where they ended with a fresh simplex, up to [`POLISH_RESTARTS`]
+/// times each, while each restart lowers the run's cost by more than 1e-12 of it.
+fn polish<'a>(
+    starts: &[Vec<f64>],
+    logs: &'a [Mutex<Vec<f64>>],
+    bounds: &[(f64, f64)],
+    iterations: u64,
+    cost: impl Fn(&'a Mutex<Vec<f64>>) -> Cost<'a> + Sync,
+) -> Vec<Run> {
+    let mut runs: Vec<Run> =
+        starts.par_iter().zip(logs).map(|(x0, log)| one_run(cost(log), x0, bounds, iterations)).collect();
+    let mut stopped: Vec<usize> = (0..runs.len()).filter(|&i| runs[i].stopped()).collect();
+    stopped.sort_by(|&a, &b| runs[a].cost.total_cmp(&runs[b].cost).then(a.cmp(&b)));
+    stopped.truncate(RESTARTED_RUNS);
+    let restarted: Vec<(usize, Run)> =
+        stopped.par_iter().map(|&i| (i, restart(cost(&logs[i]), &runs[i], bounds, iterations))).collect();
+    for (i, run) in restarted {
+        runs[i] = run;
+    }
+    runs
+}
+
+/// `run` restarted from its end with a fresh simplex until it converges, stops improving (by
+/// more than 1e-12 of its cost) or has been restarted [`POLISH_RESTARTS`] times.
+fn restart(cost: Cost, run: &Run, bounds: &[(f64, f64)], iterations: u64) -> Run {
+    let mut best = run.clone();
+    while best.restarts < POLISH_RESTARTS && best.stopped() {
+        let next = one_run(cost, &best.end, bounds, iterations);
+        let progress = next.cost < best.cost - 1e-12 * best.cost.abs();
+        best = Run { restarts: best.restarts + 1, ..if next.cost <= best.cost { next } else { best } };
+        if !progress {
+            break;
+        }
+    }
+    best
+}
+
+/// What the polish reports: how many runs converged or stopped at the limit (by their last
+/// run) or failed, and how many were restarted how often.
+fn polish_status(runs: &[Run], iterations: u64) -> String {
+    let converged = runs.iter().filter(|r| r.status.starts_with("converged")).count();
+    let stopped = runs.iter().filter(|r| r.stopped()).count();
+    let mut polish =
+        format!("nelder-mead: {} runs, {converged} converged (spread of the simplex's costs below 1e-13)", runs.len());
+    if stopped > 0 {
+        polish.push_str(&format!(", {stopped} stopped at the limit of {iterations} iterations"));
+    }
+    let restarted: Vec<usize> = runs.iter().map(|r| r.restarts).filter(|&k| k > 0).collect();
+    if !restarted.is_empty() {
+        polish.push_str(&format!(
+            " (counted by their last run); the {} that stopped lowest restarted from their ends with a fresh simplex, \
+             {} restarts in all (at most {POLISH_RESTARTS} a run)",
+            restarted.len(),
+            restarted.iter().sum::<usize>()
+        ));
+    }
+    let other = runs.len() - converged - stopped;
+    if other > 0 {
+        polish.push_str(&format!(", {other} failed"));
+    }
+    polish
+}
+
 /// One Nelder-Mead run from `x0` with a simplex of 10 % of each range, at most `iterations`:
-/// its best point and cost and what it reported ("converged …" or "stopped …"), or why it
-/// did not run.
-fn one_run(cost: Cost, x0: &[f64], bounds: &[(f64, f64)], iterations: u64) -> Result<(Vec<f64>, f64, String), String> {
+/// where it ended (its best point, `x0` if it did not run) and what it reported.
+fn one_run(cost: Cost, x0: &[f64], bounds: &[(f64, f64)], iterations: u64) -> Run {
     let mut simplex = vec![x0.to_vec()];
     for (k, (lo, hi)) in bounds.iter().enumerate() {
         let mut x = x0.to_vec();
@@ -231,18 +272,23 @@ fn one_run(cost: Cost, x0: &[f64], bounds: &[(f64, f64)], iterations: u64) -> Re
         x[k] = if x[k] + step <= *hi { x[k] + step } else { x[k] - step };
         simplex.push(x);
     }
-    let solver = NelderMead::new(simplex).with_sd_tolerance(1e-13).map_err(|e| format!("not started: {e}"))?;
-    let res = Executor::new(cost, solver)
-        .configure(|st| st.max_iters(iterations))
-        .run()
-        .map_err(|e| format!("failed: {e}"))?;
-    let state = res.state();
-    let best = state.get_best_param().cloned().unwrap_or_else(|| x0.to_vec());
-    let reason = state.get_termination_status().to_string();
-    // Nelder-Mead converges where the spread of the simplex's costs is below tolerance.
-    let converged = state.get_termination_reason() == Some(&TerminationReason::SolverConverged);
-    let status = format!("{} ({reason})", if converged { "converged" } else { "stopped" });
-    Ok((best, state.get_best_cost(), status))
+    let not_run = |status: String| Run { end: x0.to_vec(), cost: f64::INFINITY, status, restarts: 0 };
+    let solver = match NelderMead::new(simplex).with_sd_tolerance(1e-13) {
+        Ok(solver) => solver,
+        Err(e) => return not_run(format!("not started: {e}")),
+    };
+    match Executor::new(cost, solver).configure(|st| st.max_iters(iterations)).run() {
+        Ok(res) => {
+            let state = res.state();
+            let end = state.get_best_param().cloned().unwrap_or_else(|| x0.to_vec());
+            let reason = state.get_termination_status().to_string();
+            // Nelder-Mead converges where the spread of the simplex's costs is below tolerance.
+            let converged = state.get_termination_reason() == Some(&TerminationReason::SolverConverged);
+            let status = format!("{} ({reason})", if converged { "converged" } else { "stopped" });
+            Run { end, cost: state.get_best_cost(), status, restarts: 0 }
+        }
+        Err(e) => not_run(format!("failed: {e}")),
+    }
 }
 
 /// The evaluations in the order a result reports them (docs/models.md, "Design
