@@ -576,13 +576,13 @@ fn simulate_json_says_when_the_summary_is_over_every_heading() {
         assert_eq!(commands.len(), 360, "{name}");
         if exact {
             let (peak, least) = (summary["peak_slip"].as_f64().unwrap(), summary["min_speed"].as_f64().unwrap());
-            for k in commands {
-                for slip in k["slip_speed"].as_array().unwrap() {
-                    let slip = slip.as_f64().unwrap();
-                    assert!(slip <= peak * (1.0 + 1e-12), "{name}: a slip {slip} above the peak {peak}");
-                }
-                assert!(k["speed"].as_f64().unwrap() >= least * (1.0 - 1e-12), "{name}: {k}");
-            }
+            let number = |v: &Value| v.as_f64().unwrap();
+            let slips = commands.iter().flat_map(|k| k["slip_speed"].as_array().unwrap().iter().map(number));
+            let speeds = commands.iter().map(|k| number(&k["speed"]));
+            let (top, low) = (slips.fold(0.0, f64::max), speeds.fold(f64::INFINITY, f64::min));
+            // Every sample inside the exact extrema, and 360 samples 1° apart close to them.
+            assert!(top <= peak * (1.0 + 1e-12) && top >= peak * (1.0 - 1e-3), "{name}: samples' {top}, peak {peak}");
+            assert!(low >= least * (1.0 - 1e-12) && low <= least * (1.0 + 1e-3), "{name}: samples' {low}, {least}");
         }
     }
 }

@@ -120,11 +120,12 @@ const EXTREMA: f64 = 1e-9;
 const RMS: f64 = 1e-12;
 
 /// Slips at rounding level: below this fraction of the slip scale |V| + r|Ω| a slip is
-/// rounding noise (a layout that can follow every heading without slip has slips up to
-/// 4.3e-16 of the scale on the per-command path, on the 300 layouts of seed 14), so slips
-/// compare to it absolutely (looser than [`RMS`]'s relative allowance only where the RMS is
-/// below 1 % of the scale).
-const SLIP_FLOOR: f64 = 1e-14;
+/// rounding noise, so slips compare to it absolutely. A layout that can follow every heading
+/// without slip has slips up to 2.4e-14 of the scale on the per-command path (seed 14: the
+/// exact drive at spin 2.2 rad/s, 1.8e-13 m/s against a sampled 1.2e-13), so this keeps a
+/// margin of 4; it is looser than [`RMS`]'s relative allowance only where the RMS is below
+/// 0.1 of the scale, and the worst errors printed leave such layouts out.
+const SLIP_FLOOR: f64 = 1e-13;
 
 /// Relative rounding of the per-command speeds that the exact extrema may cross.
 const SAMPLE_NOISE: f64 = 1e-12;
@@ -323,9 +324,10 @@ fn run(seed: u64, layouts_per_config: usize, headings: usize, mean_tol: f64) -> 
     let mut rng = StdRng::seed_from_u64(seed);
     let mut worst = Worst::default();
     for k in 0..layouts_per_config {
-        for config in configs(&mut rng) {
-            // 1, 2, …, 8 contacts in turn, so that every count is run (18 cases cover all).
-            let layout = random_layout(&mut rng, 1 + worst.cases % 8);
+        for (j, config) in configs(&mut rng).into_iter().enumerate() {
+            // 1 + (k + j) mod 8 contacts: the first three layouts per configuration run every
+            // count from 1 to 8, and eight or more run every count in every configuration.
+            let layout = random_layout(&mut rng, 1 + (k + j) % 8);
             let kin = Kinematics::new(&layout);
             let label = format!("{config:?} layout {k}: {layout:?}");
             check(&kin, config, headings, mean_tol, &mut worst, &label);

@@ -39,7 +39,7 @@ type Measure = fn(&Summary) -> f64;
 fn the_sampled_designs_are_what_their_commands_measure() {
     // (file, README's figure, the objective as simulate reports it)
     let cases: [(&str, f64, Measure); 2] = [
-        ("design-four-roller.yaml", 0.3570, |s| s.peak_slip_ratio.unwrap()),
+        ("design-four-roller.yaml", 0.3569, |s| s.peak_slip_ratio.unwrap()),
         ("design-dribbler.yaml", 0.0142, |s| s.rms_slip_ratio.unwrap()),
     ];
     for (name, readme, objective) in cases {
@@ -103,4 +103,19 @@ fn only_runs_that_stop_at_their_limit_are_restarted() {
     let (_, four) = shipped("design-four-roller.yaml");
     let status = optimize(&four, &|_| {}).unwrap().status;
     assert!(status.contains("0 converged") && status.contains("the 2 that stopped lowest restarted"), "{status}");
+}
+
+/// The polish's restarts, like the rest of the search, give the same answer whatever the
+/// number of threads: the four-roller holder (whose runs are restarted) on 1 and on 3.
+#[test]
+fn the_answer_does_not_depend_on_the_thread_count() {
+    let (_, four) = shipped("design-four-roller.yaml");
+    let on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| optimize(&four, &|_| {}).unwrap())
+    };
+    let (one, three) = (on(1), on(3));
+    assert_eq!(one.best.params, three.best.params);
+    assert_eq!(one.candidates, three.candidates);
+    assert_eq!((one.evaluations, &one.status, &one.history), (three.evaluations, &three.status, &three.history));
 }

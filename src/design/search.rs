@@ -35,7 +35,8 @@ pub struct DesignResult {
     pub status: String,
     /// Convergence: (evaluations so far, best cost so far) at each improvement, with the
     /// swarm's parallel evaluations counted per generation and the Nelder-Mead runs one after
-    /// another in start order, so that it does not depend on thread timing.
+    /// another in start order (a restarted run's restarts right after it, in its start's
+    /// place), so that it does not depend on thread timing.
     pub history: Vec<(usize, f64)>,
 }
 
@@ -171,12 +172,13 @@ fn centre(bounds: &[(f64, f64)]) -> Vec<f64> {
     bounds.iter().map(|(lo, hi)| 0.5 * (lo + hi)).collect()
 }
 
-/// How many of the polish's runs that stop at their iteration limit are restarted: the best
-/// two (one per core of the project's machine; a fixed number, so that the answer does not
-/// depend on the thread count).
+/// How many of the polish's runs that stop at their iteration limit are restarted with a
+/// fresh simplex: the two that stopped at the lowest costs (a small fixed number, so that the
+/// answer does not depend on the thread count).
 pub const RESTARTED_RUNS: usize = 2;
 
-/// Fresh starts of each restarted run at most (see [`polish`]).
+/// Fresh simplices for each restarted run at most: a restart stops earlier where it converges
+/// or lowers the run's cost by no more than 1e-12 of it.
 pub const POLISH_RESTARTS: usize = 2;
 
 /// One Nelder-Mead polish: where it ended, at what cost, what its last run reported
@@ -206,15 +208,15 @@ fn polish<'a>(
     logs: &'a [Mutex<Vec<f64>>],
     bounds: &[(f64, f64)],
     iterations: u64,
-    cost: impl Fn(&'a Mutex<Vec<f64>>) -> Cost<'a> + Sync,
+    counted: impl Fn(&'a Mutex<Vec<f64>>) -> Cost<'a> + Sync,
 ) -> Vec<Run> {
     let mut runs: Vec<Run> =
-        starts.par_iter().zip(logs).map(|(x0, log)| one_run(cost(log), x0, bounds, iterations)).collect();
+        starts.par_iter().zip(logs).map(|(x0, log)| one_run(counted(log), x0, bounds, iterations)).collect();
     let mut stopped: Vec<usize> = (0..runs.len()).filter(|&i| runs[i].stopped()).collect();
     stopped.sort_by(|&a, &b| runs[a].cost.total_cmp(&runs[b].cost).then(a.cmp(&b)));
     stopped.truncate(RESTARTED_RUNS);
     let restarted: Vec<(usize, Run)> =
-        stopped.par_iter().map(|&i| (i, restart(cost(&logs[i]), &runs[i], bounds, iterations))).collect();
+        stopped.par_iter().map(|&i| (i, restart(counted(&logs[i]), &runs[i], bounds, iterations))).collect();
     for (i, run) in restarted {
         runs[i] = run;
     }
@@ -227,8 +229,10 @@ fn restart(cost: Cost, run: &Run, bounds: &[(f64, f64)], iterations: u64) -> Run
     let mut best = run.clone();
     while best.restarts < POLISH_RESTARTS && best.stopped() {
         let next = one_run(cost, &best.end, bounds, iterations);
-        let progress = next.cost < best.cost - 1e-12 * best.cost.abs();
-        best = Run { restarts: best.restarts + 1, ..if next.cost <= best.cost { next } else { best } };
+        let progress =
+            next.cost < best.cost && (!best.cost.is_finite() || best.cost - next.cost > 1e-12 * best.cost.abs());
+        let better = next.cost <= best.cost && next.cost.is_finite();
+        best = Run { restarts: best.restarts + 1, ..if better { next } else { best } };
         if !progress {
             break;
         }
@@ -249,8 +253,8 @@ fn polish_status(runs: &[Run], iterations: u64) -> String {
     let restarted: Vec<usize> = runs.iter().map(|r| r.restarts).filter(|&k| k > 0).collect();
     if !restarted.is_empty() {
         polish.push_str(&format!(
-            " (counted by their last run); the {} that stopped lowest restarted from their ends with a fresh simplex, \
-             {} restarts in all (at most {POLISH_RESTARTS} a run)",
+            ", counted after the restarts (the {} that stopped lowest restarted from their ends with a fresh \
+             simplex, {} fresh simplices in all, at most {POLISH_RESTARTS} a run)",
             restarted.len(),
             restarted.iter().sum::<usize>()
         ));
