@@ -9,8 +9,10 @@ use spheredrive::metrics::Summary;
 use spheredrive::problem::{self, Problem};
 use spheredrive::{CommandSet, Kinematics, Model, Simulation};
 
+mod common;
+
 fn shipped(name: &str) -> (Problem, Design) {
-    let text = std::fs::read_to_string(format!("{}/problems/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let text = std::fs::read_to_string(common::problem(name)).unwrap();
     let problem = problem::parse(&text).unwrap();
     let design = problem.design().cloned().unwrap();
     (problem, design)

@@ -8,12 +8,14 @@ use spheredrive::design::snap::{SNAP_TOLERANCE, round_value, snap};
 use spheredrive::design::{Design, Evaluation};
 use spheredrive::problem;
 
+mod common;
+
 fn design(text: &str) -> Design {
     problem::parse(text).unwrap().design().cloned().unwrap()
 }
 
 fn shipped(name: &str) -> Design {
-    design(&std::fs::read_to_string(format!("{}/problems/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap())
+    design(&std::fs::read_to_string(common::problem(name)).unwrap())
 }
 
 /// The README's first design: least peak slip ratio sin 25° at elevation 25°, tilt 0.

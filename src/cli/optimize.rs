@@ -293,13 +293,16 @@ fn sweep_text(doc: &SweepJson, designs: &[Design], results: &[DesignResult]) -> 
 /// Warnings for swept values that the template's own elevation range makes inactive.
 fn inactive(design: &Design, parameter: Sweepable, values: &[f64]) -> Vec<String> {
     let (lo, hi) = design.elevation_range();
-    let (lo, hi) = (lo.to_degrees(), hi.to_degrees());
     let (list, edge, side): (Vec<f64>, f64, &str) = match parameter {
-        Sweepable::HoldingMin => (values.iter().copied().filter(|v| *v < lo - 1e-9).collect(), lo, "below"),
-        Sweepable::HoldingMax => (values.iter().copied().filter(|v| *v > hi + 1e-9).collect(), hi, "above"),
+        Sweepable::HoldingMin => {
+            (values.iter().copied().filter(|v| *v < lo.to_degrees() - 1e-9).collect(), lo, "below")
+        }
+        Sweepable::HoldingMax => {
+            (values.iter().copied().filter(|v| *v > hi.to_degrees() + 1e-9).collect(), hi, "above")
+        }
         _ => return Vec::new(),
     };
-    let round = |x: f64| number((x * 1e9).round() / 1e9);
+    let round = |x: f64| number(reported_degrees(x));
     let what = format!(
         "inactive: the template's elevations lie within [{}, {}] degrees, so a value {side} {} gives the answer of {}",
         round(lo),
@@ -326,22 +329,23 @@ fn sweep_warning(parameter: Sweepable, list: &[f64], what: &str) -> Vec<String> 
 fn unreachable(design: &Design, parameter: Sweepable, values: &[f64]) -> Vec<String> {
     let (top, bottom) = design.holding_limits();
     let (min, max) = design.holding_range();
+    let (highest, lowest) = (top.min(max), bottom.max(min));
     let round = |x: f64| number(reported_degrees(x));
     let (list, text): (Vec<f64>, String) = match parameter {
         Sweepable::HoldingMin => (
-            values.iter().copied().filter(|v| *v > top.min(max).to_degrees() + 1e-9).collect(),
+            values.iter().copied().filter(|v| *v > highest.to_degrees() + 1e-9).collect(),
             format!(
                 "above {}° (a contact's elevations reach {}° at most; holding.max is {}°)",
-                round(top.min(max)),
+                round(highest),
                 round(top),
                 round(max)
             ),
         ),
         Sweepable::HoldingMax => (
-            values.iter().copied().filter(|v| *v < bottom.max(min).to_degrees() - 1e-9).collect(),
+            values.iter().copied().filter(|v| *v < lowest.to_degrees() - 1e-9).collect(),
             format!(
                 "below {}° (a contact's elevations reach down to {}° only; holding.min is {}°)",
-                round(bottom.max(min)),
+                round(lowest),
                 round(bottom),
                 round(min)
             ),

@@ -295,6 +295,12 @@ fn one_run(cost: Cost, x0: &[f64], bounds: &[(f64, f64)], iterations: u64) -> Ru
     }
 }
 
+/// Two parameter vectors are near duplicates: every parameter within 1e-4 (radians) of the
+/// other's.
+fn near(a: &[f64], b: &[f64]) -> bool {
+    a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-4)
+}
+
 /// The evaluations in the order a result reports them (docs/models.md, "Design
 /// optimisation"): by [`Evaluation::cost`], so the feasible ones first by their (robust)
 /// objective and then the infeasible ones by their violation, ties by objective and then by
@@ -309,8 +315,7 @@ pub fn ranked(mut list: Vec<Evaluation>) -> Vec<Evaluation> {
     });
     let mut out: Vec<Evaluation> = Vec::new();
     for e in list {
-        let near = |o: &Evaluation| o.params.iter().zip(&e.params).all(|(a, b)| (a - b).abs() < 1e-4);
-        if !out.iter().any(near) {
+        if !out.iter().any(|o| near(&o.params, &e.params)) {
             out.push(e);
         }
     }
@@ -327,8 +332,7 @@ fn distinct_best<'a>(design: &Design, ends: &[&'a [f64]]) -> Vec<(&'a [f64], f64
     ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then_with(|| a.1.partial_cmp(&b.1).unwrap_or(std::cmp::Ordering::Equal)));
     let mut out: Vec<(Vec<f64>, &[f64], f64)> = Vec::new();
     for (cost, clamped, x) in ranked {
-        let near = |o: &(Vec<f64>, &[f64], f64)| o.0.iter().zip(&clamped).all(|(a, b)| (a - b).abs() < 1e-4);
-        if !out.iter().any(near) {
+        if !out.iter().any(|o| near(&o.0, &clamped)) {
             out.push((clamped, x, cost));
         }
         if out.len() == CANDIDATES {
