@@ -10,8 +10,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use argmin::core::{CostFunction, Error, Executor, State, TerminationReason};
 use argmin::solver::neldermead::NelderMead;
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 use super::snap::{SNAP_STEP_DEGREES, snap};
@@ -104,7 +104,9 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
     let (mut history, mut count) = (Vec::new(), 0);
     let bounds = design.bounds();
     let s = design.solver;
-    let mut rng = StdRng::seed_from_u64(s.seed);
+    // Two streams of the one seed: the random starts' ([`STARTS_STREAM`]) and the swarm's
+    // ([`SWARM_STREAM`]), so that the starts do not repeat the swarm's first particles.
+    let mut rng = seeded(s.seed, STARTS_STREAM);
     let mut starts: Vec<Vec<f64>> = Vec::new();
     let mut status = Vec::new();
     if bounds.is_empty() {
@@ -121,7 +123,7 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
         Method::ParticleSwarm => {
             let log = Mutex::new(Vec::new());
             let cost = Cost { design, evaluations: &evaluations, progress, log: &log };
-            let rng = StdRng::seed_from_u64(s.seed);
+            let rng = seeded(s.seed, SWARM_STREAM);
             let best =
                 particle_swarm(&bounds, s.population, s.iterations, rng, |x, best, memo| cost.below(x, best, memo));
             record(&mut history, &mut count, &log.into_inner().unwrap_or_default(), s.population);
@@ -165,6 +167,19 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
         status: status.join("; "),
         history,
     })
+}
+
+/// The ChaCha8 stream of the random starts (a fixed generator: the same seed gives the same
+/// draws whatever the `rand` release).
+const STARTS_STREAM: u64 = 0;
+/// The ChaCha8 stream of the particle swarm.
+const SWARM_STREAM: u64 = 1;
+
+/// ChaCha8 seeded from `seed`, on `stream`.
+fn seeded(seed: u64, stream: u64) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(stream);
+    rng
 }
 
 /// The centre of the parameter box.

@@ -16,7 +16,7 @@
 //! particles, the same answer. tests/swarm.rs checks this against argmin's swarm.
 
 use rand::Rng;
-use rand::rngs::StdRng;
+use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 /// Inertia weight w = 1/(2 ln 2), computed as argmin computes it.
@@ -50,7 +50,7 @@ pub struct SwarmBest {
 
 /// A uniform draw in the range, taken in either order (a point of a degenerate one), as
 /// argmin draws positions, velocities and the pulls (between 0 and a difference).
-fn within(rng: &mut StdRng, (lo, hi): (f64, f64)) -> f64 {
+fn within(rng: &mut ChaCha8Rng, (lo, hi): (f64, f64)) -> f64 {
     if lo == hi {
         lo
     } else if lo < hi {
@@ -72,7 +72,7 @@ pub fn particle_swarm<M: Default + Send>(
     bounds: &[(f64, f64)],
     population: usize,
     iterations: u64,
-    mut rng: StdRng,
+    mut rng: ChaCha8Rng,
     cost: impl Fn(&[f64], f64, &mut M) -> f64 + Sync,
 ) -> Option<SwarmBest> {
     if population == 0 || bounds.is_empty() {
@@ -103,7 +103,7 @@ pub fn particle_swarm<M: Default + Send>(
 fn start<M: Default + Send>(
     bounds: &[(f64, f64)],
     population: usize,
-    rng: &mut StdRng,
+    rng: &mut ChaCha8Rng,
     cost: &(impl Fn(&[f64], f64, &mut M) -> f64 + Sync),
 ) -> Vec<Particle<M>> {
     let positions: Vec<Vec<f64>> = (0..population).map(|_| bounds.iter().map(|&b| within(rng, b)).collect()).collect();
@@ -128,7 +128,7 @@ fn start<M: Default + Send>(
 }
 
 /// One particle's move towards its own best and the swarm's best `global` (module docs).
-fn step<M>(p: &mut Particle<M>, global: &[f64], bounds: &[(f64, f64)], rng: &mut StdRng) {
+fn step<M>(p: &mut Particle<M>, global: &[f64], bounds: &[(f64, f64)], rng: &mut ChaCha8Rng) {
     let (w, c) = (inertia(), pull());
     let own: Vec<f64> = p.best_position.iter().zip(&p.position).map(|(b, x)| within(rng, (0.0, b - x)) * c).collect();
     let social: Vec<f64> = global.iter().zip(&p.position).map(|(g, x)| within(rng, (0.0, g - x)) * c).collect();

@@ -2,8 +2,8 @@
 //! robust design"). A point x has one value per free axis, x_k ∈ [−b_k, b_k]. Applied to a
 //! layout: θ1 + δ1, θ2 + δ2, ψ + δψ, c_i (1 + δc) per contact, r (1 + δr) for the sphere.
 
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 use super::bounds::{Axis, Distribution, Quantity};
 use crate::geometry::Layout;
@@ -68,7 +68,7 @@ pub fn deviate(layout: &Layout, axes: &[Axis], x: &[f64]) -> Layout {
 }
 
 /// One deviation within ±b: uniform, or normal with σ = b/3 redrawn until within ±b.
-fn draw(rng: &mut StdRng, bound: f64, distribution: Distribution) -> f64 {
+fn draw(rng: &mut ChaCha8Rng, bound: f64, distribution: Distribution) -> f64 {
     match distribution {
         Distribution::Uniform => bound * (2.0 * rng.random::<f64>() - 1.0),
         Distribution::Normal => loop {
@@ -86,7 +86,7 @@ fn draw(rng: &mut StdRng, bound: f64, distribution: Distribution) -> f64 {
 /// `n` points of the box drawn from `seed`, sample by sample and axis by axis in order, so
 /// that the same seed gives the same points whatever evaluates them afterwards.
 pub fn samples(axes: &[Axis], distribution: Distribution, n: usize, seed: u64) -> Vec<Vec<f64>> {
-    let mut rng = StdRng::seed_from_u64(seed);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     (0..n).map(|_| axes.iter().map(|a| draw(&mut rng, a.bound, distribution)).collect()).collect()
 }
 
