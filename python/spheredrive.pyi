@@ -17,7 +17,7 @@ with K = −r G⁺ [c_1 η_1 … c_N η_N], G = Σ c_i r² (η_i η_iᵀ + e_i e
 """
 
 from os import PathLike
-from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Iterator, List, Literal, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -57,8 +57,9 @@ class Problem:
     def name(self) -> str:
         """The file's ``name``."""
     @property
-    def layouts(self) -> Dict[str, "Layout"]:
-        """The file's layouts by name, in file order (``{}`` for a design-only file)."""
+    def layouts(self) -> "Layouts":
+        """The file's layouts by name, in file order (empty for a design-only file);
+        ``layouts["IV"]`` or by position, ``layouts[3]``."""
     @property
     def command_count(self) -> int:
         """Number of commands of the file's command set."""
@@ -84,13 +85,21 @@ class Problem:
         --json``): the roller speeds whose equilibrium is the wanted rotation ω_d, under least
         squares v_i = −r⟨η_i, (I + D⁺E) ω_d⟩ with D = Σ c_i η_i η_iᵀ, E = Σ c_i e_i e_iᵀ, and
         ``feasible`` per command. Raises ``ValueError`` for ``commands.roller_speeds``."""
-    def optimize(self, seed: Optional[int] = None, progress: bool = False) -> Dict[str, Any]:
+    def optimize(
+        self, seed: Optional[int] = None, progress: bool = False, sweep: Optional[str] = None
+    ) -> Dict[str, Any]:
         """Runs the file's ``design:`` search (``spheredrive optimize --json``): particle swarm
         and Nelder-Mead over the free angles, minimising the objective under the constraints.
         ``seed`` overrides ``design.solver.seed`` (same seed, same result but ``elapsed_s``);
         ``progress`` writes the evaluation count to ``sys.stderr``. Without a feasible layout
         the closest one is returned with ``feasible`` False. Raises ``ValueError`` without a
-        ``design:`` section."""
+        ``design:`` section.
+
+        ``sweep="NAME=FROM:TO:STEP"`` (e.g. ``"holding.min=25:50:5"``; NAME one of
+        ``holding.min``, ``holding.max``, ``min_separation``, ``min_transmission``) re-solves
+        for each value instead, each point also started from its neighbours' optima, and
+        returns the ``optimize --sweep --json`` document (``points``, ``warnings``). Raises
+        ``ValueError`` for a bad specification."""
 
     def tolerance(self, samples: int = 1000, seed: int = 1, progress: bool = False) -> Dict[str, Any]:
         """The tolerance analysis of every layout under its ``tolerances:`` box (``spheredrive
@@ -99,6 +108,18 @@ class Problem:
         its deviations, and the sensitivities ∂(peak slip)/∂x ranked by |∂P/∂x| × tolerance.
         The same ``seed`` gives the same document (but ``elapsed_s``). Raises ``ValueError``
         without layouts or tolerances."""
+
+class Layouts:
+    """A problem file's layouts by name, in file order: a read-only mapping whose values can
+    also be taken by position (``layouts[0]``, ``layouts[-1]``); iterates over the names."""
+
+    def __len__(self) -> int: ...
+    def __getitem__(self, key: Union[str, int]) -> "Layout": ...
+    def __contains__(self, key: object) -> bool: ...
+    def __iter__(self) -> Iterator[str]: ...
+    def keys(self) -> List[str]: ...
+    def values(self) -> List["Layout"]: ...
+    def items(self) -> List[Tuple[str, "Layout"]]: ...
 
 class Layout:
     """A sphere of radius r (m) and its contacts, angles in degrees.

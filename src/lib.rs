@@ -4,23 +4,31 @@
 //! The crate's map, from the ground floor up. A module imports only from the ones listed
 //! before it, never from one after it, and no two modules import each other:
 //!
-//! 1. [`names`], [`linalg`], [`geometry`]: choice names, the rank rule, and the layout
-//!    (contacts, their frames and kinds, angle helpers).
-//! 2. [`commands`]: what the machine must do (wanted motions or roller speeds).
-//! 3. [`model`]: the slip laws, one file each (forward and inverse), behind one trait; the
+//! 1. [`names`], `inline`: choice names; the inline capacity of per-contact lists (crate
+//!    internal).
+//! 2. [`geometry`], [`linalg`]: the layout (contacts, their frames and kinds, angle helpers)
+//!    and the rank rule.
+//! 3. [`commands`]: what the machine must do (wanted motions or roller speeds).
+//! 4. [`model`]: the slip laws, one file each (forward and inverse), behind one trait; the
 //!    layout matrix K and the linear fast path of least squares.
-//! 4. [`noslip`]: the no-slip input space of a layout.
-//! 5. [`metrics`]: summaries, the column-wise lanes, metrics over every heading at once.
-//! 6. [`simulation`]: a command set run on a layout under a model, with its summary.
-//! 7. [`tolerance`]: mounting tolerances and friction spread: the tolerance box, seeded
+//! 5. [`noslip`]: the no-slip input space of a layout.
+//! 6. [`metrics`]: summaries, metrics over every heading at once.
+//! 7. [`simulation`]: a command set run on a layout under a model, with its summary.
+//! 8. [`tolerance`]: mounting tolerances and friction spread: the tolerance box, seeded
 //!    deviation samples, statistics, the worst case and the sensitivities of a layout.
-//! 8. [`design`]: parameter space, constraints, objective and the argmin search; robust
+//! 9. [`design`]: parameter space, constraints, objective and the argmin search; robust
 //!    design over a tolerance box.
-//! 9. [`problem`]: YAML text (a problem file, or an optimisation result in JSON) → a
-//!    validated problem (layouts or a design), located errors and warnings.
-//! 10. [`paper`], [`compare`]: the paper's simulation and candidate rankings.
-//! 11. [`report`], [`export`]: JSON, CSV, text, report pages, SVG figures, layouts written
-//!     back as problem files; MuJoCo MJCF.
+//! 10. [`problem`]: YAML text (a problem file, or an optimisation result in JSON) → a
+//!     validated problem (layouts or a design), located errors and warnings.
+//! 11. [`compare`], [`paper`]: candidate rankings and the paper's simulation.
+//! 12. [`report`]: JSON, CSV, text, report pages, SVG figures, layouts written back as problem
+//!     files.
+//! 13. [`export`]: MuJoCo MJCF (its XML escaping is the report's SVG one).
+//! 14. [`usecase`]: what a command does, from a validated problem to its result and document
+//!     (optimize and its sweep), the same for the command line and the Python package.
+//!
+//! docs/architecture.md describes each floor: what it owns, what it may import, which
+//! invariants hold there.
 //!
 //! Data flows the other way: a problem file becomes layouts and commands, the model solves
 //! each command, the metrics sum the outcomes, and the reports write them. The library never
@@ -40,7 +48,7 @@
 //! assert!((sim.summary.min_speed - 0.8).abs() < 1e-12);
 //! ```
 
-pub mod inline;
+pub(crate) mod inline;
 pub mod names;
 
 pub mod geometry;
@@ -65,11 +73,17 @@ pub mod problem;
 pub mod compare;
 pub mod paper;
 
-pub mod export;
 pub mod report;
 
+pub mod export;
+
+pub mod usecase;
+
 pub use commands::{CommandSet, WantedMotion};
+pub use design::Design;
+pub use design::search::{DesignResult, optimize};
 pub use geometry::{ContactFrame, ContactKind, Layout, Roller};
+pub use metrics::Summary;
 pub use model::{DrivePolicy, Kinematics, Model, SlipLaw, SlipModel};
 pub use names::Keyword;
 pub use problem::{Problem, ProblemError};

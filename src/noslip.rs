@@ -3,14 +3,15 @@
 //!
 //! ω makes every driven contact slip-free iff ⟨e_i, ω⟩ = 0 for every constraint roller
 //! (the lateral part, which no speed cancels) and v_i = −r⟨η_i, ω⟩ for every driven contact.
-//! So the space is {(−r H W α, u)}: W spans the ω orthogonal to all roller e_i, H stacks the
-//! driven axes η_iᵀ, and u is free on the passive supports, whose speed acts on nothing.
+//! So the space is {−r H W α} on the driven contacts: W spans the ω orthogonal to all roller
+//! e_i and H stacks the driven axes η_iᵀ. A passive support has no speed to command, so it adds
+//! no dimension (its entry is 0 in every basis vector).
 
 use faer::Mat;
 use nalgebra::Vector3;
 
 use crate::geometry::degrees_in_circle;
-use crate::linalg::{common_orthogonal, rank, rank_cutoff, singular_values};
+use crate::linalg::{Svd, common_orthogonal, rank, rank_cutoff, singular_values};
 use crate::model::Kinematics;
 
 /// M = H W as rows m_j = (⟨η_j, w_a⟩)_a over the driven contacts j, and the driven indices.
@@ -30,48 +31,48 @@ fn driven_rows(kin: &Kinematics) -> (Vec<usize>, Vec<Vector3<f64>>, usize) {
     (indices, rows, w.len())
 }
 
-/// Dimension of the no-slip input space: rank(H W) (the library's rank rule) plus the number
-/// of supports.
+/// Dimension of the no-slip input space: rank(H W) (the library's rank rule), over the
+/// driven contacts only.
 pub fn no_slip_dimension(kin: &Kinematics) -> usize {
     let (_, rows, k) = driven_rows(kin);
-    let rank = if k == 0 { 0 } else { rank(&singular_values(&rows), rows.len()) };
-    rank + supports(kin)
+    if k == 0 { 0 } else { rank(&singular_values(&rows), rows.len()) }
 }
 
-fn supports(kin: &Kinematics) -> usize {
-    kin.contacts().iter().filter(|c| !c.is_driven()).count()
-}
-
-/// An orthonormal basis of the no-slip input space, one roller-speed vector (length N) each.
-/// The range of H W comes from a thin SVD (faer), then one unit vector per support.
+/// An orthonormal basis of the no-slip input space, one roller-speed vector (length N, 0 at
+/// the supports) each: the range of H W from a thin SVD (faer; should faer not converge, the
+/// library's one-sided Jacobi SVD, which always does).
 pub fn no_slip_basis(kin: &Kinematics) -> Vec<Vec<f64>> {
     let n = kin.len();
     let (indices, rows, k) = driven_rows(kin);
-    let mut basis = Vec::new();
-    if k > 0 && !rows.is_empty() {
-        let m = Mat::<f64>::from_fn(rows.len(), k, |j, a| rows[j][a]);
-        if let Ok(svd) = m.thin_svd() {
+    if k == 0 || rows.is_empty() {
+        return Vec::new();
+    }
+    let m = Mat::<f64>::from_fn(rows.len(), k, |j, a| rows[j][a]);
+    // Column a of U over the driven rows, for the singular values above the rank cut-off.
+    let columns: Vec<Vec<f64>> = match m.thin_svd() {
+        Ok(svd) => {
             let s = svd.S().column_vector();
             let cut = rank_cutoff(rows.len(), s[0]);
-            for a in 0..s.nrows() {
-                if s[0] > 0.0 && s[a] > cut {
-                    let mut v = vec![0.0; n];
-                    for (j, &i) in indices.iter().enumerate() {
-                        v[i] = svd.U()[(j, a)];
-                    }
-                    basis.push(v);
-                }
-            }
+            (0..s.nrows())
+                .filter(|&a| s[0] > 0.0 && s[a] > cut)
+                .map(|a| (0..rows.len()).map(|j| svd.U()[(j, a)]).collect())
+                .collect()
         }
-    }
-    for (i, c) in kin.contacts().iter().enumerate() {
-        if !c.is_driven() {
+        Err(_) => {
+            let svd = Svd::of_rows(&rows);
+            (0..svd.rank).map(|a| svd.u.iter().map(|u| u[a]).collect()).collect()
+        }
+    };
+    columns
+        .into_iter()
+        .map(|column| {
             let mut v = vec![0.0; n];
-            v[i] = 1.0;
-            basis.push(v);
-        }
-    }
-    basis
+            for (&i, x) in indices.iter().zip(column) {
+                v[i] = x;
+            }
+            v
+        })
+        .collect()
 }
 
 /// The motions that slip nowhere: rotations ω ⊥ every roller's e_i (with v_i = −r⟨η_i, ω⟩),
@@ -157,6 +158,24 @@ mod tests {
             slip_free(&Kinematics::new(&raised)),
             SlipFree { rotations: vec![], all_headings: false, headings: vec![] }
         );
+    }
+
+    /// Two equatorial ψ = 0 rollers and a support: the rollers' no-slip space is the plane
+    /// (v_1, v_2) (every horizontal ω is slip-free, and the two η are independent), and the
+    /// support, whose speed commands nothing, adds no dimension and is 0 in every vector.
+    #[test]
+    fn a_support_adds_no_dimension() {
+        let support = Roller::new(0.0, -0.4, 0.0).with_kind(crate::geometry::ContactKind::Support);
+        let layout = Layout::new(0.1, vec![Roller::new(2.0, 0.0, 0.0), Roller::new(4.0, 0.0, 0.0), support]);
+        let kin = Kinematics::new(&layout);
+        assert_eq!(no_slip_dimension(&kin), 2);
+        let basis = no_slip_basis(&kin);
+        assert_eq!(basis.len(), 2);
+        for b in &basis {
+            assert_eq!(b[2], 0.0);
+            assert!((b[0] * b[0] + b[1] * b[1] - 1.0).abs() < 1e-12);
+        }
+        assert!((basis[0][0] * basis[1][0] + basis[0][1] * basis[1][1]).abs() < 1e-12);
     }
 
     #[test]

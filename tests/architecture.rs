@@ -5,25 +5,36 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
-/// The floors of `src/lib.rs`, ground floor first. Modules on one floor do not import each other.
-const FLOORS: &[&[&str]] = &[
-    &["names", "inline"],
-    &["geometry", "linalg"],
-    &["commands"],
-    &["model"],
-    &["noslip"],
-    &["metrics"],
-    &["simulation"],
-    &["tolerance"],
-    &["design"],
-    &["problem"],
-    &["compare", "paper"],
-    &["report"],
-    &["export"],
-];
+/// The floors of the map in `src/lib.rs`, ground floor first: its lines ``//! N. [`a`], `b`: …``,
+/// numbered 1, 2, … in order. Modules on one floor do not import each other.
+fn floors() -> Vec<Vec<String>> {
+    let text = fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("src/lib.rs")).unwrap();
+    let mut floors = Vec::new();
+    for line in text.lines().filter_map(|l| l.strip_prefix("//! ")) {
+        let Some((n, rest)) = line.split_once(". ") else { continue };
+        let Ok(n) = n.parse::<usize>() else { continue };
+        assert_eq!(n, floors.len() + 1, "src/lib.rs: floor {n} out of order");
+        let names = rest.split(':').next().unwrap_or("");
+        floors.push(names.split(',').map(|m| m.trim().trim_matches(['[', ']', '`']).to_string()).collect());
+    }
+    floors
+}
 
 fn floor(module: &str) -> Option<usize> {
-    FLOORS.iter().position(|f| f.contains(&module))
+    floors().iter().position(|f| f.iter().any(|m| m == module))
+}
+
+#[test]
+fn the_map_has_every_floor_and_the_architecture_document_each_module() {
+    let floors = floors();
+    assert!(floors.len() >= 10, "{floors:?}");
+    assert_eq!(floors[0], ["names", "inline"]);
+    let doc = fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/architecture.md")).unwrap();
+    let headings: Vec<&str> = doc.lines().filter(|l| l.starts_with("### ")).collect();
+    for module in floors.iter().flatten() {
+        let name = format!("`src/{module}");
+        assert!(headings.iter().any(|h| h.contains(&name)), "docs/architecture.md has no section for {name}`");
+    }
 }
 
 fn sources(dir: &Path, out: &mut Vec<PathBuf>) {

@@ -2,16 +2,10 @@
 
 use std::fs;
 
-use assert_cmd::Command;
 use serde_json::Value;
 
-fn bin() -> Command {
-    Command::cargo_bin("spheredrive").unwrap()
-}
-
-fn problem(name: &str) -> String {
-    format!("{}/problems/{name}", env!("CARGO_MANIFEST_DIR"))
-}
+mod common;
+use common::{bin, problem};
 
 fn json_of(args: &[&str]) -> Value {
     let out = bin().args(args).output().unwrap();

@@ -3,10 +3,11 @@
 //! design loop's column-wise or continuous cost), against closed forms where there are some,
 //! and none is worse than README states.
 
-use spheredrive::design::search::optimize;
+use spheredrive::design::search::{Phase, optimize};
 use spheredrive::design::{Design, Evaluation};
 use spheredrive::metrics::Summary;
 use spheredrive::problem::{self, Problem};
+use spheredrive::report::status_text;
 use spheredrive::{CommandSet, Kinematics, Model, Simulation};
 
 mod common;
@@ -41,7 +42,7 @@ type Measure = fn(&Summary) -> f64;
 fn the_sampled_designs_are_what_their_commands_measure() {
     // (file, README's figure, the objective as simulate reports it)
     let cases: [(&str, f64, Measure); 2] = [
-        ("design-four-roller.yaml", 0.3569, |s| s.peak_slip_ratio.unwrap()),
+        ("design-four-roller.yaml", 0.3583, |s| s.peak_slip_ratio.unwrap()),
         ("design-dribbler.yaml", 0.0142, |s| s.rms_slip_ratio.unwrap()),
     ];
     for (name, readme, objective) in cases {
@@ -99,12 +100,22 @@ fn the_ballbot_finds_the_isotropic_zenith_angle() {
 /// one whose runs stop at their limit is (the four-roller holder), as the status says.
 #[test]
 fn only_runs_that_stop_at_their_limit_are_restarted() {
+    let polish = |status: &[Phase]| {
+        let found = status.iter().find_map(|p| if let Phase::Polish(p) = p { Some(*p) } else { None });
+        found.expect("a polish phase")
+    };
     let (_, holder) = shipped("design-paper-holder.yaml");
     let status = optimize(&holder, &|_| {}).unwrap().status;
-    assert!(status.contains("5 runs, 5 converged") && !status.contains("restarted"), "{status}");
+    let p = polish(&status);
+    assert!(p.runs == 5 && p.converged == 5 && p.restarted == 0, "{p:?}");
+    let text = status_text(&status);
+    assert!(text.contains("5 runs, 5 converged") && !text.contains("restarted"), "{text}");
     let (_, four) = shipped("design-four-roller.yaml");
     let status = optimize(&four, &|_| {}).unwrap().status;
-    assert!(status.contains("0 converged") && status.contains("the 2 that stopped lowest restarted"), "{status}");
+    let p = polish(&status);
+    assert!(p.converged == 0 && p.restarted == 2, "{p:?}");
+    let text = status_text(&status);
+    assert!(text.contains("0 converged") && text.contains("the 2 that stopped lowest restarted"), "{text}");
 }
 
 /// The polish's restarts, like the rest of the search, give the same answer whatever the

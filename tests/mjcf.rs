@@ -4,13 +4,11 @@
 
 use std::fs;
 
-use assert_cmd::Command;
 use nalgebra::Vector3;
 use serde_json::Value;
 
-fn problem(name: &str) -> String {
-    format!("{}/problems/{name}", env!("CARGO_MANIFEST_DIR"))
-}
+mod common;
+use common::{bin, problem};
 
 fn vec3(s: &str) -> Vec<f64> {
     s.split_whitespace().map(|x| x.parse().unwrap()).collect()
@@ -20,17 +18,12 @@ fn vec3(s: &str) -> Vec<f64> {
 fn every_roller_touches_the_sphere_at_its_contact_point_along_its_axis() {
     let dir = tempfile::tempdir().unwrap();
     let xml_path = dir.path().join("model.xml");
-    let out = Command::cargo_bin("spheredrive")
-        .unwrap()
+    let out = bin()
         .args(["export", "mjcf", &problem("holder-exact.yaml"), "--command", "5", "-o", xml_path.to_str().unwrap()])
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let sim = Command::cargo_bin("spheredrive")
-        .unwrap()
-        .args(["simulate", &problem("holder-exact.yaml"), "--json"])
-        .output()
-        .unwrap();
+    let sim = bin().args(["simulate", &problem("holder-exact.yaml"), "--json"]).output().unwrap();
     let sim: Value = serde_json::from_slice(&sim.stdout).unwrap();
     let speeds: Vec<f64> =
         sim["commands"][5]["roller_speeds"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
@@ -79,8 +72,7 @@ fn every_roller_touches_the_sphere_at_its_contact_point_along_its_axis() {
 
 #[test]
 fn omniwheels_are_refused_with_a_reason() {
-    let out =
-        Command::cargo_bin("spheredrive").unwrap().args(["export", "mjcf", &problem("ballbot.yaml")]).output().unwrap();
+    let out = bin().args(["export", "mjcf", &problem("ballbot.yaml")]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("omniwheel"), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(out.stdout.is_empty());
@@ -89,11 +81,7 @@ fn omniwheels_are_refused_with_a_reason() {
 #[test]
 fn a_negative_speed_scale_gets_the_tools_own_message() {
     // Written as two arguments (`--speed-scale -1`), not only as `--speed-scale=-1`.
-    let out = Command::cargo_bin("spheredrive")
-        .unwrap()
-        .args(["export", "mjcf", &problem("paper.yaml"), "--speed-scale", "-1"])
-        .output()
-        .unwrap();
+    let out = bin().args(["export", "mjcf", &problem("paper.yaml"), "--speed-scale", "-1"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--speed-scale -1: must be a positive number"), "{err}");

@@ -4,11 +4,9 @@
 use spheredrive::SlipModel;
 use spheredrive::design::search::optimize;
 use spheredrive::design::{Design, Evaluation};
-use spheredrive::problem;
 
-fn design(text: &str) -> Design {
-    problem::parse(text).unwrap().design().cloned().unwrap()
-}
+mod common;
+use common::{design, shipped_design as shipped};
 
 const HEAD: &str = "sphere: {radius: 0.1}\nmodel: {slip: least-squares, drive: exact}\ncommands: {speed: 1.0, headings: {count: 180}}\n";
 
@@ -195,10 +193,6 @@ fn the_shipped_dry_holder_beats_a_grid_and_keeps_the_ball_moving() {
 }
 
 /// A shipped problem file's design.
-fn shipped(name: &str) -> Design {
-    design(&std::fs::read_to_string(format!("{}/problems/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap())
-}
-
 /// Under dry friction over every heading, the cost against a searcher's best
 /// (`Design::cost_below`, src/design/dry.rs) is the cost itself where that is below the best,
 /// and otherwise a value between the best and the cost: along random walks of the parameters
@@ -263,7 +257,7 @@ fn the_dry_holders_swarm_is_the_same_with_the_early_stop() {
     use spheredrive::design::swarm::particle_swarm;
     let d = shipped("design-holder-dry.yaml");
     let bounds = d.bounds();
-    let rng = || rand::rngs::StdRng::seed_from_u64(1);
+    let rng = || rand_chacha::ChaCha8Rng::seed_from_u64(1);
     let full = particle_swarm(&bounds, 24, 30, rng(), |x, _, _: &mut ()| d.cost(x)).unwrap();
     let early = particle_swarm(&bounds, 24, 30, rng(), |x, best, memo: &mut Memo| d.cost_below(x, best, memo)).unwrap();
     assert_eq!(full, early);

@@ -6,16 +6,10 @@
 use std::fs;
 use std::path::Path;
 
-use assert_cmd::Command;
 use serde_json::Value;
 
-fn bin() -> Command {
-    Command::cargo_bin("spheredrive").unwrap()
-}
-
-fn problem(name: &str) -> String {
-    format!("{}/problems/{name}", env!("CARGO_MANIFEST_DIR"))
-}
+mod common;
+use common::{bin, problem};
 
 fn run_ok(args: &[&str]) -> Vec<u8> {
     let out = bin().args(args).output().unwrap();

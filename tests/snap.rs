@@ -6,17 +6,10 @@ use rand::{Rng, SeedableRng};
 use spheredrive::design::search::{optimize, ranked};
 use spheredrive::design::snap::{SNAP_TOLERANCE, round_value, snap};
 use spheredrive::design::{Design, Evaluation};
-use spheredrive::problem;
 
 mod common;
 
-fn design(text: &str) -> Design {
-    problem::parse(text).unwrap().design().cloned().unwrap()
-}
-
-fn shipped(name: &str) -> Design {
-    design(&std::fs::read_to_string(common::problem(name)).unwrap())
-}
+use common::{design, shipped_design as shipped};
 
 /// The README's first design: least peak slip ratio sin 25° at elevation 25°, tilt 0.
 const MY_HOLDER: &str = "name: My three-roller holder
@@ -123,7 +116,7 @@ fn candidates_are_feasible_first_by_objective_then_by_violation() {
     assert!(feasible > 0 && feasible < list.len());
     let out = ranked(list.clone());
     assert!(in_order(&out));
-    assert_eq!(out.len(), list.len(), "random points are 1e-4 apart");
+    assert_eq!(out.len(), list.len(), "random points are 0.5° apart");
 }
 
 /// An infeasible evaluation is left exactly as it is, even a hair from round values.

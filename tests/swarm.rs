@@ -5,7 +5,7 @@
 use argmin::core::{CostFunction, Error, Executor};
 use argmin::solver::particleswarm::ParticleSwarm;
 use rand::SeedableRng;
-use rand::rngs::StdRng;
+use rand_chacha::ChaCha8Rng;
 use spheredrive::design::swarm::particle_swarm;
 
 /// Rastrigin's function: many local minima, so that any difference in a step shows.
@@ -39,11 +39,11 @@ fn the_swarm_is_argmins_swarm_step_for_step() {
     for bounds in boxes() {
         for (seed, population, iterations) in [(1, 24, 60), (7, 5, 30), (42, 40, 15)] {
             let (lo, hi): (Vec<f64>, Vec<f64>) = bounds.iter().copied().unzip();
-            let swarm = ParticleSwarm::new((lo, hi), population).with_rng_generator(StdRng::seed_from_u64(seed));
+            let swarm = ParticleSwarm::new((lo, hi), population).with_rng_generator(ChaCha8Rng::seed_from_u64(seed));
             let res = Executor::new(Rastrigin, swarm).configure(|s| s.max_iters(iterations)).run().unwrap();
             let theirs = res.state().best_individual.clone().unwrap();
             let ours =
-                particle_swarm(&bounds, population, iterations, StdRng::seed_from_u64(seed), |x, _, _: &mut ()| {
+                particle_swarm(&bounds, population, iterations, ChaCha8Rng::seed_from_u64(seed), |x, _, _: &mut ()| {
                     rastrigin(x)
                 })
                 .unwrap();
@@ -57,9 +57,10 @@ fn the_swarm_is_argmins_swarm_step_for_step() {
 #[test]
 fn a_cost_that_stops_at_the_particles_best_changes_nothing() {
     for bounds in boxes() {
-        let exact = particle_swarm(&bounds, 20, 40, StdRng::seed_from_u64(3), |x, _, _: &mut ()| rastrigin(x)).unwrap();
+        let exact =
+            particle_swarm(&bounds, 20, 40, ChaCha8Rng::seed_from_u64(3), |x, _, _: &mut ()| rastrigin(x)).unwrap();
         // Where the cost reaches the particle's best, anything between the best and the cost.
-        let lazy = particle_swarm(&bounds, 20, 40, StdRng::seed_from_u64(3), |x, best, calls: &mut u32| {
+        let lazy = particle_swarm(&bounds, 20, 40, ChaCha8Rng::seed_from_u64(3), |x, best, calls: &mut u32| {
             *calls += 1;
             let f = rastrigin(x);
             if f >= best { best + (f - best) * f64::from(*calls % 3) / 2.0 } else { f }
@@ -67,7 +68,7 @@ fn a_cost_that_stops_at_the_particles_best_changes_nothing() {
         .unwrap();
         assert_eq!(exact, lazy, "{bounds:?}");
         // The early stop is what the check would catch: a cost below the best breaks it.
-        let wrong = particle_swarm(&bounds, 20, 40, StdRng::seed_from_u64(3), |x, best, _: &mut ()| {
+        let wrong = particle_swarm(&bounds, 20, 40, ChaCha8Rng::seed_from_u64(3), |x, best, _: &mut ()| {
             let f = rastrigin(x);
             if f >= best && best.is_finite() { best - 1e-3 } else { f }
         })

@@ -9,24 +9,23 @@
 
 use std::borrow::Cow;
 use std::path::PathBuf;
-use std::time::Instant;
 
 use nalgebra::Vector3;
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{AllowTypeChange, IntoPyArray, PyArrayDyn, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::IntoPyObjectExt;
-use pyo3::exceptions::{PyIndexError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyIndexError, PyKeyError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use serde_json::Value;
 
-use spheredrive::design::search::optimize;
 use spheredrive::export::mjcf::{MjcfSettings, Regime};
 use spheredrive::export::problem::{ProblemExportError, problem_mjcf};
 use spheredrive::geometry::{ContactKind, reported_degrees};
 use spheredrive::report::tolerance::{self, ProblemAnalysis, ProblemAnalysisError};
 use spheredrive::report::{self, CommandJson, LayoutJson, RunError, SimulateDocument, SimulationJson};
 use spheredrive::tolerance::Settings;
+use spheredrive::usecase::{self, Sweep};
 use spheredrive::{DrivePolicy, Keyword, Roller};
 
 pyo3::create_exception!(
@@ -77,6 +76,10 @@ fn to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
             d.into_any()
         }
     })
+}
+
+fn settings_error(e: spheredrive::design::SettingsError) -> PyErr {
+    PyValueError::new_err(e.to_string())
 }
 
 fn json_error(e: serde_json::Error) -> PyErr {
@@ -266,17 +269,16 @@ impl Problem {
         &self.inner.name
     }
 
-    /// The file's layouts by name, in file order (``{}`` for a design-only file): the problem
-    /// name for ``layout:``, the candidate names for ``candidates:``.
+    /// The file's layouts by name, in file order (empty for a design-only file): the problem
+    /// name for ``layout:``, the candidate names for ``candidates:``; ``layouts["IV"]`` or by
+    /// position, ``layouts[3]``.
     #[getter]
-    fn layouts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        if let Ok(layouts) = self.inner.layouts() {
-            for named in layouts.iter() {
-                d.set_item(&named.name, Layout { inner: named.layout.clone() })?;
-            }
+    fn layouts(&self) -> Layouts {
+        let list: Vec<_> = self.inner.layouts().map(|l| l.iter().cloned().collect()).unwrap_or_default();
+        Layouts {
+            names: list.iter().map(|n: &spheredrive::problem::NamedLayout| n.name.clone()).collect(),
+            layouts: list.into_iter().map(|n| n.layout).collect(),
         }
-        Ok(d)
     }
 
     /// Number of commands of the file's command set.
@@ -318,16 +320,25 @@ impl Problem {
     /// (only ``elapsed_s`` differs). ``progress`` writes the evaluation count to
     /// ``sys.stderr`` as the search runs. A search without a feasible layout returns the
     /// closest one with ``feasible`` False (the command line's exit code 1).
-    #[pyo3(signature = (seed=None, progress=false))]
-    fn optimize<'py>(&self, py: Python<'py>, seed: Option<u64>, progress: bool) -> PyResult<Bound<'py, PyAny>> {
-        let mut design = self.inner.design().cloned().ok_or_else(|| {
+    ///
+    /// ``sweep="NAME=FROM:TO:STEP"`` (e.g. ``"holding.min=25:50:5"``) re-solves for each value
+    /// of one constraint instead, each point also started from its neighbours' optima, and
+    /// returns the ``optimize --sweep --json`` document (``points``, ``warnings``); raises
+    /// ``ValueError`` for a bad specification.
+    #[pyo3(signature = (seed=None, progress=false, sweep=None))]
+    fn optimize<'py>(
+        &self,
+        py: Python<'py>,
+        seed: Option<u64>,
+        progress: bool,
+        sweep: Option<&str>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let design = self.inner.design().ok_or_else(|| {
             PyValueError::new_err(
                 "the problem has no `design:` section; the shipped design problems are problems/design-*.yaml",
             )
         })?;
-        if let Some(seed) = seed {
-            design.solver.seed = seed;
-        }
+        let sweep = sweep.map(Sweep::parse).transpose().map_err(|e| PyValueError::new_err(format!("sweep {e}")))?;
         let tick = move |n: usize| {
             if progress {
                 Python::attach(|py| {
@@ -339,18 +350,22 @@ impl Problem {
                 });
             }
         };
-        let (result, elapsed) = py.detach(|| {
-            let start = Instant::now();
-            let result = optimize(&design, &tick);
-            (result, start.elapsed().as_secs_f64())
-        });
-        let result = result.map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let name = &self.inner.name;
+        let (doc, evaluations, elapsed) = match &sweep {
+            None => {
+                let run = py.detach(|| usecase::optimize(design, seed, &tick)).map_err(settings_error)?;
+                (serde_json::to_value(run.json(name)), run.result.evaluations, run.elapsed_s)
+            }
+            Some(sweep) => {
+                let swept = py.detach(|| usecase::sweep(design, sweep, seed, &tick)).map_err(settings_error)?;
+                let evaluations = swept.results.iter().map(|r| r.evaluations).sum();
+                (serde_json::to_value(swept.json(name)), evaluations, swept.elapsed_s)
+            }
+        };
         if progress {
-            let line = format!("\roptimize: {} evaluations in {elapsed:.2} s\n", result.evaluations);
+            let line = format!("\roptimize: {evaluations} evaluations in {elapsed:.2} s\n");
             py.import("sys")?.getattr("stderr")?.call_method1("write", (line,))?;
         }
-        let doc =
-            py.detach(|| serde_json::to_value(report::optimize_json(&self.inner.name, &design, &result, elapsed)));
         to_py(py, &doc.map_err(json_error)?)
     }
 
@@ -424,6 +439,68 @@ impl Problem {
 #[pyclass(module = "spheredrive", frozen)]
 struct Layout {
     inner: spheredrive::Layout,
+}
+
+/// A problem file's layouts by name, in file order, as a read-only dict whose values can also
+/// be taken by position: ``layouts["IV"]``, ``layouts[0]``, ``layouts[-1]``.
+#[pyclass(module = "spheredrive", frozen)]
+struct Layouts {
+    names: Vec<String>,
+    layouts: Vec<spheredrive::Layout>,
+}
+
+#[pymethods]
+impl Layouts {
+    fn __len__(&self) -> usize {
+        self.names.len()
+    }
+
+    /// The layout named `key`, or at position `key` (an int; negative counts from the end).
+    fn __getitem__(&self, key: &Bound<'_, PyAny>) -> PyResult<Layout> {
+        let k = match key.extract::<isize>() {
+            Ok(i) => {
+                let n = self.names.len() as isize;
+                let j = if i < 0 { i + n } else { i };
+                if !(0..n).contains(&j) {
+                    return Err(PyIndexError::new_err(format!("layout position {i} out of range: {n} layouts")));
+                }
+                j as usize
+            }
+            Err(_) => {
+                let name: String = key.extract()?;
+                self.names.iter().position(|m| *m == name).ok_or_else(|| PyKeyError::new_err(name))?
+            }
+        };
+        Ok(Layout { inner: self.layouts[k].clone() })
+    }
+
+    fn __contains__(&self, key: &Bound<'_, PyAny>) -> bool {
+        key.extract::<String>().is_ok_and(|name| self.names.contains(&name))
+    }
+
+    /// The names, in file order.
+    fn __iter__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        PyList::new(py, &self.names)?.call_method0("__iter__")
+    }
+
+    /// The names, in file order.
+    fn keys(&self) -> Vec<String> {
+        self.names.clone()
+    }
+
+    /// The layouts, in file order.
+    fn values(&self) -> Vec<Layout> {
+        self.layouts.iter().map(|l| Layout { inner: l.clone() }).collect()
+    }
+
+    /// (name, layout) pairs, in file order.
+    fn items(&self) -> Vec<(String, Layout)> {
+        self.names.iter().cloned().zip(self.values()).collect()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Layouts({:?})", self.names)
+    }
 }
 
 fn finite(x: f64, what: &str) -> PyResult<f64> {
@@ -816,6 +893,7 @@ fn spheredrive_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ProblemError", m.py().get_type::<ProblemError>())?;
     m.add_class::<Problem>()?;
     m.add_class::<Layout>()?;
+    m.add_class::<Layouts>()?;
     m.add_class::<Kinematics>()?;
     m.add_function(wrap_pyfunction!(export_mjcf, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -134,6 +134,35 @@ def test_optimize_progress_goes_to_stderr(capsys):
     assert re.search(r"optimize: \d+ evaluations in [\d.]+ s\n$", capsys.readouterr().err)
 
 
+def test_optimize_sweep_equals_the_cli(cli):
+    import json
+
+    path = ROOT / "problems" / "design-paper-holder.yaml"
+    sweep = "holding.min=25:35:5"
+    doc = json.loads(cli("optimize", path, "--sweep", sweep, "--json").stdout)
+    py = spheredrive.Problem.from_file(path).optimize(sweep=sweep)
+    assert py.pop("elapsed_s") >= 0 and doc.pop("elapsed_s") >= 0
+    close(py, doc)
+    assert [p["value"] for p in py["points"]] == [25.0, 30.0, 35.0] and py["parameter"] == "holding.min"
+    # A higher holding.min is tighter: the best never gets lower along the sweep.
+    feasible = [p["objective"] for p in py["points"] if p["feasible"]]
+    assert all(a <= b for a, b in zip(feasible, feasible[1:])), feasible
+    with pytest.raises(ValueError, match="`tilt` cannot be swept"):
+        spheredrive.Problem.from_file(path).optimize(sweep="tilt=1:2:1")
+
+
+def test_layouts_by_name_and_by_position():
+    layouts = spheredrive.Problem.from_file(ROOT / "problems" / "paper.yaml").layouts
+    assert len(layouts) == 4 and "IV" in layouts and 3 not in layouts
+    for k, name in enumerate(["I", "II", "III", "IV"]):
+        assert layouts[k].rollers == layouts[name].rollers == layouts[k - 4].rollers
+    assert [n for n, _ in layouts.items()] == layouts.keys() == ["I", "II", "III", "IV"]
+    with pytest.raises(IndexError):
+        layouts[4]
+    with pytest.raises(KeyError):
+        layouts["V"]
+
+
 def test_optimize_without_a_design():
     with pytest.raises(ValueError, match="no `design:` section"):
         spheredrive.Problem.from_file(ROOT / "problems" / "paper.yaml").optimize()
@@ -207,7 +236,7 @@ def test_not_utf8_and_unreadable_files(tmp_path, cli):
 def test_design_only_files_cannot_be_simulated(cli):
     path = ROOT / "problems" / "design-paper-holder.yaml"
     problem = spheredrive.Problem.from_file(path)
-    assert problem.layouts == {}
+    assert len(problem.layouts) == 0 and list(problem.layouts) == []
     assert cli("simulate", path, check=False).returncode == 2
     with pytest.raises(ValueError, match="only a `design:`"):
         problem.simulate()
@@ -219,3 +248,15 @@ def test_problem_accessors():
     assert list(problem.layouts) == ["I", "II", "III", "IV"]
     assert [r["elevation"] for r in problem.layouts["IV"].rollers] == [30.0] * 3
     assert not math.isnan(problem.simulate()["candidates"][0]["summary"]["peak_slip"])
+
+
+def test_the_examples_extra_declares_every_package_the_examples_import():
+    import tomllib
+
+    extra = tomllib.loads((ROOT / "python" / "pyproject.toml").read_text())["project"]["optional-dependencies"]
+    imported = set()
+    for example in (ROOT / "python" / "examples").glob("*.py"):
+        imported |= set(re.findall(r"^import (\w+)", example.read_text(), re.M))
+    third_party = imported - {"argparse", "json", "math", "os", "subprocess", "sys", "tempfile", "numpy", "spheredrive"}
+    assert third_party <= set(extra["examples"]), third_party
+    assert "examples" in (ROOT / "python" / "README.md").read_text() and "[examples]" in (ROOT / "python" / "README.md").read_text()

@@ -4,14 +4,13 @@ use std::path::Path;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use serde::Serialize;
-use spheredrive::design::search::{DesignResult, optimize};
-use spheredrive::design::{Design, Evaluation, Sweepable};
-use spheredrive::geometry::reported_degrees;
+use spheredrive::design::search::DesignResult;
+use spheredrive::design::{Design, Evaluation};
 use spheredrive::report::figures::Run;
 use spheredrive::report::pages::{self, Found, SearchFigures, SweepCurve};
 use spheredrive::report::text::{fixed, fmt_opt, parameters};
-use spheredrive::report::{self, DesignJson, ProblemJson, ProblemText, number};
+use spheredrive::report::{self, ProblemText, SweepJson, number};
+use spheredrive::usecase::{self, Sweep, Swept};
 use spheredrive::{Keyword, Kinematics, Layout, Simulation};
 
 use super::io::{OutDir, load, out, to_json};
@@ -20,22 +19,16 @@ use super::{Failure, Output};
 const NO_FILE: &str = "optimize needs a problem file with a `design:` section, e.g. \
 `spheredrive optimize problems/design-paper-holder.yaml`; the shipped design problems are problems/design-*.yaml";
 
-/// Most values one `--sweep` may take.
-const MAX_SWEEP_POINTS: usize = 10_001;
-
 /// Runs `optimize`; exit code 1 (after the report) when no feasible layout was found.
 pub fn run(file: Option<&Path>, output: &Output, seed: Option<u64>, sweep: Option<&str>) -> Result<(), Failure> {
     let file = file.ok_or_else(|| Failure::Input(NO_FILE.into()))?;
-    let sweep = sweep.map(parse_sweep).transpose()?;
+    let sweep = sweep.map(|s| Sweep::parse(s).map_err(|e| Failure::Input(format!("--sweep {e}")))).transpose()?;
     let problem = load(file)?;
-    let mut design = problem
+    let design = problem
         .design()
-        .cloned()
+        .map(|d| usecase::seeded(d, seed))
         .ok_or_else(|| Failure::Input(format!("{}: no `design:` section; {NO_FILE}", file.display())))?;
     let dir = OutDir::open(output)?;
-    if let Some(seed) = seed {
-        design.solver.seed = seed;
-    }
     let run = Search {
         name: &problem.name,
         source: file,
@@ -46,7 +39,7 @@ pub fn run(file: Option<&Path>, output: &Output, seed: Option<u64>, sweep: Optio
     };
     match sweep {
         None => run.single(),
-        Some((parameter, values)) => run.swept(parameter, &values),
+        Some(sweep) => run.swept(&sweep),
     }
 }
 
@@ -73,7 +66,12 @@ fn progress_bar(show: bool) -> ProgressBar {
     bar
 }
 
-fn search(design: &Design, show: bool) -> Result<(DesignResult, f64), Failure> {
+/// Runs `work` with a progress callback that shows the evaluation count once it has run for a
+/// second (when `show`); a solver setting out of range is bad input.
+fn with_progress<T>(
+    show: bool,
+    work: impl FnOnce(&(dyn Fn(usize) + Sync)) -> Result<T, spheredrive::design::SettingsError>,
+) -> Result<T, Failure> {
     let bar = progress_bar(show);
     let start = Instant::now();
     let tick = |n: usize| {
@@ -85,16 +83,17 @@ fn search(design: &Design, show: bool) -> Result<(DesignResult, f64), Failure> {
             bar.tick();
         }
     };
-    let result = optimize(design, &tick).map_err(|e| Failure::Input(e.to_string()));
+    let result = work(&tick).map_err(|e| Failure::Input(e.to_string()));
     bar.finish_and_clear();
-    Ok((result?, start.elapsed().as_secs_f64()))
+    result
 }
 
 impl Search<'_> {
     fn single(&self) -> Result<(), Failure> {
         let design = self.design;
-        let (result, elapsed) = search(design, self.show)?;
-        let doc = report::optimize_json(self.name, design, &result, elapsed);
+        let run = with_progress(self.show, |tick| usecase::optimize(design, None, tick))?;
+        let (result, elapsed) = (&run.result, run.elapsed_s);
+        let doc = run.json(self.name);
         for w in &doc.warnings {
             super::say(&format!("warning: {}: {w}", self.source.display()));
         }
@@ -102,7 +101,7 @@ impl Search<'_> {
         if self.output.json {
             out(&format!("{json}\n"))?;
         } else {
-            out(&report::optimize_text(self.name, design, &result, elapsed))?;
+            out(&report::optimize_text(self.name, design, result, elapsed))?;
         }
         if let Some(dir) = self.dir {
             dir.write("optimize.json", &json)?;
@@ -117,11 +116,7 @@ impl Search<'_> {
         if result.best.feasible() {
             return Ok(());
         }
-        let why: Vec<String> = design
-            .violations(&result.best.layout, result.best.summary.as_ref())
-            .iter()
-            .map(|v| v.to_string())
-            .collect();
+        let why: Vec<String> = design.violations_of(&result.best).iter().map(|v| v.to_string()).collect();
         Err(Failure::Other(format!("no feasible layout found; the closest one violates {}", why.join("; "))))
     }
 
@@ -159,89 +154,50 @@ impl Search<'_> {
         dir.write_report(&pages::optimize_document(self.name, &objective, found, search))
     }
 
-    fn swept(&self, parameter: Sweepable, values: &[f64]) -> Result<(), Failure> {
-        let start = Instant::now();
-        let mut warnings = inactive(self.design, parameter, values);
-        warnings.extend(unreachable(self.design, parameter, values));
+    fn swept(&self, sweep: &Sweep) -> Result<(), Failure> {
         let say = |list: &[String]| list.iter().for_each(|w| super::say(&format!("warning: {w}")));
-        say(&warnings);
-        let designs: Vec<Design> = values
-            .iter()
-            .map(|&v| {
-                let mut d = self.design.clone();
-                d.set(parameter, v);
-                d
-            })
-            .collect();
-        let mut results = Vec::new();
-        for d in &designs {
-            results.push(search(d, self.show)?.0);
-        }
-        let lagging: Vec<String> = values
-            .iter()
-            .zip(&designs)
-            .zip(&results)
-            .flat_map(|((v, d), r)| {
-                let at = format!("{}={}", parameter.name(), number(*v));
-                d.warnings(&r.best).into_iter().map(move |w| format!("{at}: {w}"))
-            })
-            .collect();
-        say(&lagging);
-        warnings.extend(lagging);
-        let points = values
-            .iter()
-            .zip(&designs)
-            .zip(&results)
-            .map(|((&value, d), r)| {
-                let best = DesignJson::of(d, &r.best);
-                SweepPoint {
-                    value,
-                    objective: best.objective,
-                    feasible: best.feasible,
-                    evaluations: r.evaluations,
-                    best,
-                }
-            })
-            .collect();
-        let doc = SweepJson {
-            name: self.name,
-            objective: self.design.objective.name(),
-            parameter: parameter.name(),
-            problem: ProblemJson::of(self.design),
-            points,
-            warnings,
-            elapsed_s: start.elapsed().as_secs_f64(),
-        };
+        say(&sweep.warnings(self.design));
+        let swept = with_progress(self.show, |tick| usecase::sweep(self.design, sweep, None, tick))?;
+        say(swept.lagging());
+        let doc = swept.json(self.name);
         let json = to_json(&doc)?;
         if self.output.json {
             out(&format!("{json}\n"))?;
         } else {
-            out(&sweep_text(&doc, &designs, &results))?;
+            out(&sweep_text(&doc, &swept))?;
         }
         if let Some(dir) = self.dir {
             dir.write("sweep.json", &json)?;
-            for ((v, d), r) in values.iter().zip(&designs).zip(&results) {
-                dir.write(&format!("best-{}.yaml", number(*v)), &self.best_yaml(d, &r.best)?)?;
-            }
-            let named: Vec<(String, &Evaluation)> = results
-                .iter()
-                .zip(values)
-                .map(|(r, v)| (format!("{}={}", parameter.name(), number(*v)), &r.best))
-                .collect();
-            let sims = simulate_all(self.design, &named)?;
-            let found = found(&named, &sims, |k| &designs[k]);
-            let feasible: Vec<[f64; 2]> = results
-                .iter()
-                .zip(values)
-                .filter(|(r, _)| r.best.feasible())
-                .map(|(r, v)| [*v, r.best.robust_objective.unwrap_or(r.best.objective)])
-                .collect();
-            let range = [values[0], values[values.len() - 1]];
-            let curve = SweepCurve { setting: parameter.name(), range, points: feasible, values: values.to_vec() };
-            let search = SearchFigures { history: &[], sweep: Some(curve) };
-            self.write_runs(dir, &found, &search)?;
+            self.write_sweep(dir, &swept)?;
         }
         Ok(())
+    }
+
+    /// A sweep's files besides `sweep.json`: each point's `best-VALUE.yaml`, `commands.csv`
+    /// and the report.
+    fn write_sweep(&self, dir: &OutDir, swept: &Swept) -> Result<(), Failure> {
+        let (parameter, values) = (swept.sweep.parameter, &swept.sweep.values);
+        let (designs, results) = (&swept.designs, &swept.results);
+        for ((v, d), r) in values.iter().zip(designs).zip(results) {
+            dir.write(&format!("best-{}.yaml", number(*v)), &self.best_yaml(d, &r.best)?)?;
+        }
+        let named: Vec<(String, &Evaluation)> = results
+            .iter()
+            .zip(values)
+            .map(|(r, v)| (format!("{}={}", parameter.name(), number(*v)), &r.best))
+            .collect();
+        let sims = simulate_all(self.design, &named)?;
+        let found = found(&named, &sims, |k| &designs[k]);
+        let feasible: Vec<[f64; 2]> = results
+            .iter()
+            .zip(values)
+            .filter(|(r, _)| r.best.feasible())
+            .map(|(r, v)| [*v, r.best.robust_objective.unwrap_or(r.best.objective)])
+            .collect();
+        let range = [values[0], values[values.len() - 1]];
+        let curve = SweepCurve { setting: parameter.name(), range, points: feasible, values: values.to_vec() };
+        let search = SearchFigures { history: &[], sweep: Some(curve) };
+        self.write_runs(dir, &found, &search)
     }
 }
 
@@ -261,14 +217,15 @@ fn found<'a>(
             Found {
                 run: Run { name: n, layout: &e.layout, sim },
                 parameters: parameters(d, &e.params),
-                violations: d.violations(&e.layout, e.summary.as_ref()),
+                violations: d.violations_of(e),
             }
         })
         .collect()
 }
 
 /// The sweep's text table, with the violated constraints of each infeasible point.
-fn sweep_text(doc: &SweepJson, designs: &[Design], results: &[DesignResult]) -> String {
+fn sweep_text(doc: &SweepJson, swept: &Swept) -> String {
+    let (designs, results): (&[Design], &[DesignResult]) = (&swept.designs, &swept.results);
     let mut text = format!("== {}: best {} against {}\n", doc.name, doc.objective, doc.parameter);
     text.push_str(&format!(
         "   {:>16}  {:>10}  {:>12}  feasible  free parameters\n",
@@ -283,132 +240,11 @@ fn sweep_text(doc: &SweepJson, designs: &[Design], results: &[DesignResult]) -> 
             number(p.value),
             fixed(p.objective, 6)
         ));
-        for v in d.violations(&r.best.layout, r.best.summary.as_ref()) {
+        for v in d.violations_of(&r.best) {
             text.push_str(&format!("   {:>16}  no feasible layout: the closest violates {v}\n", ""));
         }
     }
     text
-}
-
-/// Warnings for swept values that the template's own elevation range makes inactive.
-fn inactive(design: &Design, parameter: Sweepable, values: &[f64]) -> Vec<String> {
-    let (lo, hi) = design.elevation_range();
-    let (list, edge, side): (Vec<f64>, f64, &str) = match parameter {
-        Sweepable::HoldingMin => {
-            (values.iter().copied().filter(|v| *v < lo.to_degrees() - 1e-9).collect(), lo, "below")
-        }
-        Sweepable::HoldingMax => {
-            (values.iter().copied().filter(|v| *v > hi.to_degrees() + 1e-9).collect(), hi, "above")
-        }
-        _ => return Vec::new(),
-    };
-    let round = |x: f64| number(reported_degrees(x));
-    let what = format!(
-        "inactive: the template's elevations lie within [{}, {}] degrees, so a value {side} {} gives the answer of {}",
-        round(lo),
-        round(hi),
-        round(edge),
-        round(edge)
-    );
-    sweep_warning(parameter, &list, &what)
-}
-
-/// `--sweep NAME = V1, V2: WHAT` for the swept values `list`; nothing when it is empty.
-fn sweep_warning(parameter: Sweepable, list: &[f64], what: &str) -> Vec<String> {
-    if list.is_empty() {
-        return Vec::new();
-    }
-    let shown: Vec<String> = list.iter().map(|v| number(*v)).collect();
-    vec![format!("--sweep {} = {}: {what}", parameter.name(), shown.join(", "))]
-}
-
-/// Warnings for swept values that make `holding` unreachable: above the highest elevation of
-/// some contact's range or the file's `holding.max` (for `holding.min`), below the lowest
-/// elevation of some contact's range or the file's `holding.min` (for `holding.max`). Every
-/// layout of those points violates holding.
-fn unreachable(design: &Design, parameter: Sweepable, values: &[f64]) -> Vec<String> {
-    let (top, bottom) = design.holding_limits();
-    let (min, max) = design.holding_range();
-    let (highest, lowest) = (top.min(max), bottom.max(min));
-    let round = |x: f64| number(reported_degrees(x));
-    let (list, text): (Vec<f64>, String) = match parameter {
-        Sweepable::HoldingMin => (
-            values.iter().copied().filter(|v| *v > highest.to_degrees() + 1e-9).collect(),
-            format!(
-                "above {}° (a contact's elevations reach {}° at most; holding.max is {}°)",
-                round(highest),
-                round(top),
-                round(max)
-            ),
-        ),
-        Sweepable::HoldingMax => (
-            values.iter().copied().filter(|v| *v < lowest.to_degrees() - 1e-9).collect(),
-            format!(
-                "below {}° (a contact's elevations reach down to {}° only; holding.min is {}°)",
-                round(lowest),
-                round(bottom),
-                round(min)
-            ),
-        ),
-        _ => return Vec::new(),
-    };
-    sweep_warning(parameter, &list, &format!("no layout meets holding there: {} {text}", parameter.name()))
-}
-
-/// `NAME=FROM:TO:STEP` → the setting and the values FROM, FROM+STEP, … ≤ TO.
-fn parse_sweep(spec: &str) -> Result<(Sweepable, Vec<f64>), Failure> {
-    let bad = |what: String| Failure::Input(format!("--sweep `{spec}`: {what}"));
-    let (name, range) =
-        spec.split_once('=').ok_or_else(|| bad("expected NAME=FROM:TO:STEP, e.g. holding.min=10:60:5".into()))?;
-    let parameter = Sweepable::from_name(name)
-        .ok_or_else(|| bad(format!("`{name}` cannot be swept; allowed: {}", Sweepable::names().join(", "))))?;
-    let parts: Vec<&str> = range.split(':').collect();
-    let numbers: Option<Vec<f64>> =
-        parts.iter().map(|p| p.trim().parse::<f64>().ok().filter(|x| x.is_finite())).collect();
-    let (Some([from, to, step]), 3) = (numbers.as_deref().and_then(|n| <[f64; 3]>::try_from(n).ok()), parts.len())
-    else {
-        return Err(bad(format!("FROM:TO:STEP must be three finite numbers, found `{range}`")));
-    };
-    if step <= 0.0 {
-        return Err(bad(format!("STEP must be > 0, found {step}")));
-    }
-    if from > to {
-        return Err(bad(format!("FROM > TO ({from} > {to}): the values run from FROM up to TO")));
-    }
-    let points = ((to - from) / step + 1e-9).floor() + 1.0;
-    if points > MAX_SWEEP_POINTS as f64 {
-        return Err(bad(format!("STEP too small: {points:.0} points, at most {MAX_SWEEP_POINTS}")));
-    }
-    let (min, max) = match parameter {
-        Sweepable::HoldingMin | Sweepable::HoldingMax => (-90.0, 90.0),
-        Sweepable::MinSeparation => (0.0, 180.0),
-        Sweepable::MinTransmission => (0.0, 10.0),
-    };
-    if from < min || to > max {
-        return Err(bad(format!("{name} must stay within [{min}, {max}], found {from}..{to}")));
-    }
-    Ok((parameter, (0..points as usize).map(|k| from + step * k as f64).collect()))
-}
-
-#[derive(Serialize)]
-struct SweepPoint {
-    value: f64,
-    objective: f64,
-    feasible: bool,
-    evaluations: usize,
-    best: DesignJson,
-}
-
-#[derive(Serialize)]
-struct SweepJson<'a> {
-    name: &'a str,
-    objective: &'static str,
-    parameter: &'a str,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    problem: Option<ProblemJson>,
-    points: Vec<SweepPoint>,
-    warnings: Vec<String>,
-    elapsed_s: f64,
 }
 
 /// Each layout simulated over the design's command set (for the report's figures).

@@ -27,7 +27,7 @@ use crate::metrics::continuous::ContinuousSummary;
 use crate::metrics::{SlipStats, Summary};
 use crate::model::{Kinematics, Model};
 use crate::names::{Keyword, keywords};
-use crate::simulation::summarize;
+use crate::simulation::{CommandFailure, summarize};
 pub use dry::Memo;
 pub use robust::Robust;
 
@@ -208,7 +208,8 @@ impl Default for SolverSettings {
     }
 }
 
-/// The ranges of the solver settings (also what the problem parser enforces).
+/// The ranges of the solver settings, which [`SolverSettings::validate`] checks (and the
+/// problem parser through [`SolverSettings::check`]).
 pub const ITERATIONS: std::ops::RangeInclusive<u64> = 1..=1_000_000;
 /// Particles in a swarm: at least 2, so that particles can exchange information.
 pub const POPULATION: std::ops::RangeInclusive<usize> = 2..=100_000;
@@ -224,20 +225,38 @@ pub struct SettingsError {
     /// Its range and the value found.
     pub min: u64,
     pub max: u64,
-    pub found: u64,
+    pub found: i64,
 }
 
 impl SolverSettings {
-    /// Checks every setting against its range ([`ITERATIONS`], [`POPULATION`], [`RESTARTS`]).
+    /// The range of the setting `field` (`iterations`, `population` or `restarts`;
+    /// [`ITERATIONS`], [`POPULATION`], [`RESTARTS`]), `None` for another name.
+    pub fn range(field: &str) -> Option<(u64, u64)> {
+        let wide = |r: std::ops::RangeInclusive<usize>| (*r.start() as u64, *r.end() as u64);
+        match field {
+            "iterations" => Some((*ITERATIONS.start(), *ITERATIONS.end())),
+            "population" => Some(wide(POPULATION)),
+            "restarts" => Some(wide(RESTARTS)),
+            _ => None,
+        }
+    }
+
+    /// Checks a value given for the setting `field` (any integer, as a problem file may give
+    /// it) against its [`SolverSettings::range`].
+    pub fn check(field: &'static str, found: i64) -> Result<(), SettingsError> {
+        let (min, max) = Self::range(field).unwrap_or((0, u64::MAX));
+        let within = u64::try_from(found).is_ok_and(|x| (min..=max).contains(&x));
+        if within { Ok(()) } else { Err(SettingsError { field, min, max, found }) }
+    }
+
+    /// Checks every setting against its range, in the manner of Clarabel's
+    /// `DefaultSettings::validate`: the defaults pass, and the search refuses settings that
+    /// do not.
     pub fn validate(&self) -> Result<(), SettingsError> {
-        let check = |field, found: u64, range: (u64, u64)| {
-            let (min, max) = range;
-            if (min..=max).contains(&found) { Ok(()) } else { Err(SettingsError { field, min, max, found }) }
-        };
-        let wide = |r: &std::ops::RangeInclusive<usize>| (*r.start() as u64, *r.end() as u64);
-        check("iterations", self.iterations, (*ITERATIONS.start(), *ITERATIONS.end()))?;
-        check("population", self.population as u64, wide(&POPULATION))?;
-        check("restarts", self.restarts as u64, wide(&RESTARTS))
+        let wide = |x: u64| i64::try_from(x).unwrap_or(i64::MAX);
+        Self::check("iterations", wide(self.iterations))?;
+        Self::check("population", wide(self.population as u64))?;
+        Self::check("restarts", wide(self.restarts as u64))
     }
 
     /// Iterations of each Nelder-Mead run: 4 × max(`iterations`, 50). A simplex step moves one
@@ -291,6 +310,9 @@ pub struct Evaluation {
     pub layout: Layout,
     /// Metrics over the command set (`None` if the friction solve failed).
     pub summary: Option<Summary>,
+    /// Why the summary is missing, when the friction solve failed at a command (the cause that
+    /// [`Violation::Failed`] reports).
+    pub failure: Option<CommandFailure>,
     /// The objective (slip ratio) of the nominal layout.
     pub objective: f64,
     /// Under `design.robust`: the statistic of the objective over the tolerance box.
@@ -342,7 +364,7 @@ impl fmt::Display for DesignWarning {
 
 /// One constraint a layout violates, with what was found (docs/models.md, "Design
 /// optimisation"); angles in radians.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Violation {
     /// `holding`: `outside` contacts lie outside [min, max]; the worst is `contact` (0-based)
     /// at `elevation`.
@@ -355,8 +377,9 @@ pub enum Violation {
     Infeasible { commands: usize },
     /// The `condition` objective needs K of rank 3.
     Rank { rank: usize },
-    /// The friction solve failed, so nothing could be checked.
-    Failed,
+    /// The friction solve failed, so nothing could be checked: at which command and what the
+    /// solver said, when known ([`Design::violations_of`]).
+    Failed { cause: Option<CommandFailure> },
 }
 
 keywords! {
@@ -403,7 +426,7 @@ impl Violation {
             Violation::Transmission { .. } => Constraint::MinTransmission,
             Violation::Infeasible { .. } => Constraint::InfeasibleCommands,
             Violation::Rank { .. } => Constraint::Rank,
-            Violation::Failed => Constraint::Evaluation,
+            Violation::Failed { .. } => Constraint::Evaluation,
         }
     }
 
@@ -416,7 +439,7 @@ impl Violation {
             Violation::Transmission { achieved, min } => min - achieved,
             Violation::Infeasible { commands } => commands as f64,
             Violation::Rank { rank } => 3usize.saturating_sub(rank) as f64,
-            Violation::Failed => f64::NAN,
+            Violation::Failed { .. } => f64::NAN,
         }
     }
 
@@ -427,7 +450,7 @@ impl Violation {
             Violation::Transmission { .. } => ViolationUnit::Transmission,
             Violation::Infeasible { .. } => ViolationUnit::Commands,
             Violation::Rank { .. } => ViolationUnit::Ranks,
-            Violation::Failed => ViolationUnit::Unitless,
+            Violation::Failed { .. } => ViolationUnit::Unitless,
         }
     }
 }
@@ -469,12 +492,26 @@ impl fmt::Display for Violation {
                 )
             }
             Violation::Rank { rank } => write!(f, "rank: K has rank {rank}; the condition objective needs rank 3"),
-            Violation::Failed => write!(f, "the friction solve failed, so the layout could not be scored"),
+            Violation::Failed { ref cause } => {
+                write!(f, "the friction solve failed, so the layout could not be scored")?;
+                cause.as_ref().map_or(Ok(()), |c| write!(f, " ({c})"))
+            }
         }
     }
 }
 
 impl Design {
+    /// [`Design::violations`] of an evaluation, a failed friction solve with its cause.
+    pub fn violations_of(&self, e: &Evaluation) -> Vec<Violation> {
+        let mut list = self.violations(&e.layout, e.summary.as_ref());
+        for v in &mut list {
+            if let Violation::Failed { cause } = v {
+                cause.clone_from(&e.failure);
+            }
+        }
+        list
+    }
+
     /// Every constraint that a layout with this summary (`None`: its evaluation failed)
     /// violates, the worst case of each; empty when it is feasible.
     pub fn violations(&self, layout: &Layout, summary: Option<&Summary>) -> Vec<Violation> {
@@ -503,7 +540,7 @@ impl Design {
             }
         }
         let Some(s) = summary else {
-            out.push(Violation::Failed);
+            out.push(Violation::Failed { cause: None });
             return out;
         };
         if let (Some(min), Some(achieved)) = (c.min_transmission, s.min_transmission)
@@ -652,8 +689,9 @@ impl Design {
     /// Scores a given layout against this design's objective and constraints (no parameters),
     /// over the tolerance box under `design.robust`.
     pub fn judge(&self, layout: Layout) -> Evaluation {
-        let summary = summarize(&Kinematics::new(&layout), &self.commands, self.model).ok();
-        self.robust_score(self.score(layout, summary))
+        let summary = summarize(&Kinematics::new(&layout), &self.commands, self.model);
+        let failure = summary.as_ref().err().cloned();
+        self.robust_score(Evaluation { failure, ..self.score(layout, summary.ok()) })
     }
 
     /// Scores a layout whose summary over this design's commands is already known (`None`
@@ -662,7 +700,7 @@ impl Design {
     pub fn score(&self, layout: Layout, summary: Option<Summary>) -> Evaluation {
         let (objective, violation) = self.rate(summary.as_ref());
         let violation = violation + self.layout_violation(&layout);
-        Evaluation { params: Vec::new(), layout, summary, objective, robust_objective: None, violation }
+        Evaluation { params: Vec::new(), layout, summary, failure: None, objective, robust_objective: None, violation }
     }
 
     /// The holding and separation shortfalls of `layout` ([`Design::geometric_violation`]
@@ -734,6 +772,18 @@ keywords! {
     }
 }
 
+impl Sweepable {
+    /// The values a sweep may give it, as a problem file may: [−90, 90] degrees for the
+    /// holding bounds, [0, 180] degrees for the separation, [0, 10] for the transmission.
+    pub fn range(self) -> (f64, f64) {
+        match self {
+            Sweepable::HoldingMin | Sweepable::HoldingMax => (-90.0, 90.0),
+            Sweepable::MinSeparation => (0.0, 180.0),
+            Sweepable::MinTransmission => (0.0, 10.0),
+        }
+    }
+}
+
 impl Design {
     /// Sets one constraint (angles in degrees), for trade-off sweeps.
     pub fn set(&mut self, parameter: Sweepable, value: f64) {
@@ -768,5 +818,29 @@ mod violation_text {
             "{}",
             holding(min - 10f64.to_radians())
         );
+    }
+}
+
+#[cfg(test)]
+mod settings {
+    use super::{SettingsError, SolverSettings};
+
+    /// The defaults pass; each count is refused one past either end of the range
+    /// docs/problem-files.md gives it, and accepted at the ends.
+    #[test]
+    fn the_defaults_validate_and_each_range_is_checked_at_its_ends() {
+        assert_eq!(SolverSettings::default().validate(), Ok(()));
+        for (field, min, max) in [("iterations", 1, 1_000_000), ("population", 2, 100_000), ("restarts", 0, 10_000)] {
+            assert_eq!(SolverSettings::range(field), Some((min, max)));
+            for ok in [min as i64, max as i64] {
+                assert_eq!(SolverSettings::check(field, ok), Ok(()), "{field} = {ok}");
+            }
+            for found in [min as i64 - 1, max as i64 + 1, -7] {
+                assert_eq!(SolverSettings::check(field, found), Err(SettingsError { field, min, max, found }));
+            }
+        }
+        let one = SolverSettings { population: 1, ..SolverSettings::default() };
+        let error = one.validate().unwrap_err();
+        assert_eq!(error.to_string(), "design.solver.population must be within 2..=100000, found 1");
     }
 }

@@ -14,7 +14,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
-use super::snap::{SNAP_STEP_DEGREES, snap};
+use super::snap::snap;
 use super::swarm::particle_swarm;
 use super::{Design, Evaluation, Memo, Method, SettingsError};
 
@@ -31,13 +31,74 @@ pub struct DesignResult {
     pub candidates: Vec<Evaluation>,
     /// Objective evaluations made.
     pub evaluations: usize,
-    /// What the solvers reported.
-    pub status: String,
-    /// Convergence: (evaluations so far, best cost so far) at each improvement, with the
+    /// What the solvers reported, phase by phase (rendered to words by `report`).
+    pub status: Vec<Phase>,
+    /// Convergence: (evaluations so far, best cost so far) at each improvement and at the last
+    /// evaluation counted (so that it covers every evaluation of [`DesignResult::evaluations`]
+    /// made by the swarm and the polish), with the
     /// swarm's parallel evaluations counted per generation and the Nelder-Mead runs one after
     /// another in start order (a restarted run's restarts right after it, in its start's
     /// place), so that it does not depend on thread timing.
     pub history: Vec<(usize, f64)>,
+}
+
+/// One phase of a search, as its status reports it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Phase {
+    /// The design has no free parameter: its one layout was evaluated.
+    NoFreeParameter,
+    /// The particle swarm ran all its generations.
+    Swarm,
+    /// The Nelder-Mead polish ([`polish`]).
+    Polish(PolishStatus),
+    /// [`snap`]: `moved` of `of` candidates moved to round values.
+    Snap { moved: usize, of: usize },
+}
+
+/// How the Nelder-Mead runs of a search ended, each counted by its last run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PolishStatus {
+    /// Runs made.
+    pub runs: usize,
+    /// Runs whose simplex's costs spread less than 1e-13.
+    pub converged: usize,
+    /// Runs stopped at the iteration limit.
+    pub stopped: usize,
+    /// Runs that did not start or failed.
+    pub failed: usize,
+    /// The iteration limit of one run.
+    pub iterations: u64,
+    /// Runs restarted with a fresh simplex ([`RESTARTED_RUNS`]).
+    pub restarted: usize,
+    /// Fresh simplices in all.
+    pub fresh: usize,
+}
+
+/// How one Nelder-Mead run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum RunEnd {
+    /// The spread of the simplex's costs fell below 1e-13.
+    Converged,
+    /// At its iteration limit.
+    Stopped,
+    /// Not started (argmin refused the simplex) or failed.
+    Failed,
+}
+
+impl DesignResult {
+    /// Takes `e` as the best when it costs less than the best ([`Evaluation::cost`]), the
+    /// candidates ranked anew ([`ranked`]); true if it did.
+    pub fn offer(&mut self, e: Evaluation) -> bool {
+        if e.cost() >= self.best.cost() {
+            return false;
+        }
+        let mut all = vec![e];
+        all.append(&mut self.candidates);
+        self.candidates = ranked(all);
+        self.candidates.truncate(CANDIDATES);
+        self.best = self.candidates[0].clone();
+        true
+    }
 }
 
 /// The objective as the searches see it, counting evaluations and reporting progress.
@@ -87,6 +148,15 @@ fn record(history: &mut Vec<(usize, f64)>, count: &mut usize, costs: &[f64], chu
     }
 }
 
+/// Closes a history at `count` evaluations: its last best, carried to the last evaluation.
+fn close(history: &mut Vec<(usize, f64)>, count: usize) {
+    if let Some(&(n, best)) = history.last()
+        && n < count
+    {
+        history.push((count, best));
+    }
+}
+
 /// Runs the design's search; `progress` is called now and then with the evaluation count.
 /// Fails only when the solver settings are outside their ranges ([`super::SolverSettings::validate`]).
 pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<DesignResult, SettingsError> {
@@ -116,7 +186,7 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
             candidates: vec![best.clone()],
             best,
             evaluations: 1,
-            status: "no free parameter".into(),
+            status: vec![Phase::NoFreeParameter],
         });
     }
     match s.method {
@@ -128,8 +198,8 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
                 particle_swarm(&bounds, s.population, s.iterations, rng, |x, best, memo| cost.below(x, best, memo));
             record(&mut history, &mut count, &log.into_inner().unwrap_or_default(), s.population);
             starts.extend(best.map(|b| b.position));
-            // The swarm runs all its generations; the words are argmin's (`MaxItersReached`).
-            status.push("particle swarm: Maximum number of iterations reached".to_string());
+            // The swarm runs all its generations.
+            status.push(Phase::Swarm);
         }
         Method::NelderMead => starts.push(centre(&bounds)),
     }
@@ -145,28 +215,70 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
     for log in logs {
         record(&mut history, &mut count, &log.into_inner().unwrap_or_default(), 1);
     }
-    let polish = polish_status(&runs, s.polish_iterations());
-    status.push(polish);
-    // The runs' ends and their starts ranked by the search's cost; the distinct best are
-    // evaluated over every command (under dry friction a whole circle): in parallel, gathered
-    // in order.
-    let ends = runs.iter().map(|run| run.end.as_slice()).chain(starts.iter().map(Vec::as_slice)).collect::<Vec<_>>();
-    let best = distinct_best(design, &ends);
-    let reported: Vec<Evaluation> = best.par_iter().map(|(x, cost)| design.reported(x, Some(*cost))).collect();
-    let snapped: Vec<Evaluation> = reported.par_iter().map(|e| snap(design, e)).collect();
-    let moved = reported.iter().zip(&snapped).filter(|(a, b)| a.params != b.params).count();
-    status.push(format!(
-        "snap: {moved} of {} candidates moved to round values (multiples of {SNAP_STEP_DEGREES}° or a bound)",
-        snapped.len()
-    ));
+    close(&mut history, count);
+    status.push(Phase::Polish(polish_status(&runs, s.polish_iterations())));
+    let (snapped, moved) = found(design, &runs, &starts);
+    status.push(Phase::Snap { moved, of: snapped.len() });
     let candidates = ranked(snapped);
     Ok(DesignResult {
         best: candidates.first().cloned().unwrap_or_else(|| design.evaluate(&centre(&bounds))),
         candidates,
         evaluations: evaluations.load(Ordering::Relaxed),
-        status: status.join("; "),
+        status,
         history,
     })
+}
+
+/// The runs' ends and their starts ranked by the search's cost; the distinct best are
+/// evaluated over every command (under dry friction a whole circle) and snapped: in parallel,
+/// gathered in order. With how many snapping moved.
+fn found(design: &Design, runs: &[Run], starts: &[Vec<f64>]) -> (Vec<Evaluation>, usize) {
+    let ends = runs.iter().map(|run| run.end.as_slice()).chain(starts.iter().map(Vec::as_slice)).collect::<Vec<_>>();
+    let best = distinct_best(design, &ends);
+    let reported: Vec<Evaluation> = best.par_iter().map(|(x, cost)| design.reported(x, Some(*cost))).collect();
+    let snapped: Vec<Evaluation> = reported.par_iter().map(|e| snap(design, e)).collect();
+    let moved = reported.iter().zip(&snapped).filter(|(a, b)| a.params != b.params).count();
+    (snapped, moved)
+}
+
+/// `result` of a search of `design` also polished from `starts` (one Nelder-Mead run each,
+/// restarted as in [`optimize`]): the candidates of both ranked together ([`ranked`]), the
+/// evaluations counted on and the history extended; `progress` as in [`optimize`]. A trade-off
+/// sweep starts each point from its neighbours' optima this way.
+pub fn refine(
+    design: &Design,
+    result: &DesignResult,
+    starts: &[Vec<f64>],
+    progress: &(dyn Fn(usize) + Sync),
+) -> DesignResult {
+    let bounds = design.bounds();
+    if bounds.is_empty() || starts.is_empty() {
+        return result.clone();
+    }
+    let evaluations = AtomicUsize::new(result.evaluations);
+    let logs: Vec<Mutex<Vec<f64>>> = starts.iter().map(|_| Mutex::new(Vec::new())).collect();
+    let counted = |log| Cost { design, evaluations: &evaluations, progress, log };
+    let runs = polish(starts, &logs, &bounds, design.solver.polish_iterations(), counted);
+    let (mut history, mut count) = (result.history.clone(), result.evaluations);
+    // The closing point of the earlier history, if any, moves to this one's end.
+    if history.len() > 1 && history[history.len() - 2].1 == history[history.len() - 1].1 {
+        history.pop();
+    }
+    for log in logs {
+        record(&mut history, &mut count, &log.into_inner().unwrap_or_default(), 1);
+    }
+    close(&mut history, count);
+    let mut all = result.candidates.clone();
+    all.extend(found(design, &runs, starts).0);
+    let mut candidates = ranked(all);
+    candidates.truncate(CANDIDATES);
+    DesignResult {
+        best: candidates.first().cloned().unwrap_or_else(|| result.best.clone()),
+        candidates,
+        evaluations: evaluations.load(Ordering::Relaxed),
+        status: result.status.clone(),
+        history,
+    }
 }
 
 /// The ChaCha8 stream of the random starts (a fixed generator: the same seed gives the same
@@ -196,19 +308,19 @@ pub const RESTARTED_RUNS: usize = 2;
 /// or lowers the run's cost by no more than 1e-12 of it.
 pub const POLISH_RESTARTS: usize = 2;
 
-/// One Nelder-Mead polish: where it ended, at what cost, what its last run reported
-/// ("converged …", "stopped …", or why it did not run) and how often it was restarted.
+/// One Nelder-Mead polish: where it ended, at what cost, how its last run ended and how
+/// often it was restarted.
 #[derive(Clone)]
 struct Run {
     end: Vec<f64>,
     cost: f64,
-    status: String,
+    status: RunEnd,
     restarts: usize,
 }
 
 impl Run {
     fn stopped(&self) -> bool {
-        self.status.starts_with("stopped")
+        self.status == RunEnd::Stopped
     }
 }
 
@@ -257,28 +369,19 @@ fn restart(cost: Cost, run: &Run, bounds: &[(f64, f64)], iterations: u64) -> Run
 
 /// What the polish reports: how many runs converged or stopped at the limit (by their last
 /// run) or failed, and how many were restarted how often.
-fn polish_status(runs: &[Run], iterations: u64) -> String {
-    let converged = runs.iter().filter(|r| r.status.starts_with("converged")).count();
+fn polish_status(runs: &[Run], iterations: u64) -> PolishStatus {
+    let converged = runs.iter().filter(|r| r.status == RunEnd::Converged).count();
     let stopped = runs.iter().filter(|r| r.stopped()).count();
-    let mut polish =
-        format!("nelder-mead: {} runs, {converged} converged (spread of the simplex's costs below 1e-13)", runs.len());
-    if stopped > 0 {
-        polish.push_str(&format!(", {stopped} stopped at the limit of {iterations} iterations"));
-    }
     let restarted: Vec<usize> = runs.iter().map(|r| r.restarts).filter(|&k| k > 0).collect();
-    if !restarted.is_empty() {
-        polish.push_str(&format!(
-            ", counted after the restarts (the {} that stopped lowest restarted from their ends with a fresh \
-             simplex, {} fresh simplices in all, at most {POLISH_RESTARTS} a run)",
-            restarted.len(),
-            restarted.iter().sum::<usize>()
-        ));
+    PolishStatus {
+        runs: runs.len(),
+        converged,
+        stopped,
+        failed: runs.len() - converged - stopped,
+        iterations,
+        restarted: restarted.len(),
+        fresh: restarted.iter().sum(),
     }
-    let other = runs.len() - converged - stopped;
-    if other > 0 {
-        polish.push_str(&format!(", {other} failed"));
-    }
-    polish
 }
 
 /// One Nelder-Mead run from `x0` with a simplex of 10 % of each range, at most `iterations`:
@@ -291,35 +394,39 @@ fn one_run(cost: Cost, x0: &[f64], bounds: &[(f64, f64)], iterations: u64) -> Ru
         x[k] = if x[k] + step <= *hi { x[k] + step } else { x[k] - step };
         simplex.push(x);
     }
-    let not_run = |status: String| Run { end: x0.to_vec(), cost: f64::INFINITY, status, restarts: 0 };
+    let not_run = Run { end: x0.to_vec(), cost: f64::INFINITY, status: RunEnd::Failed, restarts: 0 };
     let solver = match NelderMead::new(simplex).with_sd_tolerance(1e-13) {
         Ok(solver) => solver,
-        Err(e) => return not_run(format!("not started: {e}")),
+        Err(_) => return not_run,
     };
     match Executor::new(cost, solver).configure(|st| st.max_iters(iterations)).run() {
         Ok(res) => {
             let state = res.state();
             let end = state.get_best_param().cloned().unwrap_or_else(|| x0.to_vec());
-            let reason = state.get_termination_status().to_string();
             // Nelder-Mead converges where the spread of the simplex's costs is below tolerance.
             let converged = state.get_termination_reason() == Some(&TerminationReason::SolverConverged);
-            let status = format!("{} ({reason})", if converged { "converged" } else { "stopped" });
+            let status = if converged { RunEnd::Converged } else { RunEnd::Stopped };
             Run { end, cost: state.get_best_cost(), status, restarts: 0 }
         }
-        Err(e) => not_run(format!("failed: {e}")),
+        Err(_) => not_run,
     }
 }
 
-/// Two parameter vectors are near duplicates: every parameter within 1e-4 (radians) of the
+/// How far apart (radians, in some parameter) two candidates must be to count as distinct:
+/// 0.5°. Two ends of one optimum's flat valley lie closer (the dribbler's best and its
+/// runner-up were 0.04° apart in tilt, 0.014216 against 0.014217).
+pub const DISTINCT: f64 = 0.5 * std::f64::consts::PI / 180.0;
+
+/// Two parameter vectors are near duplicates: every parameter within [`DISTINCT`] of the
 /// other's.
 fn near(a: &[f64], b: &[f64]) -> bool {
-    a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-4)
+    a.iter().zip(b).all(|(x, y)| (x - y).abs() < DISTINCT)
 }
 
 /// The evaluations in the order a result reports them (docs/models.md, "Design
 /// optimisation"): by [`Evaluation::cost`], so the feasible ones first by their (robust)
 /// objective and then the infeasible ones by their violation, ties by objective and then by
-/// parameters; without near-duplicates (every parameter within 1e-4 of one before it, as in
+/// parameters; without near-duplicates (every parameter within [`DISTINCT`] of one before it, as in
 /// `distinct_best`: snapping can bring two together).
 pub fn ranked(mut list: Vec<Evaluation>) -> Vec<Evaluation> {
     list.sort_by(|a, b| {
@@ -340,7 +447,7 @@ pub fn ranked(mut list: Vec<Evaluation>) -> Vec<Evaluation> {
 /// The first [`CANDIDATES`] of `ends` sorted by the search's cost ([`Design::cost`], the full
 /// evaluation's up to the solvers' tolerance: docs/models.md), then by their parameters
 /// clamped into the box (for a fixed order), without near-duplicates (every parameter within
-/// 1e-4 of a kept one), each with its cost. The costs are taken in parallel.
+/// [`DISTINCT`] of a kept one), each with its cost. The costs are taken in parallel.
 fn distinct_best<'a>(design: &Design, ends: &[&'a [f64]]) -> Vec<(&'a [f64], f64)> {
     let mut ranked: Vec<(f64, Vec<f64>, &[f64])> =
         ends.par_iter().map(|x| (design.cost(x), design.clamped(x), *x)).collect();

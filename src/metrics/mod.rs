@@ -6,7 +6,7 @@
 
 pub mod continuous;
 pub mod dry_circle;
-pub mod lanes;
+pub(crate) mod lanes;
 
 use nalgebra::{Vector2, Vector3};
 use serde::Serialize;

@@ -5,9 +5,7 @@ use serde_saphyr::Spanned;
 use super::schema::{AngleSpec, ConstraintsSpec, DesignSpec, RollerSpec, SolverSpec, SymmetricSpec};
 use super::tolerances::{self, Bound};
 use super::{MAX_CONTACTS, ProblemError, keyword, kind, located, located_at, same_point, symmetric_coincident, weight};
-use crate::design::{
-    Angle, Constraints, ITERATIONS, Objective, POPULATION, RESTARTS, Robust, RollerTemplate, SolverSettings, Template,
-};
+use crate::design::{Angle, Constraints, Objective, Robust, RollerTemplate, SolverSettings, Template};
 use crate::tolerance::Quantity;
 
 /// The validated parts of `design:` that do not depend on the rest of the file.
@@ -294,28 +292,25 @@ fn solver(spec: Option<&SolverSpec>) -> Result<SolverSettings, ProblemError> {
     if let Some(m) = &spec.method {
         s.method = keyword(m, "design.solver.method")?;
     }
-    let count = |x: &Option<Spanned<i64>>, field: &str, min: i64, max: i64| -> Result<Option<i64>, ProblemError> {
+    // Each count is checked where the file gives it, against the settings' own ranges.
+    let count = |x: &Option<Spanned<i64>>, field: &'static str| -> Result<Option<i64>, ProblemError> {
         let Some(v) = x else { return Ok(None) };
-        if v.value < min || v.value > max {
-            return Err(located(v, format!("design.solver.{field} must be within {min}..={max}, found {}", v.value)));
-        }
+        SolverSettings::check(field, v.value).map_err(|e| located(v, e.to_string()))?;
         Ok(Some(v.value))
     };
-    let wide = |r: &std::ops::RangeInclusive<usize>| (*r.start() as i64, *r.end() as i64);
-    let (lo, hi) = (*ITERATIONS.start() as i64, *ITERATIONS.end() as i64);
-    if let Some(n) = count(&spec.iterations, "iterations", lo, hi)? {
+    if let Some(n) = count(&spec.iterations, "iterations")? {
         s.iterations = n as u64;
     }
-    let (lo, hi) = wide(&POPULATION);
-    if let Some(n) = count(&spec.population, "population", lo, hi)? {
+    if let Some(n) = count(&spec.population, "population")? {
         s.population = n as usize;
     }
-    let (lo, hi) = wide(&RESTARTS);
-    if let Some(n) = count(&spec.restarts, "restarts", lo, hi)? {
+    if let Some(n) = count(&spec.restarts, "restarts")? {
         s.restarts = n as usize;
     }
-    if let Some(n) = count(&spec.seed, "seed", 0, i64::MAX)? {
-        s.seed = n as u64;
+    if let Some(seed) = &spec.seed {
+        s.seed = u64::try_from(seed.value).map_err(|_| {
+            located(seed, format!("design.solver.seed must be within 0..={}, found {}", i64::MAX, seed.value))
+        })?;
     }
     Ok(s)
 }

@@ -6,7 +6,7 @@ use serde::Serialize;
 use super::warnings;
 use crate::commands::{CommandSet, Headings, Spin};
 use crate::compare::Comparison;
-use crate::design::search::DesignResult;
+use crate::design::search::{DesignResult, Phase};
 use crate::design::{Design, Evaluation, SolverSettings, Violation};
 use crate::geometry::{Layout, reported_degrees};
 use crate::metrics::Summary;
@@ -312,7 +312,7 @@ impl DesignJson {
             robust_objective: e.robust_objective.map(finite),
             feasible: e.feasible(),
             violation: finite(e.violation),
-            violations: design.violations(&e.layout, e.summary.as_ref()).iter().map(ViolationJson::from).collect(),
+            violations: design.violations_of(e).iter().map(ViolationJson::from).collect(),
             summary: e.summary.clone(),
         }
     }
@@ -323,7 +323,13 @@ impl DesignJson {
 pub struct SolverJson {
     #[serde(flatten)]
     pub settings: SolverSettings,
-    pub status: String,
+    /// Written in words ([`super::text::status_text`]).
+    #[serde(serialize_with = "status_words")]
+    pub status: Vec<Phase>,
+}
+
+fn status_words<S: serde::Serializer>(status: &[Phase], s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(&super::text::status_text(status))
 }
 
 /// The `optimize --json` document.
@@ -361,6 +367,30 @@ pub fn optimize_json(name: &str, design: &Design, result: &DesignResult, elapsed
         solver: SolverJson { settings: design.solver, status: result.status.clone() },
         warnings: design.warnings(&result.best).iter().map(ToString::to_string).collect(),
     }
+}
+
+/// One point of `optimize --sweep --json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepPoint {
+    /// The swept constraint's value.
+    pub value: f64,
+    pub objective: f64,
+    pub feasible: bool,
+    pub evaluations: usize,
+    pub best: DesignJson,
+}
+
+/// The `optimize --sweep --json` document.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepJson {
+    pub name: String,
+    pub objective: &'static str,
+    pub parameter: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub problem: Option<ProblemJson>,
+    pub points: Vec<SweepPoint>,
+    pub warnings: Vec<String>,
+    pub elapsed_s: f64,
 }
 
 /// One candidate of `compare --json`.

@@ -16,11 +16,11 @@ pub mod yaml;
 pub use csv::{commands_csv, csv_header, csv_row, number};
 pub use json::{
     CommandJson, CommandsJson, ComparedJson, ComparisonJson, DesignJson, LayoutJson, ModelJson, OptimizeJson,
-    ProblemJson, RollerJson, SimulationJson, SolverJson, command_json, comparison_json, optimize_json, outcome_json,
-    simulation_json,
+    ProblemJson, RollerJson, SimulationJson, SolverJson, SweepJson, SweepPoint, command_json, comparison_json,
+    optimize_json, outcome_json, simulation_json,
 };
 pub use simulate::{RunError, SimulateDocument, inverse_document, simulate_document, simulation_document};
-pub use text::{optimize_text, paper_text, simulation_text};
+pub use text::{optimize_text, paper_text, simulation_text, status_text};
 pub use yaml::{ProblemText, UnwritableCommands, problem_yaml};
 
 use crate::model::Kinematics;

@@ -5,7 +5,8 @@ use std::fmt::Write as _;
 use super::json::command_json;
 use super::warnings;
 use crate::design::Design;
-use crate::design::search::DesignResult;
+use crate::design::search::{DesignResult, Phase, PolishStatus};
+use crate::design::snap::SNAP_STEP_DEGREES;
 use crate::geometry::Layout;
 use crate::model::Kinematics;
 use crate::names::Keyword;
@@ -261,7 +262,8 @@ pub fn optimize_text(name: &str, design: &Design, result: &DesignResult, elapsed
         )
         .unwrap();
     }
-    writeln!(out, "   {} evaluations in {elapsed_s:.3} s; {}", result.evaluations, result.status).unwrap();
+    writeln!(out, "   {} evaluations in {elapsed_s:.3} s; {}", result.evaluations, status_text(&result.status))
+        .unwrap();
     out.push_str(&contact_lines(&b.layout));
     if let Some(s) = &b.summary {
         writeln!(
@@ -276,7 +278,7 @@ pub fn optimize_text(name: &str, design: &Design, result: &DesignResult, elapsed
         )
         .unwrap();
     }
-    for v in design.violations(&b.layout, b.summary.as_ref()) {
+    for v in design.violations_of(b) {
         writeln!(out, "   violated: {v}").unwrap();
     }
     if result.candidates.len() > 1 {
@@ -287,7 +289,7 @@ pub fn optimize_text(name: &str, design: &Design, result: &DesignResult, elapsed
         )
         .unwrap();
         for c in &result.candidates[1..] {
-            let worst = design.violations(&c.layout, c.summary.as_ref()).into_iter().next();
+            let worst = design.violations_of(c).into_iter().next();
             let state = worst.map_or(String::new(), |v| format!(" (infeasible: {v})"));
             let robust = c.robust_objective.map_or(String::new(), |r| format!(" (robust {r:.6})"));
             let t = fmt_opt(c.summary.as_ref().and_then(|s| s.min_transmission), 4);
@@ -304,4 +306,46 @@ pub fn parameters(design: &Design, params: &[f64]) -> String {
     let named = names.iter().zip(params).map(|(n, x)| format!("{n} {}°", fixed(x.to_degrees(), 2)));
     let list: Vec<String> = named.collect();
     if list.is_empty() { "no free parameter".into() } else { list.join(", ") }
+}
+
+/// A search's status in words (the `solver.status` of docs/json.md): its phases, `; ` apart.
+pub fn status_text(status: &[Phase]) -> String {
+    let words: Vec<String> = status.iter().map(phase_text).collect();
+    words.join("; ")
+}
+
+fn phase_text(phase: &Phase) -> String {
+    match phase {
+        Phase::NoFreeParameter => "no free parameter".into(),
+        // The swarm runs all its generations; the words are argmin's (`MaxItersReached`).
+        Phase::Swarm => "particle swarm: Maximum number of iterations reached".into(),
+        Phase::Polish(p) => polish_text(p),
+        Phase::Snap { moved, of } => {
+            format!(
+                "snap: {moved} of {of} candidates moved to round values (multiples of {SNAP_STEP_DEGREES}° or a bound)"
+            )
+        }
+    }
+}
+
+/// The polish's runs: how many converged, stopped at the limit or failed, and the restarts.
+fn polish_text(p: &PolishStatus) -> String {
+    let mut polish =
+        format!("nelder-mead: {} runs, {} converged (spread of the simplex's costs below 1e-13)", p.runs, p.converged);
+    if p.stopped > 0 {
+        polish.push_str(&format!(", {} stopped at the limit of {} iterations", p.stopped, p.iterations));
+    }
+    if p.restarted > 0 {
+        polish.push_str(&format!(
+            ", counted after the restarts (the {} that stopped lowest restarted from their ends with a fresh \
+             simplex, {} fresh simplices in all, at most {} a run)",
+            p.restarted,
+            p.fresh,
+            crate::design::search::POLISH_RESTARTS
+        ));
+    }
+    if p.failed > 0 {
+        polish.push_str(&format!(", {} failed", p.failed));
+    }
+    polish
 }

@@ -23,6 +23,21 @@ pub fn driven(rollers: u32, omnis: u32) -> impl Strategy<Value = ContactKind> {
     prop_oneof![rollers => Just(ContactKind::Roller), omnis => Just(ContactKind::Omni)]
 }
 
+/// The `spheredrive` binary of this build.
+pub fn bin() -> assert_cmd::Command {
+    assert_cmd::Command::cargo_bin("spheredrive").unwrap()
+}
+
+/// The design of a problem file's text.
+pub fn design(text: &str) -> spheredrive::Design {
+    spheredrive::problem::parse(text).unwrap().design().cloned().unwrap()
+}
+
+/// The design of a shipped problem file.
+pub fn shipped_design(name: &str) -> spheredrive::Design {
+    design(&std::fs::read_to_string(problem(name)).unwrap())
+}
+
 /// A shipped problem file's path.
 pub fn problem(name: &str) -> String {
     format!("{}/problems/{name}", env!("CARGO_MANIFEST_DIR"))
