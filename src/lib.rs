@@ -16,10 +16,12 @@
 //!    deviation samples, statistics, the worst case and the sensitivities of a layout.
 //! 8. [`design`]: parameter space, constraints, objective and the argmin search; robust
 //!    design over a tolerance box.
-//! 9. [`problem`]: YAML text (a problem file, or an optimisation result in JSON) → a
-//!    validated problem (layouts or a design), located errors and warnings.
-//! 10. [`paper`], [`compare`]: the paper's simulation and candidate rankings.
-//! 11. [`report`], [`export`]: JSON, CSV, text, report pages, SVG figures, layouts written
+//! 9. [`landscape`]: a design's objective and feasibility over a grid of two free
+//!    parameters, or along one.
+//! 10. [`problem`]: YAML text (a problem file, or an optimisation result in JSON) → a
+//!     validated problem (layouts or a design), located errors and warnings.
+//! 11. [`paper`], [`compare`]: the paper's simulation and candidate rankings.
+//! 12. [`report`], [`export`]: JSON, CSV, text, report pages, SVG figures, layouts written
 //!     back as problem files; MuJoCo MJCF.
 //!
 //! Data flows the other way: a problem file becomes layouts and commands, the model solves
@@ -59,6 +61,8 @@ pub mod simulation;
 pub mod tolerance;
 
 pub mod design;
+
+pub mod landscape;
 
 pub mod problem;
 

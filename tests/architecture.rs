@@ -16,6 +16,7 @@ const FLOORS: &[&[&str]] = &[
     &["simulation"],
     &["tolerance"],
     &["design"],
+    &["landscape"],
     &["problem"],
     &["compare", "paper"],
     &["report"],

@@ -11,6 +11,7 @@ mod check;
 mod compare;
 mod export;
 mod io;
+mod map;
 mod optimize;
 mod paper;
 mod simulate;
@@ -142,6 +143,27 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
+    /// The design's objective and feasibility over a grid of two free parameters (a slice
+    /// along one without `--y`), through the best layout: map.json, map.csv, map.svg.
+    Map {
+        /// Problem file (YAML) with a `design:` section, or a layout file (every angle free).
+        file: PathBuf,
+        /// Parameter across, e.g. `elevation` or `rollers[0].tilt`.
+        #[arg(long, value_name = "NAME")]
+        x: String,
+        /// Parameter up; without it, a 1-D slice along --x (slice.json, slice.csv, slice.svg).
+        #[arg(long, value_name = "NAME")]
+        y: Option<String>,
+        /// Points per axis (1 to 2001).
+        #[arg(long, default_value_t = 201)]
+        resolution: usize,
+        /// Values of the other free parameters (degrees), e.g. `--at tilt=10,azimuth=30`;
+        /// the rest stay at the best layout's values.
+        #[arg(long, value_name = "NAME=DEGREES")]
+        at: Vec<String>,
+        #[command(flatten)]
+        output: Output,
+    },
     /// Validate problem files without running them.
     Check {
         /// Problem files (YAML).
@@ -179,6 +201,9 @@ pub fn run() -> Result<(), Failure> {
         Command::Simulate { file, output, rows } => simulate::run(&file, &output, rows, simulate::Direction::Forward),
         Command::Inverse { file, output, rows } => simulate::run(&file, &output, rows, simulate::Direction::Inverse),
         Command::Check { files } => check::run(&files),
+        Command::Map { file, x, y, resolution, at, output } => {
+            map::run(&map::MapArgs { file: &file, x: &x, y: y.as_deref(), resolution, at: &at }, &output)
+        }
         Command::Tolerance { file, output, samples, seed } => tolerance::run(&file, &output, samples, seed),
         Command::Compare { files, output, by, wide } => compare::run(&files, &output, by, wide),
         Command::Export { what } => export::run(&what),

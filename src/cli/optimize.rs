@@ -73,7 +73,7 @@ fn progress_bar(show: bool) -> ProgressBar {
     bar
 }
 
-fn search(design: &Design, show: bool) -> Result<(DesignResult, f64), Failure> {
+pub(super) fn search(design: &Design, show: bool) -> Result<(DesignResult, f64), Failure> {
     let bar = progress_bar(show);
     let start = Instant::now();
     let tick = |n: usize| {
@@ -112,7 +112,8 @@ impl Search<'_> {
             let sims = simulate_all(design, &named)?;
             let found = found(&named, &sims, |_| design);
             let search = SearchFigures { history: &result.history, sweep: None };
-            self.write_runs(dir, &found, &search)?;
+            let landscape = spheredrive::report::map::landscape_blocks(design, &result.best.params);
+            self.write_runs(dir, &found, &search, landscape)?;
         }
         if result.best.feasible() {
             return Ok(());
@@ -148,15 +149,23 @@ impl Search<'_> {
         report::problem_yaml(&text).map_err(|e| Failure::Other(e.to_string()))
     }
 
-    /// `commands.csv` and the report of the layouts found.
-    fn write_runs(&self, dir: &OutDir, found: &[Found], search: &SearchFigures) -> Result<(), Failure> {
+    /// `commands.csv` and the report of the layouts found, ending with `landscape` (the maps).
+    fn write_runs(
+        &self,
+        dir: &OutDir,
+        found: &[Found],
+        search: &SearchFigures,
+        landscape: Vec<spheredrive::report::document::Block>,
+    ) -> Result<(), Failure> {
         let entries: Vec<(&str, &Simulation)> = found.iter().map(|f| (f.run.name, f.run.sim)).collect();
         dir.write("commands.csv", &report::commands_csv(&entries))?;
         // Under `design.robust` the search (its history, the sweep's curve) minimised the robust
         // objective.
         let robust = if self.design.robust.is_some() { "robust " } else { "" };
         let objective = format!("{robust}{}", self.design.objective.name());
-        dir.write_report(&pages::optimize_document(self.name, &objective, found, search))
+        let mut doc = pages::optimize_document(self.name, &objective, found, search);
+        doc.blocks.extend(landscape);
+        dir.write_report(&doc)
     }
 
     fn swept(&self, parameter: Sweepable, values: &[f64]) -> Result<(), Failure> {
@@ -239,7 +248,7 @@ impl Search<'_> {
             let range = [values[0], values[values.len() - 1]];
             let curve = SweepCurve { setting: parameter.name(), range, points: feasible, values: values.to_vec() };
             let search = SearchFigures { history: &[], sweep: Some(curve) };
-            self.write_runs(dir, &found, &search)?;
+            self.write_runs(dir, &found, &search, Vec::new())?;
         }
         Ok(())
     }

@@ -6,6 +6,7 @@ pub mod csv;
 pub mod document;
 pub mod figures;
 pub mod json;
+pub mod map;
 pub mod pages;
 pub mod simulate;
 pub mod svg;

@@ -202,7 +202,7 @@ impl Polar {
     }
 }
 
-fn header(width: f64, height: f64, title: &str) -> String {
+pub(super) fn header(width: f64, height: f64, title: &str) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -469,7 +469,7 @@ pub fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
 }
 
 /// A number for a label: up to 4 significant digits, no trailing zeros, no −0.
-fn num(v: f64) -> String {
+pub(super) fn num(v: f64) -> String {
     if v == 0.0 || !v.is_finite() {
         return "0".into();
     }
