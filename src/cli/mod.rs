@@ -9,6 +9,7 @@ use spheredrive::compare::Ranking;
 
 mod check;
 mod compare;
+mod explore;
 mod export;
 mod io;
 mod map;
@@ -164,6 +165,15 @@ enum Command {
         #[command(flatten)]
         output: Output,
     },
+    /// A page on 127.0.0.1 with a slider per free parameter (or layout angle): the layout,
+    /// the slip and the map redrawn on every move. Prints its URL; Ctrl-C ends it.
+    Explore {
+        /// Problem file (YAML): a design, or a layout (every angle free).
+        file: PathBuf,
+        /// Port on 127.0.0.1 (0: any free port).
+        #[arg(long, default_value_t = 8765)]
+        port: u16,
+    },
     /// Validate problem files without running them.
     Check {
         /// Problem files (YAML).
@@ -201,6 +211,7 @@ pub fn run() -> Result<(), Failure> {
         Command::Simulate { file, output, rows } => simulate::run(&file, &output, rows, simulate::Direction::Forward),
         Command::Inverse { file, output, rows } => simulate::run(&file, &output, rows, simulate::Direction::Inverse),
         Command::Check { files } => check::run(&files),
+        Command::Explore { file, port } => explore::run(&file, port),
         Command::Map { file, x, y, resolution, at, output } => {
             map::run(&map::MapArgs { file: &file, x: &x, y: y.as_deref(), resolution, at: &at }, &output)
         }

@@ -241,6 +241,31 @@ impl Slice {
     }
 }
 
+/// The design with every free range narrowed to `fraction` of its width on either side of
+/// `params` (radians, within the original range): a search of it is a search from there
+/// (the explorer's "optimise from here").
+pub fn around(design: &Design, params: &[f64], fraction: f64) -> Design {
+    let mut next = design.clamped(params).into_iter();
+    let mut narrow = |a: &mut Angle| {
+        if let Angle::Free(lo, hi) = *a {
+            let x = next.next().unwrap_or(lo);
+            let w = fraction * (hi - lo);
+            *a = Angle::Free((x - w).max(lo), (x + w).min(hi));
+        }
+    };
+    let mut each = |t: &mut RollerTemplate| {
+        narrow(&mut t.azimuth);
+        narrow(&mut t.elevation);
+        narrow(&mut t.tilt);
+    };
+    let mut out = design.clone();
+    match &mut out.template {
+        Template::Symmetric { first, .. } => each(first),
+        Template::Rollers(list) => list.iter_mut().for_each(each),
+    }
+    out
+}
+
 /// The range (radians) of each angle of a layout when the explorer frees it: azimuth
 /// [−180°, 360°] (either convention of the files), elevation and tilt [−90°, 90°].
 pub const FREE_RANGES: [(f64, f64); 3] = [

@@ -4,6 +4,7 @@
 
 pub mod csv;
 pub mod document;
+pub mod explore;
 pub mod figures;
 pub mod json;
 pub mod map;
