@@ -18,13 +18,15 @@
 //!    deviation samples, statistics, the worst case and the sensitivities of a layout.
 //! 9. [`design`]: parameter space, constraints, objective and the argmin search; robust
 //!    design over a tolerance box.
-//! 10. [`problem`]: YAML text (a problem file, or an optimisation result in JSON) → a
+//! 10. [`landscape`]: a design's objective and feasibility over a grid of two free
+//!     parameters, or along one.
+//! 11. [`problem`]: YAML text (a problem file, or an optimisation result in JSON) → a
 //!     validated problem (layouts or a design), located errors and warnings.
-//! 11. [`compare`], [`paper`]: candidate rankings and the paper's simulation.
-//! 12. [`report`]: JSON, CSV, text, report pages, SVG figures, layouts written back as problem
+//! 12. [`compare`], [`paper`]: candidate rankings and the paper's simulation.
+//! 13. [`report`]: JSON, CSV, text, report pages, SVG figures, layouts written back as problem
 //!     files.
-//! 13. [`export`]: MuJoCo MJCF (its XML escaping is the report's SVG one).
-//! 14. [`usecase`]: what a command does, from a validated problem to its result and document
+//! 14. [`export`]: MuJoCo MJCF (its XML escaping is the report's SVG one).
+//! 15. [`usecase`]: what a command does, from a validated problem to its result and document
 //!     (optimize and its sweep), the same for the command line and the Python package.
 //!
 //! docs/architecture.md describes each floor: what it owns, what it may import, which
@@ -67,6 +69,8 @@ pub mod simulation;
 pub mod tolerance;
 
 pub mod design;
+
+pub mod landscape;
 
 pub mod problem;
 

@@ -9,8 +9,10 @@ use spheredrive::compare::Ranking;
 
 mod check;
 mod compare;
+mod explore;
 mod export;
 mod io;
+mod map;
 mod optimize;
 mod paper;
 mod simulate;
@@ -142,6 +144,36 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
+    /// The design's objective and feasibility over a grid of two free parameters (a slice
+    /// along one without `--y`), through the best layout: map.json, map.csv, map.svg.
+    Map {
+        /// Problem file (YAML) with a `design:` section, or a layout file (every angle free).
+        file: PathBuf,
+        /// Parameter across, e.g. `elevation` or `rollers[0].tilt`.
+        #[arg(long, value_name = "NAME")]
+        x: String,
+        /// Parameter up; without it, a 1-D slice along --x (slice.json, slice.csv, slice.svg).
+        #[arg(long, value_name = "NAME")]
+        y: Option<String>,
+        /// Points per axis (1 to 2001).
+        #[arg(long, default_value_t = 201)]
+        resolution: usize,
+        /// Values of the other free parameters (degrees), e.g. `--at tilt=10,azimuth=30`;
+        /// the rest stay at the best layout's values.
+        #[arg(long, value_name = "NAME=DEGREES")]
+        at: Vec<String>,
+        #[command(flatten)]
+        output: Output,
+    },
+    /// A page on 127.0.0.1 with a slider per free parameter (or layout angle): the layout,
+    /// the slip and the map redrawn on every move. Prints its URL; Ctrl-C ends it.
+    Explore {
+        /// Problem file (YAML): a design, or a layout (every angle free).
+        file: PathBuf,
+        /// Port on 127.0.0.1 (0: any free port).
+        #[arg(long, default_value_t = 8765)]
+        port: u16,
+    },
     /// Validate problem files without running them.
     Check {
         /// Problem files (YAML).
@@ -179,6 +211,10 @@ pub fn run() -> Result<(), Failure> {
         Command::Simulate { file, output, rows } => simulate::run(&file, &output, rows, simulate::Direction::Forward),
         Command::Inverse { file, output, rows } => simulate::run(&file, &output, rows, simulate::Direction::Inverse),
         Command::Check { files } => check::run(&files),
+        Command::Explore { file, port } => explore::run(&file, port),
+        Command::Map { file, x, y, resolution, at, output } => {
+            map::run(&map::MapArgs { file: &file, x: &x, y: y.as_deref(), resolution, at: &at }, &output)
+        }
         Command::Tolerance { file, output, samples, seed } => tolerance::run(&file, &output, samples, seed),
         Command::Compare { files, output, by, wide } => compare::run(&files, &output, by, wide),
         Command::Export { what } => export::run(&what),

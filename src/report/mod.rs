@@ -4,8 +4,10 @@
 
 pub mod csv;
 pub mod document;
+pub mod explore;
 pub mod figures;
 pub mod json;
+pub mod map;
 pub mod pages;
 pub mod simulate;
 pub mod svg;
