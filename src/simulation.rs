@@ -266,6 +266,7 @@ pub(crate) fn dry_over_fold(kin: &Kinematics, commands: &CommandSet, model: Mode
 pub fn summarize(kin: &Kinematics, commands: &CommandSet, model: Model) -> Result<Summary, CommandFailure> {
     if let CommandSet::Motions(motions) = commands
         && model.slip.is_linear()
+        && !model.spin_per_command(motions.free_spin)
     {
         let response = || model.slip.linear_response(kin, model.drive, motions.free_spin).expect("a linear law");
         return Ok(Summary::linear(kin, model.drive, response, motions));
@@ -348,7 +349,7 @@ impl Simulation {
         // Under `headings: all` the summary is over every heading (docs/models.md).
         let every_heading = match commands {
             CommandSet::Motions(m) => {
-                let circle = model.slip.is_linear() && m.circle().is_some();
+                let circle = model.slip.is_linear() && !model.spin_per_command(m.free_spin) && m.circle().is_some();
                 circle
                     .then(|| CircleResponse::new(kin, model.drive, m.free_spin))
                     .and_then(|c| Summary::every_heading(kin, &c, m))

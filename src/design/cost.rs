@@ -86,7 +86,10 @@ impl Design {
     /// [`Summary::linear`]: crate::metrics::Summary::linear
     fn linear_cost(&self, params: &[f64]) -> Option<f64> {
         let CommandSet::Motions(motions) = &self.commands else { return None };
-        if self.robust.is_some() || self.objective == Objective::Condition {
+        if self.robust.is_some()
+            || self.objective == Objective::Condition
+            || self.model.spin_per_command(motions.free_spin)
+        {
             return None;
         }
         // A thread busy with another cost (none today: nothing below runs rayon) falls back.

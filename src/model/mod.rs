@@ -108,6 +108,14 @@ impl Model {
     pub fn is_dry_tangent(self) -> bool {
         self.slip == SlipModel::Coulomb && self.drive == DrivePolicy::Tangent
     }
+
+    /// Least squares with the `exact` drive and `spin: free` (`free_spin`): each command gets
+    /// the spin of least peak slip ([`least_squares::spin`]), which is not linear in the
+    /// command, so the commands are solved one by one (no linear response, no summary over
+    /// every heading at once).
+    pub fn spin_per_command(self, free_spin: bool) -> bool {
+        self.slip == SlipModel::LeastSquares && self.drive == DrivePolicy::Exact && free_spin
+    }
 }
 
 /// A friction equilibrium with its contact forces (Coulomb and creep).
@@ -256,7 +264,8 @@ pub trait SlipLaw {
         self.linear_response(kin, drive, free_spin).map(|r| *response = r).is_some()
     }
 
-    /// True when [`SlipLaw::linear_response`] answers, whatever the layout.
+    /// True when [`SlipLaw::linear_response`] answers, whatever the layout (except under
+    /// [`Model::spin_per_command`]).
     fn is_linear(&self) -> bool {
         false
     }

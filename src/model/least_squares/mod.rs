@@ -9,6 +9,7 @@
 
 mod circle;
 mod linear;
+pub mod spin;
 
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
@@ -319,16 +320,22 @@ impl SlipLaw for LeastSquares {
         held(kin, omega_d, speeds)
     }
 
-    /// The spin that makes Σ c_i ‖Π_i ζ_i‖² least among the producible ones.
+    /// The spin of least peak slip max_i ‖Π_i ζ_i‖ among the producible ones, per command
+    /// ([`spin::free_spin`]).
     fn hold_free_spin(&self, kin: &Kinematics, omega_d: &Vector3<f64>) -> Option<Result<(f64, Hold), Infeasibility>> {
-        let response = LinearResponse::new(kin, DrivePolicy::Exact, true);
-        let target = response.target(omega_d);
+        let response = LinearResponse::new(kin, DrivePolicy::Exact, false);
+        let travel = Vector3::new(omega_d.x, omega_d.y, 0.0);
+        let spin = spin::free_spin(&response, &travel);
+        let target = travel + Vector3::z() * spin;
         let speeds: Vec<f64> = kin.speed_rows(DrivePolicy::Exact).iter().map(|h| h.dot(&target)).collect();
-        Some(held(kin, &target, speeds).map(|h| (target.z, h)))
+        Some(held(kin, &target, speeds).map(|h| (spin, h)))
     }
 
+    /// `None` under `exact` with the spin free: the spin of least peak slip is chosen per
+    /// command, not linearly ([`crate::model::Model::spin_per_command`]).
     fn linear_response(&self, kin: &Kinematics, drive: DrivePolicy, free_spin: bool) -> Option<LinearResponse> {
-        Some(LinearResponse::new(kin, drive, free_spin))
+        let per_command = drive == DrivePolicy::Exact && free_spin;
+        (!per_command).then(|| LinearResponse::new(kin, drive, free_spin))
     }
 
     fn rebuild_linear_response(
@@ -338,6 +345,9 @@ impl SlipLaw for LeastSquares {
         free_spin: bool,
         response: &mut LinearResponse,
     ) -> bool {
+        if drive == DrivePolicy::Exact && free_spin {
+            return false;
+        }
         response.rebuild(kin, drive, free_spin);
         true
     }
