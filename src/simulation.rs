@@ -246,6 +246,7 @@ pub struct CommandFailure {
 
 fn add(stats: &mut SlipStats, kin: &Kinematics, o: &Outcome) {
     stats.add(kin, o.wanted, &o.omega, o.slips);
+    stats.add_speeds(o.speeds, o.wanted, kin.radius());
     stats.infeasible += usize::from(o.miss.is_some());
 }
 

@@ -65,7 +65,7 @@ pub fn run(file: &Path, output: &Output, rows: usize, direction: Direction) -> R
                 ))?;
             }
         }
-        for w in report::warnings(kin) {
+        for w in report::warnings(kin).into_iter().chain(report::summary_warnings(&sim.summary)) {
             super::say(&format!("warning: {}: {}", named.name, w));
         }
     }

@@ -21,6 +21,7 @@ use crate::inline::INLINE_CONTACTS;
 use crate::metrics::continuous::over_every_heading;
 use crate::metrics::infeasible_over_circle;
 use crate::metrics::lanes::linear_stats;
+use crate::model::least_squares::speed_ratio;
 use crate::model::{CircleResponse, DrivePolicy, Kinematics, LinearResponse, SlipLaw};
 
 /// One thread's storage for the design loop.
@@ -86,10 +87,8 @@ impl Design {
     /// [`Summary::linear`]: crate::metrics::Summary::linear
     fn linear_cost(&self, params: &[f64]) -> Option<f64> {
         let CommandSet::Motions(motions) = &self.commands else { return None };
-        if self.robust.is_some()
-            || self.objective == Objective::Condition
-            || self.model.spin_per_command(motions.free_spin)
-        {
+        let needs_summary = self.objective == Objective::Condition || self.constraints.max_condition.is_some();
+        if self.robust.is_some() || needs_summary || self.model.spin_per_command(motions.free_spin) {
             return None;
         }
         // A thread busy with another cost (none today: nothing below runs rayon) falls back.
@@ -113,9 +112,10 @@ impl Design {
                 }
                 let c = over_every_heading(&s.circle, motions)?;
                 let infeasible = infeasible_over_circle(&s.circle, motions)?;
-                Some((self.objective.of_circle(&c), infeasible, Some(c.min_transmission)))
+                let ratio = speed_ratio::of_rows(s.circle.speed_rows(), self.radius, motions);
+                Some((self.objective.of_circle(&c), infeasible, Some(c.min_transmission), ratio))
             });
-            let (objective, infeasible, transmission) = match circle {
+            let (objective, infeasible, transmission, ratio) = match circle {
                 Some(circle) => circle,
                 None => {
                     if fused {
@@ -125,12 +125,13 @@ impl Design {
                         return None;
                     }
                     let stats = linear_stats(&s.response, motions);
-                    (self.objective.of_stats(&stats), stats.infeasible, stats.min_transmission())
+                    let ratio = speed_ratio::of_rows(s.response.speed_rows(), self.radius, motions);
+                    (self.objective.of_stats(&stats), stats.infeasible, stats.min_transmission(), ratio)
                 }
             };
             let normal = |i: usize| if fused { s.normals[i] } else { s.kin.contacts()[i].frame.normal };
             let violation =
-                self.motion_violation(infeasible, transmission) + self.geometric_violation(&s.rollers, normal);
+                self.motion_violation(infeasible, transmission, ratio) + self.geometric_violation(&s.rollers, normal);
             Some(penalised(objective?, violation))
         })
     }

@@ -114,22 +114,24 @@ impl Design {
             let peak = peak?;
             if peak.min_transmission() >= NEARLY_STOPPED {
                 memo.keep(peak.peak_heading, period);
-                return Some(self.cost_of_peak(&layout, &peak));
+                let ratio = crate::metrics::tangent_speed_ratio(&kin, motions);
+                return Some(self.cost_of_peak(&layout, &peak, ratio));
             }
         }
         let circle = over_period(&kin, motions, fold).and_then(Result::ok);
         memo.failed = circle.is_none();
         let circle = circle?;
         memo.keep(circle.peak_heading, period);
-        let summary = Summary::of_dry_circle(&kin, &circle);
+        let summary = Summary::of_dry_circle(&kin, &circle, motions);
         Some(self.score(layout, Some(summary)).cost())
     }
 
     /// The `peak-slip` cost from the peak slip and least speed alone: what [`Design::score`]
     /// makes of a summary with these metrics (objective peak / |V|, the transmission
     /// constraint on the least speed, the geometric constraints), bit for bit.
-    fn cost_of_peak(&self, layout: &Layout, peak: &DryPeak) -> f64 {
-        let violation = self.motion_violation(0, Some(peak.min_transmission())) + self.layout_violation(layout);
+    /// `ratio` is the layout's roller speed ratio.
+    fn cost_of_peak(&self, layout: &Layout, peak: &DryPeak, ratio: Option<f64>) -> f64 {
+        let violation = self.motion_violation(0, Some(peak.min_transmission()), ratio) + self.layout_violation(layout);
         penalised(peak.peak_slip_ratio().unwrap_or(peak.peak_slip), violation)
     }
 
@@ -159,7 +161,7 @@ impl Design {
     /// violation `geometric` and the commanded speed |V| = `speed`.
     fn bound_of_probe(&self, seen: &Probe, geometric: f64, speed: f64) -> f64 {
         let transmission = (seen.min_speed + NOISE * speed) / speed;
-        let violation = self.motion_violation(0, Some(transmission)) + geometric;
+        let violation = self.motion_violation(0, Some(transmission), None) + geometric;
         if violation > 0.0 {
             return INFEASIBLE + violation;
         }

@@ -98,7 +98,19 @@ pub struct Constraints {
     pub min_separation: Option<f64>,
     /// Smallest achieved / commanded speed over the commands.
     pub min_transmission: Option<f64>,
+    /// Largest roller speed over the commanded surface speed (`summary.max_roller_speed_ratio`);
+    /// `None` (or 0 in a file) turns it off.
+    pub max_roller_speed_ratio: Option<f64>,
+    /// Largest condition number of K; a K of rank < 3 violates it.
+    pub max_condition: Option<f64>,
 }
+
+/// `constraints.max_roller_speed_ratio` when the file gives none, and the ratio above which
+/// a summary warns: no roller faster than 3 times the ball's commanded surface speed.
+pub const DEFAULT_MAX_ROLLER_SPEED_RATIO: f64 = 3.0;
+
+/// The violation of `max_condition` by a K of rank < 3 (whose condition is infinite).
+pub const RANK_DEFICIENT_CONDITION: f64 = 1e6;
 
 /// The `min_transmission` of a slip-ratio objective when the file gives none
 /// (docs/problem-files.md, "Design"): slip divided by the commanded speed rewards a layout
@@ -355,6 +367,10 @@ pub enum Violation {
     Infeasible { commands: usize },
     /// The `condition` objective needs K of rank 3.
     Rank { rank: usize },
+    /// `max_roller_speed_ratio`: a roller turns at `ratio` times the commanded surface speed.
+    SpeedRatio { ratio: f64, max: f64 },
+    /// `max_condition`: K's condition number is `condition` (`None`: rank < 3) > `max`.
+    Condition { condition: Option<f64>, max: f64 },
     /// The friction solve failed, so nothing could be checked.
     Failed,
 }
@@ -373,6 +389,10 @@ keywords! {
         InfeasibleCommands => "infeasible_commands",
         /// K of rank 3 under the `condition` objective.
         Rank => "rank",
+        /// `max_roller_speed_ratio`: no roller faster than this many commanded surface speeds.
+        MaxRollerSpeedRatio => "max_roller_speed_ratio",
+        /// `max_condition`: K's condition number at most this.
+        MaxCondition => "max_condition",
         /// The friction solve succeeded.
         Evaluation => "evaluation",
     }
@@ -389,6 +409,10 @@ keywords! {
         Commands => "commands",
         /// A number of missing ranks of K.
         Ranks => "ranks",
+        /// Roller speed over commanded surface speed.
+        SpeedRatio => "roller speed / commanded surface speed",
+        /// A condition number.
+        Condition => "condition number",
         /// No amount (the evaluation failed).
         Unitless => "none",
     }
@@ -403,6 +427,8 @@ impl Violation {
             Violation::Transmission { .. } => Constraint::MinTransmission,
             Violation::Infeasible { .. } => Constraint::InfeasibleCommands,
             Violation::Rank { .. } => Constraint::Rank,
+            Violation::SpeedRatio { .. } => Constraint::MaxRollerSpeedRatio,
+            Violation::Condition { .. } => Constraint::MaxCondition,
             Violation::Failed => Constraint::Evaluation,
         }
     }
@@ -416,6 +442,8 @@ impl Violation {
             Violation::Transmission { achieved, min } => min - achieved,
             Violation::Infeasible { commands } => commands as f64,
             Violation::Rank { rank } => 3usize.saturating_sub(rank) as f64,
+            Violation::SpeedRatio { ratio, max } => ratio - max,
+            Violation::Condition { condition, max } => condition.map_or(RANK_DEFICIENT_CONDITION, |c| c - max),
             Violation::Failed => f64::NAN,
         }
     }
@@ -427,6 +455,8 @@ impl Violation {
             Violation::Transmission { .. } => ViolationUnit::Transmission,
             Violation::Infeasible { .. } => ViolationUnit::Commands,
             Violation::Rank { .. } => ViolationUnit::Ranks,
+            Violation::SpeedRatio { .. } => ViolationUnit::SpeedRatio,
+            Violation::Condition { .. } => ViolationUnit::Condition,
             Violation::Failed => ViolationUnit::Unitless,
         }
     }
@@ -469,6 +499,16 @@ impl fmt::Display for Violation {
                 )
             }
             Violation::Rank { rank } => write!(f, "rank: K has rank {rank}; the condition objective needs rank 3"),
+            Violation::SpeedRatio { ratio, max } => write!(
+                f,
+                "max_roller_speed_ratio: a roller turns at {ratio:.4} times the commanded surface speed (> {max})"
+            ),
+            Violation::Condition { condition: Some(c), max } => {
+                write!(f, "max_condition: K's condition number is {c:.4e} (> {max})")
+            }
+            Violation::Condition { condition: None, max } => {
+                write!(f, "max_condition: K has rank < 3, its condition number is infinite (> {max})")
+            }
             Violation::Failed => write!(f, "the friction solve failed, so the layout could not be scored"),
         }
     }
@@ -516,6 +556,17 @@ impl Design {
         }
         if self.objective == Objective::Condition && s.rank < 3 {
             out.push(Violation::Rank { rank: s.rank });
+        }
+        if let Some(max) = c.max_roller_speed_ratio.filter(|m| *m > 0.0)
+            && let Some(ratio) = s.max_roller_speed_ratio.filter(|r| *r > max)
+        {
+            out.push(Violation::SpeedRatio { ratio, max });
+        }
+        if let Some(max) = c.max_condition {
+            let condition = (s.rank == 3).then_some(s.condition).flatten();
+            if condition.is_none_or(|k| k > max) {
+                out.push(Violation::Condition { condition, max });
+            }
         }
         out
     }
@@ -676,21 +727,35 @@ impl Design {
     /// commands, rank under `condition`, transmission; [`INFEASIBLE`] when it is missing).
     fn rate(&self, summary: Option<&Summary>) -> (f64, f64) {
         let Some(s) = summary else { return (f64::INFINITY, INFEASIBLE) };
-        let mut violation = self.motion_violation(s.infeasible_commands, s.min_transmission);
+        let mut violation = self.motion_violation(s.infeasible_commands, s.min_transmission, s.max_roller_speed_ratio);
         if self.objective == Objective::Condition {
             violation += 3usize.saturating_sub(s.rank) as f64;
+        }
+        if let Some(max) = self.constraints.max_condition {
+            let condition = (s.rank == 3).then_some(s.condition).flatten();
+            violation += condition.map_or(RANK_DEFICIENT_CONDITION, |k| (k - max).max(0.0));
         }
         (self.objective.of(s), violation)
     }
 
-    /// The violation of the constraints on the motion: one per infeasible command, and 100 ×
-    /// the shortfall of the transmission below `min_transmission`.
-    fn motion_violation(&self, infeasible_commands: usize, min_transmission: Option<f64>) -> f64 {
+    /// The violation of the constraints on the motion: one per infeasible command, 100 ×
+    /// the shortfall of the transmission below `min_transmission`, and the excess of the
+    /// roller speed ratio `speed_ratio` over `max_roller_speed_ratio`.
+    fn motion_violation(
+        &self,
+        infeasible_commands: usize,
+        min_transmission: Option<f64>,
+        speed_ratio: Option<f64>,
+    ) -> f64 {
         let short = match (self.constraints.min_transmission, min_transmission) {
             (Some(min), Some(t)) => 100.0 * (min - t).max(0.0),
             _ => 0.0,
         };
-        infeasible_commands as f64 + short
+        let fast = match (self.constraints.max_roller_speed_ratio.filter(|m| *m > 0.0), speed_ratio) {
+            (Some(max), Some(r)) => (r - max).max(0.0),
+            _ => 0.0,
+        };
+        infeasible_commands as f64 + short + fast
     }
 
     /// Holding and separation shortfalls in degrees, of contacts `rollers` whose unit normals

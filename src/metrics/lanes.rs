@@ -24,7 +24,7 @@ pub fn linear_stats(response: &LinearResponse, motions: &Motions) -> SlipStats {
         ratio.merge(&ra);
     }
     let travel = travel_sums(&(response.omega_map() * scale), r, batch);
-    SlipStats { slip, ratio, travel, infeasible: infeasible(response, motions), fallbacks: 0 }
+    SlipStats { slip, ratio, travel, infeasible: infeasible(response, motions), fallbacks: 0, speed_ratio: None }
 }
 
 /// Number of wanted motions the layout cannot produce under `exact`.

@@ -12,6 +12,7 @@ use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 
 use crate::commands::{Motions, WantedMotion};
+use crate::model::least_squares::speed_ratio;
 use crate::model::{self, CircleResponse, DrivePolicy, Kinematics, LinearResponse};
 use crate::noslip::no_slip_dimension;
 
@@ -149,6 +150,8 @@ pub struct SlipStats {
     /// Forward solves answered by the law's fallback (dry friction: the cone program where
     /// the active-set answer was not certified, docs/models.md, "Coulomb").
     pub fallbacks: usize,
+    /// The largest roller speed ratio max_i |v_i| / (r‖ω_d‖) over the wanted motions.
+    pub speed_ratio: Option<f64>,
 }
 
 impl SlipStats {
@@ -165,6 +168,16 @@ impl SlipStats {
     /// The smallest achieved / commanded speed, `None` without wanted motions.
     pub fn min_transmission(&self) -> Option<f64> {
         (self.travel.motions > 0).then_some(self.travel.min_transmission)
+    }
+
+    /// Adds one command's roller speeds `speeds` (m/s) against its wanted motion (if any) on
+    /// a sphere of radius `radius` to the roller speed ratio.
+    pub fn add_speeds(&mut self, speeds: &[f64], wanted: Option<&WantedMotion>, radius: f64) {
+        let ratio = wanted.and_then(|w| speed_ratio::of_command(speeds, &w.omega(radius), radius));
+        self.speed_ratio = match (self.speed_ratio, ratio) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            (a, b) => a.or(b),
+        };
     }
 
     /// Adds one command: its wanted motion (if any), achieved ω and the per-contact slips.
@@ -215,6 +228,9 @@ pub struct Summary {
     pub max_transmission: Option<f64>,
     /// Largest angle between achieved and wanted travel direction (degrees).
     pub max_heading_error: Option<f64>,
+    /// Largest roller speed over the commanded surface speed, max |v_i| / (r‖ω_d‖)
+    /// (docs/models.md, "Roller speed ratio"); `null` without a commanded motion.
+    pub max_roller_speed_ratio: Option<f64>,
     /// Rank of K.
     pub rank: usize,
     /// σ_max / σ_min of K over its non-zero singular values.
@@ -256,6 +272,7 @@ impl Summary {
             min_transmission: stats.min_transmission(),
             max_transmission: motion(t.max_transmission),
             max_heading_error: motion(t.max_heading_error().to_degrees()),
+            max_roller_speed_ratio: stats.speed_ratio,
             rank,
             condition,
             condition_stacked: kin.stacked_condition(),
@@ -277,7 +294,12 @@ impl Summary {
     ) -> Self {
         let circle = || CircleResponse::new(kin, drive, motions.free_spin);
         let every = motions.circle().and_then(|_| Summary::every_heading(kin, &circle(), motions));
-        every.unwrap_or_else(|| Summary::new(kin, &lanes::linear_stats(&response(), motions)))
+        every.unwrap_or_else(|| {
+            let response = response();
+            let mut stats = lanes::linear_stats(&response, motions);
+            stats.speed_ratio = speed_ratio::of_rows(response.speed_rows(), kin.radius(), motions);
+            Summary::new(kin, &stats)
+        })
     }
 
     /// Under `headings: all` with one speed > 0 ([`Motions::circle`]): every slip, speed and
@@ -289,7 +311,8 @@ impl Summary {
     pub fn every_heading(kin: &Kinematics, response: &CircleResponse, motions: &Motions) -> Option<Self> {
         let c = continuous::over_every_heading(response, motions)?;
         let infeasible = infeasible_over_circle(response, motions)?;
-        Some(Summary::over_circle(kin, &c, infeasible, 0))
+        let ratio = speed_ratio::of_rows(response.speed_rows(), kin.radius(), motions);
+        Some(Summary { max_roller_speed_ratio: ratio, ..Summary::over_circle(kin, &c, infeasible, 0) })
     }
 
     /// Under dry friction with the `tangent` drive and `headings: all` at one speed > 0
@@ -304,13 +327,14 @@ impl Summary {
     /// or a sticking set that keeps changing): the commands are then sampled.
     pub fn dry_over_fold(kin: &Kinematics, motions: &Motions, fold: usize) -> Option<Self> {
         let c = dry_circle::over_period(kin, motions, fold)?.ok()?;
-        Some(Summary::of_dry_circle(kin, &c))
+        Some(Summary::of_dry_circle(kin, &c, motions))
     }
 
-    /// The summary of dry-friction metrics over every heading ([`dry_circle::DryCircle`]),
-    /// with the structural numbers of K.
-    pub fn of_dry_circle(kin: &Kinematics, c: &dry_circle::DryCircle) -> Self {
-        Summary::over_circle(kin, &c.summary, 0, c.fallbacks)
+    /// The summary of dry-friction metrics over every heading ([`dry_circle::DryCircle`]) of
+    /// `motions` under the `tangent` drive, with the structural numbers of K.
+    pub fn of_dry_circle(kin: &Kinematics, c: &dry_circle::DryCircle, motions: &Motions) -> Self {
+        let ratio = tangent_speed_ratio(kin, motions);
+        Summary { max_roller_speed_ratio: ratio, ..Summary::over_circle(kin, &c.summary, 0, c.fallbacks) }
     }
 
     /// The summary from metrics over every heading, with the structural numbers of K.
@@ -329,6 +353,7 @@ impl Summary {
             min_transmission: Some(c.min_transmission),
             max_transmission: Some(c.max_transmission),
             max_heading_error: Some(c.max_heading_error),
+            max_roller_speed_ratio: None,
             rank,
             condition,
             condition_stacked: kin.stacked_condition(),
@@ -338,6 +363,12 @@ impl Summary {
             exact: true,
         }
     }
+}
+
+/// The roller speed ratio of the `tangent` drive over `motions` ([`speed_ratio::of_rows`]).
+pub fn tangent_speed_ratio(kin: &Kinematics, motions: &Motions) -> Option<f64> {
+    let response = CircleResponse::new(kin, DrivePolicy::Tangent, motions.free_spin);
+    speed_ratio::of_rows(response.speed_rows(), kin.radius(), motions)
 }
 
 /// How many of the listed commands of a circle ([`Motions::circle`]) `response` cannot

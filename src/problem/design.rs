@@ -6,7 +6,8 @@ use super::schema::{AngleSpec, ConstraintsSpec, DesignSpec, RollerSpec, SolverSp
 use super::tolerances::{self, Bound};
 use super::{MAX_CONTACTS, ProblemError, keyword, kind, located, located_at, same_point, symmetric_coincident, weight};
 use crate::design::{
-    Angle, Constraints, ITERATIONS, Objective, POPULATION, RESTARTS, Robust, RollerTemplate, SolverSettings, Template,
+    Angle, Constraints, DEFAULT_MAX_ROLLER_SPEED_RATIO, ITERATIONS, Objective, POPULATION, RESTARTS, Robust,
+    RollerTemplate, SolverSettings, Template,
 };
 use crate::tolerance::Quantity;
 
@@ -258,7 +259,9 @@ pub(super) fn symmetric(
 }
 
 fn constraints(spec: Option<&ConstraintsSpec>) -> Result<Constraints, ProblemError> {
-    let Some(c) = spec else { return Ok(Constraints::default()) };
+    let defaulted =
+        Constraints { max_roller_speed_ratio: Some(DEFAULT_MAX_ROLLER_SPEED_RATIO), ..Constraints::default() };
+    let Some(c) = spec else { return Ok(defaulted) };
     let holding = match &c.holding {
         None => None,
         Some(h) => match angle(h, "design.constraints.holding", true, true)? {
@@ -281,6 +284,23 @@ fn constraints(spec: Option<&ConstraintsSpec>) -> Result<Constraints, ProblemErr
         min_separation: nonnegative(&c.min_separation, "design.constraints.min_separation", 180.0)?
             .map(f64::to_radians),
         min_transmission: nonnegative(&c.min_transmission, "design.constraints.min_transmission", 10.0)?,
+        max_roller_speed_ratio: match nonnegative(
+            &c.max_roller_speed_ratio,
+            "design.constraints.max_roller_speed_ratio",
+            1e9,
+        )? {
+            None => defaulted.max_roller_speed_ratio,
+            Some(r) => (r > 0.0).then_some(r),
+        },
+        max_condition: match &c.max_condition {
+            Some(k) if !(k.value.is_finite() && k.value >= 1.0) => {
+                return Err(located(
+                    k,
+                    format!("design.constraints.max_condition must be a number >= 1, found {}", k.value),
+                ));
+            }
+            k => k.as_ref().map(|k| k.value),
+        },
     })
 }
 

@@ -86,6 +86,8 @@ pub struct ConstraintsSpec {
     pub holding: Option<Spanned<AngleSpec>>,
     pub min_separation: Option<Spanned<f64>>,
     pub min_transmission: Option<Spanned<f64>>,
+    pub max_roller_speed_ratio: Option<Spanned<f64>>,
+    pub max_condition: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -91,6 +91,8 @@ pub fn what(segment: &str) -> Option<String> {
         ("holding", _) => "a range `[min, max]` in degrees",
         ("min_separation", 0) => "a number in degrees",
         ("min_transmission", 0) => "a number (achieved / commanded speed)",
+        ("max_roller_speed_ratio", 0) => "a number (roller speed / commanded surface speed; 0 = off)",
+        ("max_condition", 0) => "a number >= 1 (condition number of K)",
         ("objective", 0) => return Some(one_of(Objective::names())),
         ("solver", 0) => "a map such as `{method: particle-swarm, iterations: 200, seed: 1}`",
         ("method", 0) => return Some(one_of(Method::names())),

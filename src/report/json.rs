@@ -262,7 +262,7 @@ pub fn simulation_json(
         summary: sim.summary.clone(),
         no_slip_basis: no_slip_basis(kin),
         slip_free: slip_free(kin),
-        warnings: warnings(kin),
+        warnings: warnings(kin).into_iter().chain(super::summary_warnings(&sim.summary)).collect(),
     }
 }
 

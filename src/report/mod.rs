@@ -26,7 +26,24 @@ pub use yaml::{ProblemText, UnwritableCommands, problem_yaml};
 use crate::model::Kinematics;
 use text::fixed;
 
-/// What a user should know about a layout before trusting its numbers.
+/// What a user should know about a summary: a roller speed ratio above
+/// [`crate::design::DEFAULT_MAX_ROLLER_SPEED_RATIO`] (docs/models.md, "Roller speed ratio").
+pub fn summary_warnings(summary: &crate::metrics::Summary) -> Vec<String> {
+    let limit = crate::design::DEFAULT_MAX_ROLLER_SPEED_RATIO;
+    let ratio = summary.max_roller_speed_ratio.filter(|r| *r > limit);
+    ratio
+        .map(|r| {
+            format!(
+                "a roller turns at {} times the commanded surface speed of the sphere (max_roller_speed_ratio > {limit}): \
+                 the layout is nearly singular for these motions; check the motors' speed",
+                fixed(r, 2)
+            )
+        })
+        .into_iter()
+        .collect()
+}
+
+/// What a user should know about a layout's kinematics (undetermined directions of ω).
 pub fn warnings(kin: &Kinematics) -> Vec<String> {
     let dirs = kin.undetermined_directions();
     match dirs.len() {

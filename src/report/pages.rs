@@ -51,7 +51,8 @@ pub fn violation_short(v: &Violation) -> String {
         ViolationUnit::Degrees => format!("{}°", fixed(a, 2)),
         ViolationUnit::Commands | ViolationUnit::Ranks => format!("{a} {}", v.unit().name()),
         ViolationUnit::Unitless => return format!("{} failed", v.constraint().name()),
-        ViolationUnit::Transmission => fixed(a, 4),
+        ViolationUnit::Transmission | ViolationUnit::SpeedRatio => fixed(a, 4),
+        ViolationUnit::Condition => format!("{a:.3e}"),
     };
     format!("{} by {amount}", v.constraint().name())
 }

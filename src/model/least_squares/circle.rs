@@ -32,6 +32,8 @@ pub struct CircleResponse {
     rows: Vec<[Vector3<f64>; 2]>,
     /// The weight c_i of each slipping contact.
     weights: Vec<f64>,
+    /// h_i of each slipping contact, P folded in: v_i = ⟨h_i, ω_d⟩.
+    speeds: Vec<Vector3<f64>>,
     /// M P: ω = M P ω_d.
     omega: Matrix3<f64>,
     /// P (the identity unless the spin is free).
@@ -49,6 +51,7 @@ impl CircleResponse {
             radius: kin.radius(),
             rows: Vec::new(),
             weights: Vec::new(),
+            speeds: Vec::new(),
             omega: Matrix3::identity(),
             target: Matrix3::identity(),
             free_spin,
@@ -70,12 +73,14 @@ impl CircleResponse {
         // (supports have h = 0 and add nothing to M).
         self.rows.clear();
         self.weights.clear();
+        self.speeds.clear();
         let mut omega = Matrix3::zeros();
         for (c, k) in kin.contacts().iter().zip(kin.columns()).filter(|(c, _)| c.is_driven()) {
             let h = speed_row(c, &correction, r);
             omega += k * h.transpose();
             self.rows.push([h, Vector3::zeros()]);
             self.weights.push(c.weight);
+            self.speeds.push(h);
         }
         let mt = omega.transpose() * r;
         let driven = kin.contacts().iter().filter(|c| c.is_driven());
@@ -118,6 +123,7 @@ impl CircleResponse {
         let mut sums = Grams::default();
         self.rows.clear();
         self.weights.clear();
+        self.speeds.clear();
         for (kind, weight, frame) in contacts {
             sums.add(kind, weight, &frame);
             if kind.carries_drive() {
@@ -133,7 +139,10 @@ impl CircleResponse {
         let correction = lateral_gram * inverse;
         // g_d = r C η_i (C = E D⁻¹; 0 at weight 0).
         for (g, &w) in self.rows.iter_mut().zip(&self.weights) {
-            g[0] = if w == 0.0 { Vector3::zeros() } else { correction * g[0] * r };
+            let axis = g[0];
+            g[0] = if w == 0.0 { Vector3::zeros() } else { correction * axis * r };
+            // h_i = −r (I + C) η_i = −r η_i − g_d.
+            self.speeds.push(-axis * r - g[0]);
         }
         self.finish(r, Matrix3::identity(), Some(Matrix3::zeros()), free_spin);
         true
@@ -156,6 +165,7 @@ impl CircleResponse {
             // ⟨g, P ω_d⟩ = ⟨Pᵀ g, ω_d⟩.
             let target = self.target;
             self.rows.iter_mut().flatten().for_each(|g| *g = target.transpose() * *g);
+            self.speeds.iter_mut().for_each(|h| *h = target.transpose() * *h);
         }
     }
 
@@ -170,6 +180,12 @@ impl CircleResponse {
     #[inline]
     pub fn rows(&self) -> &[[Vector3<f64>; 2]] {
         &self.rows
+    }
+
+    /// h_i of each slipping contact (P folded in): its roller speed is ⟨h_i, ω_d⟩.
+    #[inline]
+    pub fn speed_rows(&self) -> &[Vector3<f64>] {
+        &self.speeds
     }
 
     /// M P: ω = M P ω_d.

@@ -113,6 +113,12 @@ impl LinearResponse {
         self.omega * omega_d
     }
 
+    /// The rows h_i of v = H ω_d (P folded in under `spin: free`), one per contact.
+    #[inline]
+    pub fn speed_rows(&self) -> &[Vector3<f64>] {
+        &self.speeds
+    }
+
     /// Sphere radius r (m).
     #[inline]
     pub fn radius(&self) -> f64 {

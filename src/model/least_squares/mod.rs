@@ -9,6 +9,7 @@
 
 mod circle;
 mod linear;
+pub mod speed_ratio;
 pub mod spin;
 
 use nalgebra::{Matrix3, Vector3};
