@@ -9,6 +9,7 @@
 
 mod cost;
 mod dry;
+pub mod probe;
 pub mod robust;
 pub mod search;
 pub mod snap;

@@ -38,6 +38,14 @@ pub struct DesignResult {
     /// another in start order (a restarted run's restarts right after it, in its start's
     /// place), so that it does not depend on thread timing.
     pub history: Vec<(usize, f64)>,
+    /// The best layout under small mounting errors ([`Design::probe`]); `None` where it has
+    /// no summary.
+    pub probe: Option<super::probe::Probe>,
+}
+
+/// The probe of a search's best layout ([`Design::probe`]).
+fn probe_of(design: &Design, best: &Evaluation) -> Option<super::probe::Probe> {
+    design.probe(&best.layout, best.summary.as_ref()?.peak_slip)
 }
 
 /// The objective as the searches see it, counting evaluations and reporting progress.
@@ -110,6 +118,7 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
     if bounds.is_empty() {
         let best = design.reported(&[], None);
         return Ok(DesignResult {
+            probe: probe_of(design, &best),
             history: vec![(1, best.cost())],
             candidates: vec![best.clone()],
             best,
@@ -158,8 +167,10 @@ pub fn optimize(design: &Design, progress: &(dyn Fn(usize) + Sync)) -> Result<De
         snapped.len()
     ));
     let candidates = ranked(snapped);
+    let best = candidates.first().cloned().unwrap_or_else(|| design.evaluate(&centre(&bounds)));
     Ok(DesignResult {
-        best: candidates.first().cloned().unwrap_or_else(|| design.evaluate(&centre(&bounds))),
+        probe: probe_of(design, &best),
+        best,
         candidates,
         evaluations: evaluations.load(Ordering::Relaxed),
         status: status.join("; "),

@@ -300,6 +300,9 @@ pub struct DesignJson {
     /// Each violated constraint, the worst case of each (empty when feasible).
     pub violations: Vec<ViolationJson>,
     pub summary: Option<Summary>,
+    /// `best` only: the layout under small mounting errors (docs/json.md, "`best.probe`").
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub probe: Option<crate::design::probe::Probe>,
 }
 
 impl DesignJson {
@@ -314,6 +317,7 @@ impl DesignJson {
             violation: finite(e.violation),
             violations: design.violations(&e.layout, e.summary.as_ref()).iter().map(ViolationJson::from).collect(),
             summary: e.summary.clone(),
+            probe: None,
         }
     }
 }
@@ -353,13 +357,18 @@ pub fn optimize_json(name: &str, design: &Design, result: &DesignResult, elapsed
         objective: design.objective.name(),
         model: (&design.model).into(),
         problem: ProblemJson::of(design),
-        best: DesignJson::of(design, &result.best),
+        best: DesignJson { probe: result.probe, ..DesignJson::of(design, &result.best) },
         candidates: result.candidates.iter().map(|e| DesignJson::of(design, e)).collect(),
         evaluations: result.evaluations,
         elapsed_s,
         feasible: result.best.feasible(),
         solver: SolverJson { settings: design.solver, status: result.status.clone() },
-        warnings: design.warnings(&result.best).iter().map(ToString::to_string).collect(),
+        warnings: design
+            .warnings(&result.best)
+            .iter()
+            .map(ToString::to_string)
+            .chain(result.probe.and_then(|p| p.warning()))
+            .collect(),
     }
 }
 

@@ -279,6 +279,15 @@ pub fn optimize_text(name: &str, design: &Design, result: &DesignResult, elapsed
     for v in design.violations(&b.layout, b.summary.as_ref()) {
         writeln!(out, "   violated: {v}").unwrap();
     }
+    if let Some(p) = &result.probe {
+        let verdict = if p.is_fragile() { "FRAGILE" } else { "robust" };
+        writeln!(
+            out,
+            "   probe: ±{}° on every angle, {} layouts: worst peak slip {:.4e} m/s (nominal {:.4e}): {verdict}",
+            p.deviation_deg, p.evaluations, p.worst_peak_slip, p.nominal_peak_slip
+        )
+        .unwrap();
+    }
     if result.candidates.len() > 1 {
         let by = design.objective.name();
         writeln!(
