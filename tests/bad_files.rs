@@ -58,6 +58,24 @@ fn cases() -> Vec<(&'static str, String, usize, usize, &'static str)> {
             "design.constraints.holding [70, 80] cannot be met: design.symmetric.elevation is [25, 60]",
         ),
         (
+            "negative roller speed ratio",
+            format!(
+                "{s}design: {{symmetric: {{count: 3, elevation: [20, 60]}}, constraints: {{max_roller_speed_ratio: -1}}}}\n"
+            ),
+            2,
+            92,
+            "design.constraints.max_roller_speed_ratio must be within [0, 1000000000], found -1",
+        ),
+        (
+            "condition limit below 1",
+            format!(
+                "{s}design: {{symmetric: {{count: 3, elevation: [20, 60]}}, constraints: {{max_condition: 0.5}}}}\n"
+            ),
+            2,
+            83,
+            "design.constraints.max_condition must be a number >= 1, found 0.5",
+        ),
+        (
             "range outside design",
             format!("{s}layout: {{symmetric: {{count: 3, elevation: [10, 20]}}}}\n"),
             2,
