@@ -7,7 +7,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use spheredrive::commands::{CommandSet, Headings, MotionSpec, Motions, Spin};
-use spheredrive::metrics::dry_circle;
+use spheredrive::evaluator::dry_circle;
 use spheredrive::simulation::summarize;
 use spheredrive::{DrivePolicy, Kinematics, Layout, Model, Roller, SlipModel};
 

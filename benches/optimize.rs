@@ -1,7 +1,8 @@
 //! The design search: the nine-parameter free three-roller holder (every azimuth,
 //! elevation and tilt free, min_separation 30°, exact drive) over 180 sampled headings and
 //! over every heading (`headings: all`, the summary from docs/models.md, "Every heading at
-//! once"), one evaluation of it, and every shipped design problem.
+//! once"), one evaluation of it, one cost of the search and the whole search per counted
+//! evaluation, and every shipped design problem.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rand::rngs::StdRng;
@@ -65,6 +66,19 @@ fn searches(c: &mut Criterion) {
         (0..64).map(|_| design.bounds().iter().map(|(lo, hi)| rng.random_range(*lo..=*hi)).collect()).collect();
     group.bench_function("one cost, free nine, headings all (mean of 64 points)", |b| {
         b.iter(|| points.iter().map(|p| design.cost(std::hint::black_box(p))).sum::<f64>() / 64.0)
+    });
+    // The whole optimise call per counted evaluation, to set against the cost of one point:
+    // what the search, the polish and the reported evaluations add (issue: at most 1.3×).
+    let evaluations = u32::try_from(r.evaluations).unwrap().max(1);
+    group.sample_size(10);
+    group.bench_function("optimize free nine, headings all, per evaluation", |b| {
+        b.iter_custom(|iters| {
+            let start = std::time::Instant::now();
+            for _ in 0..iters {
+                std::hint::black_box(optimize(&design, &|_| {}).unwrap());
+            }
+            start.elapsed() / evaluations
+        })
     });
     group.sample_size(10);
     for name in ["design-paper-holder", "design-dribbler", "design-ballbot", "design-four-roller"] {

@@ -1,7 +1,7 @@
 //! Contact geometry, the ground floor: where each contact touches the sphere, how its axis
 //! lies, what kind it is, and the angle helpers (docs/conventions.md).
 
-use nalgebra::Vector3;
+use nalgebra::{Vector2, Vector3};
 
 use crate::names::keywords;
 
@@ -123,6 +123,12 @@ impl SharedSinCos {
 pub fn reported_degrees(radians: f64) -> f64 {
     let d = (radians.to_degrees() * 1e9).round() / 1e9;
     d + 0.0
+}
+
+/// The travel velocity V = r (ω_y, −ω_x) of a sphere of radius r turning at ω (paper eq. 16):
+/// the velocity of its centre rolling on the floor, in the floor's x–y plane (m/s).
+pub fn travel_velocity(radius: f64, omega: &Vector3<f64>) -> Vector2<f64> {
+    Vector2::new(omega.y, -omega.x) * radius
 }
 
 /// An angle in degrees brought into [0, 360) (−0 and 360 − ε round to 0).

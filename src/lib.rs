@@ -10,22 +10,27 @@
 //! 3. [`model`]: the slip laws, one file each (forward and inverse), behind one trait; the
 //!    layout matrix K and the linear fast path of least squares.
 //! 4. [`noslip`]: the no-slip input space of a layout.
-//! 5. [`metrics`]: summaries, the column-wise lanes, metrics over every heading at once.
-//! 6. [`simulation`]: a command set run on a layout under a model, with its summary.
-//! 7. [`tolerance`]: mounting tolerances and friction spread: the tolerance box, seeded
+//! 5. [`metrics`]: statistics of responses handed to it (sums, the column-wise lanes,
+//!    metrics over every heading at once) and the summary they make; it solves nothing.
+//! 6. [`evaluator`]: how a layout is scored under a command set, chosen once from the slip
+//!    law, the drive, the commands and the symmetry: the path (linear over every heading or
+//!    column-wise, dry friction followed around the circle, command by command), the one
+//!    construction of the summary, and the in-place variant of the design loop.
+//! 7. [`simulation`]: a command set run on a layout under a model, stored, with its summary.
+//! 8. [`tolerance`]: mounting tolerances and friction spread: the tolerance box, seeded
 //!    deviation samples, statistics, the worst case and the sensitivities of a layout.
-//! 8. [`design`]: parameter space, constraints, objective and the argmin search; robust
+//! 9. [`design`]: parameter space, constraints, objective and the argmin search; robust
 //!    design over a tolerance box.
-//! 9. [`problem`]: YAML text (a problem file, or an optimisation result in JSON) → a
-//!    validated problem (layouts or a design), located errors and warnings.
-//! 10. [`paper`], [`compare`]: the paper's simulation and candidate rankings.
-//! 11. [`report`], [`export`]: JSON, CSV, text, report pages, SVG figures, layouts written
+//! 10. [`problem`]: YAML text (a problem file, or an optimisation result in JSON) → a
+//!     validated problem (layouts or a design), located errors and warnings.
+//! 11. [`paper`], [`compare`]: the paper's simulation and candidate rankings.
+//! 12. [`report`], [`export`]: JSON, CSV, text, report pages, SVG figures, layouts written
 //!     back as problem files; MuJoCo MJCF.
 //!
-//! Data flows the other way: a problem file becomes layouts and commands, the model solves
-//! each command, the metrics sum the outcomes, and the reports write them. The library never
-//! prints, reads files or looks at a terminal; the command line (`src/main.rs`, `src/cli/`)
-//! does that on top.
+//! Data flows the other way: a problem file becomes layouts and commands, the evaluator has
+//! the model solve each command (or follow it over every heading), the metrics sum the
+//! outcomes, and the reports write them. The library never prints, reads files or looks at a
+//! terminal; the command line (`src/main.rs`, `src/cli/`) does that on top.
 //!
 //! ```
 //! use spheredrive::{CommandSet, Kinematics, Layout, Model, Roller, Simulation};
@@ -53,6 +58,8 @@ pub mod model;
 pub mod noslip;
 
 pub mod metrics;
+
+pub mod evaluator;
 
 pub mod simulation;
 

@@ -9,7 +9,7 @@
 use faer::Mat;
 use nalgebra::Vector3;
 
-use crate::geometry::degrees_in_circle;
+use crate::geometry::{degrees_in_circle, travel_velocity};
 use crate::linalg::{common_orthogonal, rank, rank_cutoff, singular_values};
 use crate::model::Kinematics;
 
@@ -89,12 +89,8 @@ pub struct SlipFree {
 /// The slip-free rotations and travel directions of a layout.
 pub fn slip_free(kin: &Kinematics) -> SlipFree {
     let w = common_orthogonal(kin.contacts().iter().filter_map(|c| c.lateral_direction()));
-    // Travel directions (ω_y, −ω_x) of the basis; their span decides the headings.
-    let travel: Vec<[f64; 2]> = w.iter().map(|w| [w.y, -w.x]).collect();
-    let gram = travel.iter().fold(nalgebra::Matrix2::zeros(), |m, t| {
-        let v = nalgebra::Vector2::new(t[0], t[1]);
-        m + v * v.transpose()
-    });
+    // Travel directions V / r = (ω_y, −ω_x) of the basis; their span decides the headings.
+    let gram = w.iter().map(|w| travel_velocity(1.0, w)).fold(nalgebra::Matrix2::zeros(), |m, v| m + v * v.transpose());
     let eig = gram.symmetric_eigen();
     let (hi, lo) = (eig.eigenvalues.max(), eig.eigenvalues.min());
     let all_headings = hi > 1e-12 && lo > 1e-12 * hi.max(1.0);

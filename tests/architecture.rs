@@ -13,6 +13,7 @@ const FLOORS: &[&[&str]] = &[
     &["model"],
     &["noslip"],
     &["metrics"],
+    &["evaluator"],
     &["simulation"],
     &["tolerance"],
     &["design"],

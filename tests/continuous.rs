@@ -270,7 +270,7 @@ fn same_as_the_summary(kin: &Kinematics, config: Config, exact: &ContinuousSumma
         (summary.max_transmission.unwrap(), exact.max_transmission),
         (summary.max_heading_error.unwrap(), exact.max_heading_error),
     ];
-    assert!(summary.exact, "{label}: {summary:?}");
+    assert!(summary.every_heading, "{label}: {summary:?}");
     for (got, wanted) in want {
         assert_eq!(got, wanted, "{label}: {summary:?} vs {exact:?}");
     }
@@ -393,21 +393,25 @@ fn the_summary_says_when_it_is_sampled() {
             let model = Model { slip, drive };
             let continuous = slip == SlipModel::Coulomb && drive == DrivePolicy::Tangent;
             let summary = summarize(&kin, &all, model).unwrap();
-            assert_eq!(summary.exact, continuous, "{model:?}: {summary:?}");
-            assert_eq!(spheredrive::Simulation::run(&kin, &all, model).unwrap().summary.exact, continuous, "{model:?}");
+            assert_eq!(summary.every_heading, continuous, "{model:?}: {summary:?}");
+            assert_eq!(
+                spheredrive::Simulation::run(&kin, &all, model).unwrap().summary.every_heading,
+                continuous,
+                "{model:?}"
+            );
         }
     }
     let lsq = Model { slip: SlipModel::LeastSquares, drive: DrivePolicy::Exact };
     let exact = summarize(&kin, &all, lsq).unwrap();
     let sweep = CommandSet::sweep(1.0, 0.5, 0.0, 360.0, 360);
     let sampled: Summary = summarize(&kin, &sweep, lsq).unwrap();
-    assert!(exact.exact && !sampled.exact);
+    assert!(exact.every_heading && !sampled.every_heading);
     assert!(sampled.peak_slip <= exact.peak_slip * (1.0 + 1e-14), "{sampled:?} vs {exact:?}");
     assert!(sampled.min_speed >= exact.min_speed * (1.0 - 1e-14), "{sampled:?} vs {exact:?}");
     let listed = CommandSet::motions((0..360).map(|h| WantedMotion::new(1.0, h as f64, 0.5)).collect());
-    assert!(!summarize(&kin, &listed, lsq).unwrap().exact);
+    assert!(!summarize(&kin, &listed, lsq).unwrap().every_heading);
     let speeds = CommandSet::RollerSpeeds { rollers: 3, speeds: vec![0.1, 0.2, -0.3] };
-    assert!(!summarize(&kin, &speeds, lsq).unwrap().exact);
+    assert!(!summarize(&kin, &speeds, lsq).unwrap().every_heading);
 }
 
 /// `commands.spin: [−4, 0, 4]` with `headings: all`: each spin over every heading. Against 10⁶
@@ -430,7 +434,7 @@ fn a_list_of_spins_is_each_spin_over_every_heading() {
         let commands = CommandSet::Motions(Motions::from_spec(spec));
         let model = Model { slip: SlipModel::LeastSquares, drive };
         let summary = summarize(&kin, &commands, model).unwrap();
-        assert!(summary.exact, "{label}");
+        assert!(summary.every_heading, "{label}");
         let (mut sum, mut sum_sq, mut samples) = (Sum::default(), Sum::default(), 0usize);
         let (mut peak, mut max_speed, mut min_speed, mut heading) = (0.0f64, 0.0f64, f64::INFINITY, 0.0f64);
         let headings = 1_000_000;

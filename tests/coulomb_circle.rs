@@ -28,7 +28,7 @@ use std::f64::consts::{PI, TAU};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use spheredrive::commands::{Headings, MotionSpec, Motions, Spin, WantedMotion};
-use spheredrive::metrics::dry_circle::{self, DryArc};
+use spheredrive::evaluator::dry_circle::{self, DryArc};
 use spheredrive::model::{WarmStart, coulomb};
 use spheredrive::simulation::{Simulation, summarize};
 use spheredrive::{CommandSet, ContactKind, DrivePolicy, Kinematics, Layout, Model, Roller, SlipModel};
@@ -424,7 +424,7 @@ fn paper_patterns_keep_full_speed_at_every_heading_with_one_roller_sticking() {
         let layout = Layout::symmetric(0.1, 3, Roller::new(30f64.to_radians(), elevation.to_radians(), 0.0));
         let kin = Kinematics::new(&layout);
         let s = summarize(&kin, &all_headings(Spin::Fixed(0.0)), DRY).unwrap();
-        assert!(s.exact, "elevation {elevation}: the summary is over every heading");
+        assert!(s.every_heading, "elevation {elevation}: the summary is over every heading");
         assert!((s.min_speed - 1.0).abs() < 1e-9 && (s.max_speed - 1.0).abs() < 1e-9, "{elevation}: {s:?}");
         let arc = dry_circle::over_arc(&kin, false, 1.0, 0.0, 0.0, TAU).unwrap();
         assert!(!arc.breakpoints.is_empty());
@@ -439,7 +439,7 @@ fn the_summaries_use_the_continuous_path_only_where_it_applies() {
     let kin = Kinematics::new(&tilted_pattern_iv());
     let all = all_headings(Spin::Fixed(0.0));
     let dry = summarize(&kin, &all, DRY).unwrap();
-    assert!(dry.exact && dry.fallbacks == 0);
+    assert!(dry.every_heading && dry.fallbacks == 0);
     // Another start of the circle gives the same metrics, to the quadrature's tolerance.
     let arc = dry_circle::over_arc(&kin, false, 1.0, 0.0, 0.0, TAU).unwrap();
     assert!((dry.peak_slip - arc.summary.peak_slip).abs() <= 1e-10, "{} vs {}", dry.peak_slip, arc.summary.peak_slip);
@@ -449,7 +449,7 @@ fn the_summaries_use_the_continuous_path_only_where_it_applies() {
     assert_eq!(sim.len(), 360);
     // The continuous peak is above the 360 samples' (the peak sits at a kink).
     let sampled = summarize(&kin, &CommandSet::sweep(1.0, 0.0, 0.0, 360.0, 360), DRY).unwrap();
-    assert!(!sampled.exact && sampled.peak_slip <= dry.peak_slip);
+    assert!(!sampled.every_heading && sampled.peak_slip <= dry.peak_slip);
     // Exact drive and creep stay sampled.
     for model in [
         Model { slip: SlipModel::Coulomb, drive: DrivePolicy::Exact },
@@ -461,7 +461,7 @@ fn the_summaries_use_the_continuous_path_only_where_it_applies() {
             spin: Spin::Fixed(0.0),
             headings: Headings::All,
         }));
-        assert!(!summarize(&layout, &few, model).unwrap().exact, "{model:?}");
+        assert!(!summarize(&layout, &few, model).unwrap().every_heading, "{model:?}");
     }
 }
 
@@ -480,7 +480,7 @@ fn spin_lists_and_free_spin_combine_like_the_sampled_summary() {
     let mean = arcs.iter().map(|a| a.summary.mean_slip).sum::<f64>() / 3.0;
     let rms = (arcs.iter().map(|a| a.summary.rms_slip.powi(2)).sum::<f64>() / 3.0).sqrt();
     let min_speed = arcs.iter().map(|a| a.summary.min_speed).fold(f64::INFINITY, f64::min);
-    assert!(listed.exact);
+    assert!(listed.every_heading);
     for (name, x, y) in [
         ("peak", listed.peak_slip, peak),
         ("min speed", listed.min_speed, min_speed),
@@ -491,7 +491,7 @@ fn spin_lists_and_free_spin_combine_like_the_sampled_summary() {
     }
     // Free spin: one circle whatever spin is asked for, against its sampled sweep.
     let free = summarize(&kin, &all_headings(Spin::Free), DRY).unwrap();
-    assert!(free.exact);
+    assert!(free.every_heading);
     let sampled = summarize(
         &kin,
         &CommandSet::Motions(Motions::from_spec(MotionSpec {

@@ -48,7 +48,7 @@ fn the_sampled_designs_are_what_their_commands_measure() {
         let (problem, design) = shipped(name);
         let e = best(&design);
         let s = simulated(&e, &problem.commands, problem.model);
-        assert!(!s.exact, "{name}: sampled headings");
+        assert!(!s.every_heading, "{name}: sampled headings");
         assert!(
             close(objective(&s), e.objective, 1e-9),
             "{name}: simulate {} vs optimize {}",

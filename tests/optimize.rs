@@ -269,38 +269,21 @@ fn the_dry_holders_swarm_is_the_same_with_the_early_stop() {
     assert_eq!(full, early);
 }
 
-/// The search's allocation-free cost (`Design::cost`) is the cost of the full evaluation, bit
-/// for bit under least squares, on every shipped design problem and on variants of the free holder that take each
-/// branch (spin list, free spin, tangent, infeasible commands, separation and holding
-/// violations), at random parameters inside and outside the box.
+/// Under dry friction over every heading the search's cost takes the peak slip and least
+/// speed alone under `peak-slip` (src/design/dry.rs): on the shipped dry design problems it is
+/// the full evaluation's cost to 1e-9, at random parameters inside and outside the box.
 #[test]
-fn the_fast_cost_is_the_evaluations_cost() {
+fn the_dry_peak_cost_is_the_evaluations_cost() {
     use rand::{Rng, SeedableRng};
     let root = env!("CARGO_MANIFEST_DIR");
-    let mut designs: Vec<(String, Design)> = std::fs::read_dir(format!("{root}/problems"))
+    let designs: Vec<(String, Design)> = std::fs::read_dir(format!("{root}/problems"))
         .unwrap()
         .flatten()
         .filter(|e| e.file_name().to_string_lossy().starts_with("design-"))
         .map(|e| (e.file_name().to_string_lossy().into_owned(), design(&std::fs::read_to_string(e.path()).unwrap())))
+        .filter(|(_, d)| d.model.slip != SlipModel::LeastSquares)
         .collect();
-    let free = "design:\n  rollers:\n    - {azimuth: [0, 360], elevation: [0, 70], tilt: [-90, 90]}\n    - {azimuth: [0, 360], elevation: [0, 70], tilt: [-90, 90]}\n    - {azimuth: [0, 360], elevation: [0, 70], tilt: [-90, 90], kind: omni}\n  constraints: {holding: [20, 60], min_separation: 30, min_transmission: 0.7}\n";
-    for (name, model, commands) in [
-        ("exact, spin list", "{slip: least-squares, drive: exact}", "{speed: 1.0, headings: all, spin: [-4, 0, 4]}"),
-        ("exact, free spin", "{slip: least-squares, drive: exact}", "{speed: 1.0, headings: all, spin: free}"),
-        ("tangent", "{slip: least-squares, drive: tangent}", "{speed: 0.5, headings: all}"),
-        ("sampled headings", "{slip: least-squares, drive: exact}", "{speed: 1.0, headings: {count: 36}}"),
-    ] {
-        let text = format!("sphere: {{radius: 0.1}}\nmodel: {model}\ncommands: {commands}\n{free}");
-        designs.push((name.to_string(), design(&text)));
-    }
-    // The condition objective on a symmetric template with a transmission constraint that
-    // binds (tangent drive; scored through the full evaluation).
-    designs.push((
-        "symmetric, condition".to_string(),
-        design(&format!(
-            "{HEAD}design:\n  symmetric: {{count: 3, azimuth: 30, elevation: [0, 60], tilt: [-90, 90]}}\n  constraints: {{min_transmission: 0.97}}\n  objective: condition\n"
-        ).replace("headings: {count: 180}", "headings: all").replace("drive: exact", "drive: tangent")),
-    ));
+    assert!(!designs.is_empty());
     let mut rng = rand::rngs::StdRng::seed_from_u64(13);
     let mut feasible = 0;
     for (name, d) in &designs {
@@ -308,18 +291,12 @@ fn the_fast_cost_is_the_evaluations_cost() {
         for _ in 0..60 {
             let p: Vec<f64> = bounds.iter().map(|(lo, hi)| rng.random_range(lo - 0.2..=hi + 0.2)).collect();
             let (got, want) = (d.cost(&p), d.evaluate(&p).cost());
-            if d.model.slip == SlipModel::LeastSquares {
-                assert_eq!(got.to_bits(), want.to_bits(), "{name} at {p:?}: {got} vs {want}");
-            } else {
-                // Other laws: over 1/N of the headings for a symmetric design (next test); under
-                // dry friction with `peak-slip` from the peak and least speed alone.
-                assert!((got - want).abs() <= 1e-9 * want.abs(), "{name} at {p:?}: {got} vs {want}");
-            }
+            assert!((got - want).abs() <= 1e-9 * want.abs(), "{name} at {p:?}: {got} vs {want}");
             feasible += usize::from(want < 1e6);
         }
     }
     // Feasible and infeasible points were both met.
-    assert!(feasible > 100 && feasible < 60 * designs.len(), "{feasible}");
+    assert!(feasible > 0 && feasible < 60 * designs.len(), "{feasible}");
 }
 
 /// An N-fold symmetric design is scored by the search over the first 1/N of its headings

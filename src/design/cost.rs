@@ -1,63 +1,28 @@
-//! The search's cost of a parameter vector without heap allocation (docs/models.md, "Design
-//! optimisation"): where the summary comes from a linear response (least squares; over every
-//! heading under `headings: all`, else column-wise over the commands), the cost needs only
-//! the slip metrics, the feasibility count, the transmission and the geometry, not the
-//! summary's structural numbers (rank, conditions, no-slip dimension), nor a
-//! [`Layout`](crate::geometry::Layout) or an [`Evaluation`](super::Evaluation). Each thread keeps one K and one linear response and
-//! rebuilds them in place ([`Kinematics::rebuild`], [`LinearResponse::rebuild`]), so that
-//! after its first evaluation a thread allocates nothing.
-//!
-//! The value is the same number as [`Design::evaluate`]`(params).cost()`, bit for bit: the
-//! same functions compute it, in the same order (tests/optimize.rs checks this).
-
-use std::cell::RefCell;
+//! The search's cost of a parameter vector (docs/models.md, "Design optimisation"): the
+//! metrics of its layout from the search's evaluator ([`Evaluator::symmetric`]: one period
+//! or 1/N of the headings of an N-fold symmetric design), and only what the cost needs of
+//! them: the objective, the feasibility count, the transmission and the geometry. K's
+//! structural numbers are taken only under the `condition` objective (its rank and condition),
+//! and no [`Evaluation`](super::Evaluation) is built. Where the evaluator's first path is
+//! linear, the layout is scored in place without heap allocation ([`Evaluator::in_place`]).
 
 use nalgebra::Vector3;
 
-use super::{Design, Memo, Objective, penalised};
-use crate::commands::CommandSet;
-use crate::geometry::{Roller, frames};
-use crate::inline::INLINE_CONTACTS;
-use crate::metrics::continuous::over_every_heading;
-use crate::metrics::infeasible_over_circle;
-use crate::metrics::lanes::linear_stats;
-use crate::model::{CircleResponse, DrivePolicy, Kinematics, LinearResponse, SlipLaw};
-
-/// One thread's storage for the design loop.
-struct Scratch {
-    rollers: Vec<Roller>,
-    /// The contact normals q̂_i, where the circle response is built without K.
-    normals: Vec<Vector3<f64>>,
-    kin: Kinematics,
-    response: LinearResponse,
-    circle: CircleResponse,
-}
-
-impl Scratch {
-    /// Storage sized for [`INLINE_CONTACTS`] contacts on both paths (with and without K), so
-    /// that neither allocates later, whichever the first evaluations take.
-    fn new() -> Self {
-        let rollers = [Roller::new(0.0, 0.0, 0.0); INLINE_CONTACTS];
-        let kin = Kinematics::of_rollers(1.0, &rollers);
-        let response = LinearResponse::new(&kin, DrivePolicy::Tangent, false);
-        let circle = CircleResponse::new(&kin, DrivePolicy::Tangent, false);
-        let normals = Vec::with_capacity(INLINE_CONTACTS);
-        Scratch { rollers: Vec::with_capacity(INLINE_CONTACTS), normals, kin, response, circle }
-    }
-}
-
-thread_local! {
-    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::new());
-}
+use super::dry::DryFailure;
+use super::{Design, Memo, Objective, Template, penalised};
+use crate::evaluator::Evaluator;
+use crate::geometry::Roller;
+use crate::metrics::Metrics;
+use crate::model::Kinematics;
 
 impl Design {
-    /// What the search minimises at `params`: [`Design::evaluate`]`(params).cost()`, without
-    /// building the evaluation where the summary comes from a linear response (see the module
-    /// docs); under dry friction over every heading from one continuous period (`dry.rs`;
-    /// under `peak-slip` its peak and least speed alone, which agree with the evaluation's to
-    /// 1e-9 where the ball does not nearly stop, and give way to the full period where it does);
-    /// for other N-fold symmetric designs over 1/N of the headings (`symmetry.rs`, equal up
-    /// to rounding); through [`Design::evaluate`] otherwise.
+    /// What the search minimises at `params`: [`Design::evaluate`]`(params).cost()` where the
+    /// search's evaluator takes the paths of the evaluation's (least squares, and every law
+    /// on a layout without symmetry), bit for bit; under dry friction over every heading from
+    /// one continuous period (`dry.rs`; under `peak-slip` its peak and least speed alone, which
+    /// agree with the evaluation's to 1e-9 where the ball does not nearly stop, and give way to
+    /// the full period where it does); for other N-fold symmetric designs over 1/N of the
+    /// headings ([`Evaluator::symmetric`], equal up to rounding).
     pub fn cost(&self, params: &[f64]) -> f64 {
         self.cost_below(params, f64::INFINITY, &mut Memo::default())
     }
@@ -70,65 +35,43 @@ impl Design {
     /// this layout (a failed solve or a chattering sticking set; never met in 9,000 random
     /// layouts) and the cost would come from sampling instead, the bound may exceed it.
     pub fn cost_below(&self, params: &[f64], best: f64, memo: &mut Memo) -> f64 {
-        let fast = if self.model.slip.is_linear() {
-            self.linear_cost(params)
-        } else {
-            self.dry_cost(params, best, memo).or_else(|| self.symmetric_cost(params))
+        if self.robust.is_some() {
+            return self.evaluate(params).cost();
+        }
+        let eval = Evaluator::symmetric(self.model, &self.commands, self.fold());
+        if self.objective != Objective::Condition {
+            let rollers = |r: &mut Vec<Roller>| self.rollers_into(params, r);
+            let score = |r: &[Roller], m: &Metrics, normal: &dyn Fn(usize) -> Vector3<f64>| {
+                let violation = self.motion_violation(m.infeasible_commands, m.min_transmission);
+                let objective = self.objective.of_metrics(m).unwrap_or(f64::INFINITY);
+                penalised(objective, violation + self.geometric_violation(r, normal))
+            };
+            if let Some(cost) = eval.in_place(self.radius, rollers, score) {
+                return cost;
+            }
+        }
+        let layout = self.layout(params);
+        let kin = Kinematics::new(&layout);
+        let metrics = match eval.dry_fold() {
+            // Where the period fails, the next paths; where the peak alone fails on a layout
+            // without symmetry, the evaluation's paths (the full turn first).
+            Some(fold) => match self.dry_cost(&layout, &kin, &eval, best, memo) {
+                Ok(cost) => return cost,
+                Err(DryFailure::Peak) if fold == 1 => eval.metrics(&kin).ok(),
+                Err(_) => eval.rest().metrics(&kin).ok(),
+            },
+            None => eval.metrics(&kin).ok(),
         };
-        fast.unwrap_or_else(|| self.evaluate(params).cost())
+        let (objective, violation) = self.rate(metrics.as_ref(), || kin.rank_and_condition());
+        penalised(objective, violation + self.layout_violation(&layout))
     }
 
-    /// The cost from a linear response (least squares): over every heading where the
-    /// commands are a circle, else from the sampled sums ([`Summary::linear`]'s two cases), or
-    /// `None` where the design needs more (a robust design, a non-linear law, the `condition`
-    /// objective).
-    ///
-    /// [`Summary::linear`]: crate::metrics::Summary::linear
-    fn linear_cost(&self, params: &[f64]) -> Option<f64> {
-        let CommandSet::Motions(motions) = &self.commands else { return None };
-        if self.robust.is_some() || self.objective == Objective::Condition {
-            return None;
+    /// N for a template that a turn by 2π/N about z maps onto itself (`design.symmetric`),
+    /// else 1.
+    fn fold(&self) -> usize {
+        match &self.template {
+            Template::Symmetric { count, .. } => *count,
+            Template::Rollers(_) => 1,
         }
-        // A thread busy with another cost (none today: nothing below runs rayon) falls back.
-        SCRATCH.with(|scratch| {
-            let mut s = scratch.try_borrow_mut().ok()?;
-            let s = &mut *s;
-            self.rollers_into(params, &mut s.rollers);
-            // Under `exact` over the circle, without K (nor the contacts) where D is regular.
-            let (drive, free_spin) = (self.model.drive, motions.free_spin);
-            let fused = drive == DrivePolicy::Exact && motions.circle().is_some() && {
-                s.normals.clear();
-                let frames = frames(&s.rollers).inspect(|f| s.normals.push(f.normal));
-                s.circle.rebuild_exact_of_rollers(self.radius, &s.rollers, frames, free_spin)
-            };
-            if !fused {
-                s.kin.rebuild(self.radius, &s.rollers);
-            }
-            let circle = motions.circle().and_then(|_| {
-                if !fused {
-                    s.circle.rebuild(&s.kin, drive, free_spin);
-                }
-                let c = over_every_heading(&s.circle, motions)?;
-                let infeasible = infeasible_over_circle(&s.circle, motions)?;
-                Some((self.objective.of_circle(&c), infeasible, Some(c.min_transmission)))
-            });
-            let (objective, infeasible, transmission) = match circle {
-                Some(circle) => circle,
-                None => {
-                    if fused {
-                        s.kin.rebuild(self.radius, &s.rollers);
-                    }
-                    if !self.model.slip.rebuild_linear_response(&s.kin, drive, free_spin, &mut s.response) {
-                        return None;
-                    }
-                    let stats = linear_stats(&s.response, motions);
-                    (self.objective.of_stats(&stats), stats.infeasible, stats.min_transmission())
-                }
-            };
-            let normal = |i: usize| if fused { s.normals[i] } else { s.kin.contacts()[i].frame.normal };
-            let violation =
-                self.motion_violation(infeasible, transmission) + self.geometric_violation(&s.rollers, normal);
-            Some(penalised(objective?, violation))
-        })
     }
 }

@@ -2,11 +2,11 @@
 //! `headings: all`; docs/models.md, "Design optimisation"): one continuous period of the
 //! circle, with an early stop. Under `peak-slip` the period gives the peak slip and least
 //! speed alone ([`peak::over_period`], about 32 certified solves on the shipped dry holder),
-//! under the other objectives every metric ([`dry_circle::over_period`], about 82).
+//! under the other objectives every metric ([`Evaluator::dry_period`], about 82).
 //!
 //! A particle of the swarm keeps a new position only if its cost beats the particle's best
 //! ([`super::swarm`]), so a cost that provably cannot need not be finished. A few headings
-//! first give a lower bound ([`dry_circle::probe`]):
+//! first give a lower bound ([`Evaluator::dry_probe`]):
 //!
 //!   cost ≥ INFEASIBLE + v_geo + 100 · max(0, t_min − t_seen)   where that violation is > 0,
 //!   cost ≥ min(peak_seen / |V|, INFEASIBLE)                    otherwise (`peak-slip`),
@@ -20,7 +20,7 @@
 //! after a particle's period fails, its next cost is taken in full).
 //!
 //! The peak alone takes fewer samples than the full period, and where the ball nearly stops
-//! it can miss a narrow dip of the travel speed ([`peak`]'s docs). Where its least
+//! it can miss a narrow dip of the travel speed (`evaluator::dry_circle::peak`'s docs). Where its least
 //! transmission is below [`NEARLY_STOPPED`] the full period decides the cost; elsewhere the
 //! two agree to 1e-9 (tests/optimize.rs).
 //!
@@ -29,19 +29,15 @@
 //! stops 278 of the swarm's 1,440 costs after one or two solves; most of the others are
 //! within 1e-4 of the particle's best, where the peak (at a kink, where one roller takes
 //! over sticking from another) has moved by more than one probe can follow.
-//!
-//! [`dry_circle::over_period`]: crate::metrics::dry_circle::over_period
-//! [`peak::over_period`]: crate::metrics::dry_circle::peak::over_period
-//! [`dry_circle::probe`]: crate::metrics::dry_circle::probe
 
 use smallvec::SmallVec;
 
-use super::{Design, INFEASIBLE, Objective, Template, penalised};
-use crate::commands::{CommandSet, Motions};
+use super::{Design, INFEASIBLE, Objective, penalised};
+use crate::commands::CommandSet;
+use crate::evaluator::Evaluator;
+use crate::evaluator::dry_circle::Probe;
+use crate::evaluator::dry_circle::peak::DryPeak;
 use crate::geometry::Layout;
-use crate::metrics::Summary;
-use crate::metrics::dry_circle::peak::{self, DryPeak};
-use crate::metrics::dry_circle::{Probe, over_period, probe};
 use crate::model::Kinematics;
 
 /// The solver's noise in the probe's values, in units of |V|: the bound is moved by this
@@ -83,46 +79,56 @@ impl Memo {
     }
 }
 
+/// Which part of the dry cost failed (a solve, or a sticking set that keeps changing).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum DryFailure {
+    /// The peak slip and least speed alone (`peak-slip`).
+    Peak,
+    /// The full period.
+    Period,
+}
+
 impl Design {
-    /// The cost of `params` under dry friction over every heading for a searcher whose best
-    /// so far is `best` (∞: the cost itself): exactly [`Design::cost`] where that is below
-    /// `best`, else a value between `best` and it (module docs). `None` where the cost is not
-    /// dry friction over every heading, or the continuous summary fails.
-    pub(super) fn dry_cost(&self, params: &[f64], best: f64, memo: &mut Memo) -> Option<f64> {
-        let CommandSet::Motions(motions) = &self.commands else { return None };
-        if !self.model.is_dry_tangent() || self.robust.is_some() {
-            return None;
-        }
-        let (speed, _) = motions.circle_spins()?;
-        let fold = match &self.template {
-            Template::Symmetric { count, .. } => *count,
-            Template::Rollers(_) => 1,
+    /// The cost of the layout behind `kin` under dry friction over every heading (`eval`'s
+    /// first path is one period, [`Evaluator::dry_fold`]) for a searcher whose best so far is
+    /// `best` (∞: the cost itself): exactly [`Design::cost`] where that is below `best`, else a
+    /// value between `best` and it (module docs); where the peak alone or the period fails,
+    /// which of them did (the evaluator's other paths then score the layout).
+    pub(super) fn dry_cost(
+        &self,
+        layout: &Layout,
+        kin: &Kinematics,
+        eval: &Evaluator,
+        best: f64,
+        memo: &mut Memo,
+    ) -> Result<f64, DryFailure> {
+        let CommandSet::Motions(motions) = &self.commands else { return Err(DryFailure::Period) };
+        let (Some((speed, _)), Some(fold)) = (motions.circle_spins(), eval.dry_fold()) else {
+            return Err(DryFailure::Period);
         };
-        let layout = self.layout(params);
-        let kin = Kinematics::new(&layout);
         if best.is_finite()
             && !memo.failed
-            && let Some(bound) = self.probed_bound(&layout, &kin, motions, speed, memo, best)
+            && let Some(bound) = self.probed_bound(layout, kin, eval, speed, memo, best)
             && bound >= best
         {
-            return Some(bound);
+            return Ok(bound);
         }
         let period = std::f64::consts::TAU / fold.max(1) as f64;
         if self.objective == Objective::PeakSlip {
-            let peak = peak::over_period(&kin, motions, fold).and_then(Result::ok);
+            let peak = eval.dry_peak(kin);
             memo.failed = peak.is_none();
-            let peak = peak?;
+            let peak = peak.ok_or(DryFailure::Peak)?;
             if peak.min_transmission() >= NEARLY_STOPPED {
                 memo.keep(peak.peak_heading, period);
-                return Some(self.cost_of_peak(&layout, &peak));
+                return Ok(self.cost_of_peak(layout, &peak));
             }
         }
-        let circle = over_period(&kin, motions, fold).and_then(Result::ok);
-        memo.failed = circle.is_none();
-        let circle = circle?;
-        memo.keep(circle.peak_heading, period);
-        let summary = Summary::of_dry_circle(&kin, &circle);
-        Some(self.score(layout, Some(summary)).cost())
+        let metrics = eval.dry_period(kin);
+        memo.failed = metrics.is_none();
+        let metrics = metrics.ok_or(DryFailure::Period)?;
+        memo.keep(metrics.peak_heading.unwrap_or(0.0), period);
+        let (objective, violation) = self.rate(Some(&metrics), || kin.rank_and_condition());
+        Ok(penalised(objective, violation + self.layout_violation(layout)))
     }
 
     /// The `peak-slip` cost from the peak slip and least speed alone: what [`Design::score`]
@@ -139,7 +145,7 @@ impl Design {
         &self,
         layout: &Layout,
         kin: &Kinematics,
-        motions: &Motions,
+        eval: &Evaluator,
         speed: f64,
         memo: &Memo,
         best: f64,
@@ -151,7 +157,7 @@ impl Design {
         let contacts = kin.contacts();
         let geometric = self.geometric_violation(&layout.rollers, |i| contacts[i].frame.normal);
         let bound = |p: &Probe| self.bound_of_probe(p, geometric, speed);
-        let seen = probe(kin, motions, &headings, |p| bound(p) >= best)?;
+        let seen = eval.dry_probe(kin, &headings, |p| bound(p) >= best)?;
         Some(bound(&seen))
     }
 

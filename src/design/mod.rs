@@ -13,7 +13,6 @@ pub mod robust;
 pub mod search;
 pub mod snap;
 pub mod swarm;
-mod symmetry;
 
 use std::fmt;
 
@@ -21,13 +20,12 @@ use nalgebra::Vector3;
 use serde::Serialize;
 
 use crate::commands::CommandSet;
+use crate::evaluator::Evaluator;
 use crate::geometry::{ContactKind, Layout, Roller, great_circle_angle, reported_degrees, symmetric_rollers};
 use crate::inline::PerContact;
-use crate::metrics::continuous::ContinuousSummary;
-use crate::metrics::{SlipStats, Summary};
+use crate::metrics::{Metrics, Summary};
 use crate::model::{Kinematics, Model};
 use crate::names::{Keyword, keywords};
-use crate::simulation::summarize;
 pub use dry::Memo;
 pub use robust::Robust;
 
@@ -145,17 +143,10 @@ impl Objective {
         }
     }
 
-    /// The objective from the metrics over every heading: the value [`Objective::of`] takes
-    /// from the [`Summary::every_heading`] built of them. `None` for `condition`, which needs
-    /// K's singular values.
-    pub fn of_circle(self, c: &ContinuousSummary) -> Option<f64> {
-        self.of_slips([c.peak_slip, c.mean_slip, c.rms_slip], c.slip_ratios())
-    }
-
-    /// The objective from sampled sums: the value [`Objective::of`] takes from the
-    /// [`Summary::new`] built of them. `None` for `condition`.
-    pub fn of_stats(self, stats: &SlipStats) -> Option<f64> {
-        self.of_slips(stats.slips(), stats.slip_ratios())
+    /// The objective from the metrics alone: the value [`Objective::of`] takes from the
+    /// summary built of them. `None` for `condition`, which needs K's singular values.
+    pub fn of_metrics(self, m: &Metrics) -> Option<f64> {
+        self.of_slips(m.slips, m.slip_ratios)
     }
 
     /// A slip objective from (peak, mean, RMS) of the slip and of the slip ratio (`None`: no
@@ -652,7 +643,7 @@ impl Design {
     /// Scores a given layout against this design's objective and constraints (no parameters),
     /// over the tolerance box under `design.robust`.
     pub fn judge(&self, layout: Layout) -> Evaluation {
-        let summary = summarize(&Kinematics::new(&layout), &self.commands, self.model).ok();
+        let summary = Evaluator::new(self.model, &self.commands).summary(&Kinematics::new(&layout)).ok();
         self.robust_score(self.score(layout, summary))
     }
 
@@ -660,7 +651,7 @@ impl Design {
     /// when its evaluation failed): the nominal layout alone ([`Design::robust_score`] adds
     /// the tolerance box).
     pub fn score(&self, layout: Layout, summary: Option<Summary>) -> Evaluation {
-        let (objective, violation) = self.rate(summary.as_ref());
+        let (objective, violation) = self.rate_summary(summary.as_ref());
         let violation = violation + self.layout_violation(&layout);
         Evaluation { params: Vec::new(), layout, summary, objective, robust_objective: None, violation }
     }
@@ -672,15 +663,27 @@ impl Design {
         self.geometric_violation(&layout.rollers, |i| normals[i])
     }
 
-    /// The objective and the constraint violation that a summary decides (infeasible
-    /// commands, rank under `condition`, transmission; [`INFEASIBLE`] when it is missing).
-    fn rate(&self, summary: Option<&Summary>) -> (f64, f64) {
-        let Some(s) = summary else { return (f64::INFINITY, INFEASIBLE) };
-        let mut violation = self.motion_violation(s.infeasible_commands, s.min_transmission);
-        if self.objective == Objective::Condition {
-            violation += 3usize.saturating_sub(s.rank) as f64;
-        }
-        (self.objective.of(s), violation)
+    /// [`Design::rate`] of a summary's metrics and structural numbers.
+    fn rate_summary(&self, summary: Option<&Summary>) -> (f64, f64) {
+        let structure = || summary.map_or((0, None), |s| (s.rank, s.condition));
+        self.rate(summary.map(Summary::metrics).as_ref(), structure)
+    }
+
+    /// The objective and the constraint violation that a layout's metrics decide (infeasible
+    /// commands, transmission, and under `condition` the rank and condition of K that
+    /// `structure` gives; [`INFEASIBLE`] when the metrics are missing).
+    fn rate(&self, metrics: Option<&Metrics>, structure: impl FnOnce() -> (usize, Option<f64>)) -> (f64, f64) {
+        let Some(m) = metrics else { return (f64::INFINITY, INFEASIBLE) };
+        let mut violation = self.motion_violation(m.infeasible_commands, m.min_transmission);
+        let objective = match self.objective.of_metrics(m) {
+            Some(objective) => objective,
+            None => {
+                let (rank, condition) = structure();
+                violation += 3usize.saturating_sub(rank) as f64;
+                condition.unwrap_or(f64::INFINITY)
+            }
+        };
+        (objective, violation)
     }
 
     /// The violation of the constraints on the motion: one per infeasible command, and 100 ×

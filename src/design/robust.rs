@@ -136,7 +136,7 @@ impl Design {
         for x in points.iter() {
             let layout = deviate(&nominal.layout, &robust.axes, x);
             let summary = tolerance::evaluate(&layout, &self.commands, self.model).ok();
-            let (objective, violation) = self.rate(summary.as_ref());
+            let (objective, violation) = self.rate_summary(summary.as_ref());
             objectives.push(objective);
             worst_violation = worst_violation.max(violation);
         }

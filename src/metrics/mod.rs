@@ -1,18 +1,21 @@
 //! Metrics over a command set (docs/models.md, "Metrics"): peak, mean and RMS slip, slip
 //! ratio, achieved speed and transmission, heading error, and the structural numbers of K.
 //! [`SlipStats`] accumulates them command by command; [`lanes`] sums a linear response
-//! column-wise; [`continuous`] takes them over every heading at once, and [`dry_circle`] does
-//! so under dry friction.
+//! column-wise; [`continuous`] takes them over every heading at once. Each computes the
+//! statistics of responses handed to it and solves nothing: which responses a layout gives,
+//! and which of these statistics a command set calls for, the evaluator decides
+//! (`evaluator`, docs/models.md, "The evaluator"). [`Metrics`] is what they give,
+//! [`Structure`] the numbers of K alone, and [`Summary`] both.
 
 pub mod continuous;
-pub mod dry_circle;
 pub mod lanes;
 
 use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 
 use crate::commands::{Motions, WantedMotion};
-use crate::model::{self, CircleResponse, DrivePolicy, Kinematics, LinearResponse};
+use crate::geometry::travel_velocity;
+use crate::model::{self, CircleResponse, Kinematics};
 use crate::noslip::no_slip_dimension;
 
 /// Sums of slip samples ‖Π_i ζ_i‖ (or slip ratios): count, Σ s, Σ s², max s².
@@ -175,7 +178,7 @@ impl SlipStats {
         omega: &Vector3<f64>,
         slips: &[Vector3<f64>],
     ) {
-        self.travel.add(Vector2::new(omega.y, -omega.x) * kin.radius(), wanted);
+        self.travel.add(travel_velocity(kin.radius(), omega), wanted);
         let inv = wanted.map_or(0.0, |w| w.inverse_speed());
         for (slip, c) in slips.iter().zip(kin.contacts()) {
             if c.is_driven() {
@@ -229,21 +232,113 @@ pub struct Summary {
     /// Forward solves whose dry-friction active-set answer failed its optimality certificate
     /// and came from the cone program instead (docs/models.md, "Coulomb"); 0 for the other laws.
     pub fallbacks: usize,
-    /// True when every metric above is taken over every heading exactly
-    /// ([`Summary::every_heading`], [`Summary::dry_over_fold`]); false when over the
-    /// commands as sampled.
-    pub exact: bool,
+    /// True when every metric above is taken over every heading exactly (the continuous
+    /// paths of the evaluator); false when over the commands as sampled. JSON `exact`.
+    #[serde(rename = "exact")]
+    pub every_heading: bool,
 }
 
-impl Summary {
-    /// Closes the sums and adds the structural numbers of K.
-    pub fn new(kin: &Kinematics, stats: &SlipStats) -> Self {
+/// Every metric of a [`Summary`] but the structural numbers of K: the statistics of a
+/// layout's responses over a command set, what a design cost needs (docs/models.md, "Metrics").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Metrics {
+    /// Peak, mean and RMS of ‖Π_i ζ_i‖ (m/s).
+    pub slips: [f64; 3],
+    /// Peak, mean and RMS of the slip ratio; `None` without a wanted motion.
+    pub slip_ratios: Option<[f64; 3]>,
+    /// Smallest achieved travel speed ‖V‖ (m/s).
+    pub min_speed: f64,
+    /// Largest achieved travel speed ‖V‖ (m/s).
+    pub max_speed: f64,
+    /// Smallest achieved / commanded speed.
+    pub min_transmission: Option<f64>,
+    /// Largest achieved / commanded speed.
+    pub max_transmission: Option<f64>,
+    /// Largest angle between achieved and wanted travel direction (degrees).
+    pub max_heading_error: Option<f64>,
+    /// Wanted motions the layout cannot produce (`exact` drive).
+    pub infeasible_commands: usize,
+    /// Forward solves answered by the law's fallback (dry friction: the cone program).
+    pub fallbacks: usize,
+    /// Taken over every heading exactly ([`Summary::every_heading`]).
+    pub every_heading: bool,
+    /// Under dry friction over every heading: a heading (rad) where the peak slip is taken.
+    pub peak_heading: Option<f64>,
+}
+
+impl Metrics {
+    /// The metrics of sampled commands: the sums closed (0 speeds where no command was seen).
+    pub fn sampled(stats: &SlipStats) -> Self {
         let t = &stats.travel;
         let motion = |x: f64| (t.motions > 0).then_some(x);
         let seen = |x: f64| if t.commands > 0 { x } else { 0.0 };
+        Metrics {
+            slips: stats.slips(),
+            slip_ratios: stats.slip_ratios(),
+            min_speed: seen(t.min_speed),
+            max_speed: seen(t.max_speed),
+            min_transmission: stats.min_transmission(),
+            max_transmission: motion(t.max_transmission),
+            max_heading_error: motion(t.max_heading_error().to_degrees()),
+            infeasible_commands: stats.infeasible,
+            fallbacks: stats.fallbacks,
+            every_heading: false,
+            peak_heading: None,
+        }
+    }
+
+    /// The metrics over every heading ([`continuous::ContinuousSummary`]), with the
+    /// infeasible listed commands and the fallback solves counted.
+    pub fn over_circle(c: &continuous::ContinuousSummary, infeasible: usize, fallbacks: usize) -> Self {
+        Metrics {
+            slips: [c.peak_slip, c.mean_slip, c.rms_slip],
+            slip_ratios: c.slip_ratios(),
+            min_speed: c.min_speed,
+            max_speed: c.max_speed,
+            min_transmission: Some(c.min_transmission),
+            max_transmission: Some(c.max_transmission),
+            max_heading_error: Some(c.max_heading_error),
+            infeasible_commands: infeasible,
+            fallbacks,
+            every_heading: true,
+            peak_heading: None,
+        }
+    }
+}
+
+/// The structural numbers of K (docs/models.md, "Metrics"): what a summary adds to the
+/// [`Metrics`], independent of the commands.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Structure {
+    /// Rank of K.
+    pub rank: usize,
+    /// σ_max / σ_min of K over its non-zero singular values.
+    pub condition: Option<f64>,
+    /// σ_max / σ_min of the stacked least-squares system.
+    pub condition_stacked: Option<f64>,
+    /// Dimension of the no-slip input space.
+    pub no_slip_dimension: usize,
+}
+
+impl Structure {
+    /// The structural numbers of the layout behind `kin`.
+    pub fn of(kin: &Kinematics) -> Self {
         let (rank, condition) = kin.rank_and_condition();
-        let [peak_slip, mean_slip, rms_slip] = stats.slips();
-        let ratios = stats.slip_ratios();
+        Structure {
+            rank,
+            condition,
+            condition_stacked: kin.stacked_condition(),
+            no_slip_dimension: no_slip_dimension(kin),
+        }
+    }
+}
+
+impl Summary {
+    /// The summary of `metrics` with the structural numbers `structure`.
+    pub fn new(metrics: &Metrics, structure: &Structure) -> Self {
+        let m = metrics;
+        let [peak_slip, mean_slip, rms_slip] = m.slips;
+        let ratios = m.slip_ratios;
         Summary {
             peak_slip,
             mean_slip,
@@ -251,93 +346,48 @@ impl Summary {
             peak_slip_ratio: ratios.map(|r| r[0]),
             mean_slip_ratio: ratios.map(|r| r[1]),
             rms_slip_ratio: ratios.map(|r| r[2]),
-            min_speed: seen(t.min_speed),
-            max_speed: seen(t.max_speed),
-            min_transmission: stats.min_transmission(),
-            max_transmission: motion(t.max_transmission),
-            max_heading_error: motion(t.max_heading_error().to_degrees()),
-            rank,
-            condition,
-            condition_stacked: kin.stacked_condition(),
-            no_slip_dimension: no_slip_dimension(kin),
-            infeasible_commands: stats.infeasible,
-            fallbacks: stats.fallbacks,
-            exact: false,
+            min_speed: m.min_speed,
+            max_speed: m.max_speed,
+            min_transmission: m.min_transmission,
+            max_transmission: m.max_transmission,
+            max_heading_error: m.max_heading_error,
+            rank: structure.rank,
+            condition: structure.condition,
+            condition_stacked: structure.condition_stacked,
+            no_slip_dimension: structure.no_slip_dimension,
+            infeasible_commands: m.infeasible_commands,
+            fallbacks: m.fallbacks,
+            every_heading: m.every_heading,
         }
     }
 
-    /// The summary of a linear response over wanted motions: over every heading where the
-    /// commands stand for the circle ([`Summary::every_heading`]), else column-wise.
-    /// `drive` is the policy behind `response`, which is built only for the column-wise case.
-    pub fn linear(
-        kin: &Kinematics,
-        drive: DrivePolicy,
-        response: impl FnOnce() -> LinearResponse,
-        motions: &Motions,
-    ) -> Self {
-        let circle = || CircleResponse::new(kin, drive, motions.free_spin);
-        let every = motions.circle().and_then(|_| Summary::every_heading(kin, &circle(), motions));
-        every.unwrap_or_else(|| Summary::new(kin, &lanes::linear_stats(&response(), motions)))
-    }
-
-    /// Under `headings: all` with one speed > 0 ([`Motions::circle`]): every slip, speed and
-    /// heading metric over the whole circle of headings, exactly ([`continuous`],
-    /// docs/models.md, "Every heading at once"), `exact: true`. `infeasible_commands` still
-    /// counts the listed commands: none when ‖(M − I) P‖_F ‖ω_d‖ ≤ tol · |V|/r bounds every
-    /// miss, else command by command ([`lanes::infeasible`]). `None` where the commands do not
-    /// stand for the circle.
-    pub fn every_heading(kin: &Kinematics, response: &CircleResponse, motions: &Motions) -> Option<Self> {
-        let c = continuous::over_every_heading(response, motions)?;
-        let infeasible = infeasible_over_circle(response, motions)?;
-        Some(Summary::over_circle(kin, &c, infeasible, 0))
-    }
-
-    /// Under dry friction with the `tangent` drive and `headings: all` at one speed > 0
-    /// ([`Motions::circle`]): every metric over the whole circle of headings, piece by piece
-    /// between the headings where the sticking set changes ([`dry_circle`], docs/models.md,
-    /// "Every heading under dry friction"), `exact: true`, `fallbacks` counting its solves
-    /// answered by the cone program. Taken over one period of 2π/`fold` (`fold` = 1: the
-    /// whole circle; [`dry_circle::over_period`]), which gives the whole circle's metrics for
-    /// a layout that a turn by 2π/fold about z maps onto itself (docs/models.md, "Design
-    /// optimisation"). The caller checks the model. `None` where the commands do not stand
-    /// for the circle or the method does not apply (more than 64 contacts) or fails (a solve
-    /// or a sticking set that keeps changing): the commands are then sampled.
-    pub fn dry_over_fold(kin: &Kinematics, motions: &Motions, fold: usize) -> Option<Self> {
-        let c = dry_circle::over_period(kin, motions, fold)?.ok()?;
-        Some(Summary::of_dry_circle(kin, &c))
-    }
-
-    /// The summary of dry-friction metrics over every heading ([`dry_circle::DryCircle`]),
-    /// with the structural numbers of K.
-    pub fn of_dry_circle(kin: &Kinematics, c: &dry_circle::DryCircle) -> Self {
-        Summary::over_circle(kin, &c.summary, 0, c.fallbacks)
-    }
-
-    /// The summary from metrics over every heading, with the structural numbers of K.
-    fn over_circle(kin: &Kinematics, c: &continuous::ContinuousSummary, infeasible: usize, fallbacks: usize) -> Self {
-        let ratios = c.slip_ratios();
-        let (rank, condition) = kin.rank_and_condition();
-        Summary {
-            peak_slip: c.peak_slip,
-            mean_slip: c.mean_slip,
-            rms_slip: c.rms_slip,
-            peak_slip_ratio: ratios.map(|r| r[0]),
-            mean_slip_ratio: ratios.map(|r| r[1]),
-            rms_slip_ratio: ratios.map(|r| r[2]),
-            min_speed: c.min_speed,
-            max_speed: c.max_speed,
-            min_transmission: Some(c.min_transmission),
-            max_transmission: Some(c.max_transmission),
-            max_heading_error: Some(c.max_heading_error),
-            rank,
-            condition,
-            condition_stacked: kin.stacked_condition(),
-            no_slip_dimension: no_slip_dimension(kin),
-            infeasible_commands: infeasible,
-            fallbacks,
-            exact: true,
+    /// The summary's [`Metrics`] (without the heading of the peak).
+    pub fn metrics(&self) -> Metrics {
+        let ratios = self.peak_slip_ratio.zip(self.mean_slip_ratio).zip(self.rms_slip_ratio);
+        Metrics {
+            slips: [self.peak_slip, self.mean_slip, self.rms_slip],
+            slip_ratios: ratios.map(|((p, m), r)| [p, m, r]),
+            min_speed: self.min_speed,
+            max_speed: self.max_speed,
+            min_transmission: self.min_transmission,
+            max_transmission: self.max_transmission,
+            max_heading_error: self.max_heading_error,
+            infeasible_commands: self.infeasible_commands,
+            fallbacks: self.fallbacks,
+            every_heading: self.every_heading,
+            peak_heading: None,
         }
     }
+}
+
+/// Under `headings: all` with one speed > 0 ([`Motions::circle`]): every slip, speed and
+/// heading metric of a linear `response` over the whole circle of headings, exactly
+/// ([`continuous`], docs/models.md, "Every heading at once"), with the infeasible listed
+/// commands ([`infeasible_over_circle`]). `None` where the commands do not stand for the circle.
+pub fn over_circle(response: &CircleResponse, motions: &Motions) -> Option<Metrics> {
+    let c = continuous::over_every_heading(response, motions)?;
+    let infeasible = infeasible_over_circle(response, motions)?;
+    Some(Metrics::over_circle(&c, infeasible, 0))
 }
 
 /// How many of the listed commands of a circle ([`Motions::circle`]) `response` cannot

@@ -10,7 +10,7 @@ use super::SlipCircle;
 use super::circle::{Trig2, axes_squared, circle_max, circle_min, norm2};
 
 /// Relative error bound of the quadratures behind the mean slip.
-pub(super) const QUAD_TOL: f64 = 1e-13;
+pub(super) const MEAN_QUAD_TOL: f64 = 1e-13;
 
 /// Largest trapezoidal node count before the near-touching (panel) quadrature takes over.
 pub(super) const TRAPEZOID_MAX: usize = 512;
@@ -89,9 +89,9 @@ pub(super) fn ellipse_mean(a: f64, b: f64) -> f64 {
 }
 
 /// Lanes of [`EllipseLanes`].
-pub(super) const LANES: usize = 8;
+pub(super) const HEADING_LANES: usize = 8;
 
-/// Up to [`LANES`] contacts whose slip has no odd harmonic, so that their square roots and
+/// Up to [`HEADING_LANES`] contacts whose slip has no odd harmonic, so that their square roots and
 /// series run side by side: independent lanes that the processor overlaps and vectorises.
 /// Each holds its ellipse ‖A u‖ (semi-axes s1 ≥ s2) in the complex form of a 2×2 map,
 /// A u ≅ α e^{iφ} + β e^{−iφ}: |α|² = ((s1 + s2)/2)², |β|² = ((s1 − s2)/2)² and s1 s2.
@@ -99,16 +99,16 @@ pub(super) struct EllipseLanes {
     pub(super) n: usize,
     /// |α| ≥ |β| (taken as each contact comes, so that its square roots overlap the next
     /// contact's work), h = |β|²/|α|² and s1 s2 = |α|² − |β|² (= |det A| for a 2×2 A).
-    alpha: [f64; LANES],
-    beta: [f64; LANES],
-    h: [f64; LANES],
-    product: [f64; LANES],
+    alpha: [f64; HEADING_LANES],
+    beta: [f64; HEADING_LANES],
+    h: [f64; HEADING_LANES],
+    product: [f64; HEADING_LANES],
 }
 
 impl EllipseLanes {
     /// Empty lanes hold a circle of radius 1 (computed alongside, not counted).
     pub(super) fn new() -> Self {
-        let (one, zero) = ([1.0; LANES], [0.0; LANES]);
+        let (one, zero) = ([1.0; HEADING_LANES], [0.0; HEADING_LANES]);
         EllipseLanes { n: 0, alpha: one, beta: zero, h: zero, product: one }
     }
 
@@ -142,7 +142,7 @@ impl EllipseLanes {
         (self.alpha[l], self.beta[l]) = (big.sqrt(), small.sqrt());
         (self.h[l], self.product[l]) = (small / big, product);
         self.n += 1;
-        self.n == LANES
+        self.n == HEADING_LANES
     }
 
     /// The largest peak s1 = |α| + |β| and the sum of the means over the contacts held;
@@ -172,7 +172,7 @@ fn flush_avx2(lanes: &mut EllipseLanes) -> (f64, f64) {
 
 #[inline(always)]
 fn flush_generic(lanes: &mut EllipseLanes) -> (f64, f64) {
-    let n = lanes.n.min(LANES);
+    let n = lanes.n.min(HEADING_LANES);
     let h = &lanes.h;
     // The largest h the series takes (a compare and a select per lane: NaN fails both tests,
     // and no h is −0, so this is `filter(h ≤ KUMMER_H).fold(0, f64::max)`).
@@ -181,7 +181,7 @@ fn flush_generic(lanes: &mut EllipseLanes) -> (f64, f64) {
     // Horner in h⁴ over quads (c_4k + c_4k+1 h) + (c_4k+2 + c_4k+3 h) h², four lanes at a
     // time held in registers: a short chain of dependent operations.
     let quads = &KUMMER.as_chunks::<4>().0[..terms / 4 + 1];
-    let mut acc = [[0.0; 4]; LANES / 4];
+    let mut acc = [[0.0; 4]; HEADING_LANES / 4];
     for (h1, acc) in h.as_chunks::<4>().0.iter().zip(&mut acc).take(n.div_ceil(4)) {
         let h2 = h1.map(|x| x * x);
         let h4 = h2.map(|x| x * x);
@@ -288,7 +288,7 @@ pub(super) fn rank_one_mean(a: &Matrix3x2<f64>, b: &Vector3<f64>) -> Option<Mean
         FRAC_2_PI * (((rho - beta) * (rho + beta)).sqrt() + beta * (beta / rho).asin())
     };
     let bound = off / value;
-    (bound <= QUAD_TOL).then_some(Mean { value: value + 0.5 * off, bound: 0.5 * bound, path: MeanPath::RankOne })
+    (bound <= MEAN_QUAD_TOL).then_some(Mean { value: value + 0.5 * off, bound: 0.5 * bound, path: MeanPath::RankOne })
 }
 
 /// (1/2π) ∫ √f for f ≥ 0 with an odd harmonic, given its minimum (value and point) and maximum.
@@ -298,7 +298,7 @@ pub(super) fn mean_sqrt(t: &Trig2, fmin: f64, umin: [f64; 2], fmax: f64) -> Mean
     let a = strip(t, fmin, umin, rho1, rho2);
     if a > 0.0 {
         let bound = (t.c0 + rho1 * a.cosh() + rho2 * (2.0 * a).cosh()).sqrt();
-        let n = ((1.0 + 2.0 * bound / (QUAD_TOL * lower)).ln() / a).ceil();
+        let n = ((1.0 + 2.0 * bound / (MEAN_QUAD_TOL * lower)).ln() / a).ceil();
         if n <= TRAPEZOID_MAX as f64 {
             let n = (n as usize).max(8).next_multiple_of(2);
             let value = trapezoid(t, n);
@@ -496,13 +496,13 @@ impl Factored {
 }
 
 /// Certified adaptive Gauss–Legendre panels over [0, 2π] from the minimiser (module docs).
-/// Half the absolute tolerance QUAD_TOL·lower·2π of the integral is shared among certified
+/// Half the absolute tolerance MEAN_QUAD_TOL·lower·2π of the integral is shared among certified
 /// panels in proportion to their length; a panel whose whole contribution is below 1/512 of
 /// it is taken by its midpoint instead (only next to points where f vanishes to rounding, a
 /// few per bisection level), and the bound reports what those actually cost.
 pub(super) fn panels(t: &Trig2, umin: [f64; 2], lower: f64) -> Mean {
     let f = Factored::new(t, umin);
-    let budget = QUAD_TOL * lower * TAU;
+    let budget = MEAN_QUAD_TOL * lower * TAU;
     let density = 0.5 * budget / TAU;
     let mut stack = [(0.0f64, 0.0f64); 96];
     stack[0] = (0.0, TAU);
@@ -597,7 +597,7 @@ mod tests {
     #[test]
     fn lanes_match_one_by_one() {
         let mut rng = StdRng::seed_from_u64(6);
-        for n in 1..=LANES {
+        for n in 1..=HEADING_LANES {
             // `generic` takes the portable path of `flush`: the same bits as the dispatched one.
             let (mut lanes, mut generic) = (EllipseLanes::new(), EllipseLanes::new());
             let (mut peak, mut sum) = (0.0f64, 0.0);
@@ -653,7 +653,7 @@ mod tests {
         for (k, (b, want)) in touching.into_iter().enumerate() {
             let m = slip_detail(&a, &Vector3::from(b)).1;
             assert!(rel(m.value, want) < 2e-13, "touching {k}: {m:?} vs {want}");
-            assert!(m.bound <= QUAD_TOL);
+            assert!(m.bound <= MEAN_QUAD_TOL);
             if k >= 2 {
                 assert!(matches!(m.path, MeanPath::Panels(_)), "{m:?}");
             }
@@ -705,7 +705,7 @@ mod tests {
             let t = Trig2::of_affine3(&a, &b);
             let fmax = circle_max(&t).value;
             let m = mean_affine(&a, &b, &t, fmax);
-            assert!(m.bound <= QUAD_TOL, "{m:?}");
+            assert!(m.bound <= MEAN_QUAD_TOL, "{m:?}");
             let e = circle_min(&t);
             let fmin = (a * Vector2::new(e.u[0], e.u[1]) + b).norm_squared();
             let lower = fmin.sqrt().max(t.c0 / fmax.sqrt());

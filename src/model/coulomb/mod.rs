@@ -7,12 +7,15 @@
 //! contacts carry c_i along −ζ_i/‖ζ_i‖, sticking ones a force inside their disc, and the net
 //! friction torque Σ q_i × F_i is zero. An answer that fails is replaced by the second-order
 //! cone program ([`cone`], clarabel), and counted. The inverse (the `exact` drive) is in
-//! [`hold`].
+//! [`hold`]. `track` follows the equilibrium along the headings of a circle of wanted
+//! motions, one warm-started certified solve per heading (what the evaluator's metrics over
+//! every heading under dry friction take their samples from).
 
 pub mod active_set;
 pub mod certificate;
 pub mod cone;
 pub mod hold;
+pub(crate) mod track;
 
 use nalgebra::Vector3;
 

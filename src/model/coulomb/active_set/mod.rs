@@ -28,7 +28,7 @@ use crate::model::{Contact, Equilibrium, Kinematics};
 use span::{Basis, Span, pinv2};
 
 /// Contacts held inline (no heap allocation in the solve); larger layouts use a `Vec`.
-const INLINE: usize = 8;
+use crate::inline::INLINE_CONTACTS as INLINE;
 /// Outer iterations (steps, adds and releases) before giving up.
 const MAX_ITER: u32 = 60;
 /// Stationarity on the free subspace, relative to Σ c_i: ‖P_F ∇‖ ≤ GRAD_TOL Σ c_i (the

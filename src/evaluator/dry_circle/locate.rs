@@ -4,7 +4,7 @@
 //! answers are not clean, and its zeros extrapolated from clean samples on either side.
 
 use super::DryCircleFailure;
-use super::track::Track;
+use crate::model::coulomb::track::Track;
 
 /// The accuracy sought for a breakpoint (rad); a bracket this narrow ends the search.
 pub const BREAK_TOL: f64 = 1e-12;
@@ -240,7 +240,7 @@ fn band(slope: f64) -> f64 {
 /// (the set before) and `right` (the set after), with the distance between the zeros
 /// extrapolated from either side (the accuracy of `at`).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Change {
+pub(crate) struct Change {
     pub at: f64,
     pub left: usize,
     pub right: usize,

@@ -1,19 +1,50 @@
 //! Following the dry-friction equilibrium along the headings: the tangent roller speeds
 //! v(φ) = cos φ · p + sin φ · q + w, one warm-started certified solve per heading, and the
-//! samples they give (the breakpoints between them are located in `locate`).
+//! samples they give: what the metrics over every heading under dry friction follow
+//! (`evaluator::dry_circle`, docs/models.md, "Every heading under dry friction").
 
 use nalgebra::Vector3;
 use smallvec::SmallVec;
 
-use super::DryCircleFailure;
-use crate::model::{Equilibrium, Kinematics, LinearResponse, WarmStart, coulomb};
+use crate::geometry::travel_velocity;
+use crate::model::{Equilibrium, Kinematics, LinearResponse, SolveFailure, WarmStart, coulomb};
+
+/// Why the metrics over a heading interval were not found (the summary then samples).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DryCircleFailure {
+    /// A speed ≤ 0, an empty or non-finite interval, or one longer than a turn.
+    #[error("no heading interval: speed {speed} m/s, span {span} rad")]
+    NoInterval {
+        /// |V| (m/s).
+        speed: f64,
+        /// The interval's length (rad).
+        span: f64,
+    },
+    /// More than 64 contacts (the sticking set is a bit mask).
+    #[error("{0} contacts: the continuous dry summary takes at most 64")]
+    TooManyContacts(usize),
+    /// The forward solve failed at a heading.
+    #[error("heading {heading} rad: {failure}")]
+    Solve {
+        /// φ (rad).
+        heading: f64,
+        /// What the solver said.
+        failure: SolveFailure,
+    },
+    /// The sticking set kept changing near a heading (more changes than the method follows).
+    #[error("the sticking set keeps changing near heading {heading} rad")]
+    Chattering {
+        /// φ (rad).
+        heading: f64,
+    },
+}
 
 /// One solved heading: φ (rad), the sticking set as a bit mask, whether the answer is clean
 /// (certified by the active-set solver, not the cone program's, whose sets follow the looser
 /// STICK_TOL rule), the travel speed ‖V‖, the heading error ∠(V, u) (rad, π where V = 0) and
 /// Σ_j s_j, Σ_j s_j² over the driven contacts.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Sample {
+pub(crate) struct Sample {
     pub phi: f64,
     pub set: u64,
     pub clean: bool,
@@ -24,7 +55,7 @@ pub(super) struct Sample {
 }
 
 /// The equilibrium along the headings of one speed and spin, and every heading solved so far.
-pub(super) struct Track<'a> {
+pub(crate) struct Track<'a> {
     kin: &'a Kinematics,
     /// v(φ) = cos φ · p + sin φ · q + w (m/s, one per contact).
     p: Vec<f64>,
@@ -42,9 +73,9 @@ pub(super) struct Track<'a> {
     /// The slip speed s_c of every contact, one per contact and sample.
     pub slips: Vec<f64>,
     /// s_c / |V| (the slip in units of the commanded speed), the same way.
-    pub(super) states: Vec<f64>,
+    pub(crate) states: Vec<f64>,
     /// |F_c| / c_c (0 without friction), the same way.
-    pub(super) forces: Vec<f64>,
+    pub(crate) forces: Vec<f64>,
     pub solves: usize,
 }
 
@@ -153,8 +184,8 @@ impl<'a> Track<'a> {
 
     /// Travel speed ‖V‖ and heading error ∠(V, u) of ω at heading φ (V = r (ω_y, −ω_x)).
     pub fn travel(&self, phi: f64, omega: &Vector3<f64>) -> (f64, f64) {
-        let r = self.kin.radius();
-        let (vx, vy) = (r * omega.y, -r * omega.x);
+        let v = travel_velocity(self.kin.radius(), omega);
+        let (vx, vy) = (v.x, v.y);
         let (s, c) = phi.sin_cos();
         let speed = vx.hypot(vy);
         let heading = if speed > 0.0 { (vx * s - vy * c).abs().atan2(vx * c + vy * s) } else { std::f64::consts::PI };
@@ -186,7 +217,7 @@ impl<'a> Track<'a> {
     }
 
     /// Keeps the last solve (at φ, with equilibrium `e`) as a sample; returns its index.
-    pub(super) fn keep(&mut self, phi: f64, e: &Equilibrium) -> usize {
+    pub(crate) fn keep(&mut self, phi: f64, e: &Equilibrium) -> usize {
         let scale = self.unit;
         for (i, c) in self.kin.contacts().iter().enumerate() {
             let s = self.slip(e, i);

@@ -5,7 +5,7 @@
 use super::DryCircleFailure;
 use super::locate::Change;
 use super::quadrature::{abscissae, rules};
-use super::track::Track;
+use crate::model::coulomb::track::Track;
 
 /// Grid cells per full turn (scaled down for a shorter interval, at least `MIN_CELLS` = 8).
 pub const CELLS_PER_TURN: usize = 48;
@@ -14,10 +14,10 @@ const MIN_CELLS: usize = 8;
 /// Relative tolerance of the quadrature: |K15 − G7| summed over the panels of the interval is
 /// at most this times the integral's size (from the grid). It bounds the error of the Gauss
 /// rule; the Kronrod value kept is far more accurate.
-pub const QUAD_TOL: f64 = 1e-10;
+pub const DRY_QUAD_TOL: f64 = 1e-10;
 /// The integrals need be no more accurate than the solver's noise: this fraction of |V| (of
-/// |V|² for the squares) per contact, times the interval's length, over QUAD_TOL.
-pub const NOISE: f64 = 1e-12 / QUAD_TOL;
+/// |V|² for the squares) per contact, times the interval's length, over DRY_QUAD_TOL.
+pub const NOISE: f64 = 1e-12 / DRY_QUAD_TOL;
 /// Panels narrower than this fraction of the interval are accepted whatever their estimate.
 const MIN_PANEL: f64 = 1e-9;
 /// Panels with an answer from the cone program are not refined below this width (rad).
@@ -130,11 +130,11 @@ pub(super) struct Tolerance {
 
 impl Tolerance {
     pub fn new(span: f64, scale: (f64, f64)) -> Self {
-        Tolerance { tol: (QUAD_TOL * scale.0 / span, QUAD_TOL * scale.1 / span), min_panel: MIN_PANEL * span }
+        Tolerance { tol: (DRY_QUAD_TOL * scale.0 / span, DRY_QUAD_TOL * scale.1 / span), min_panel: MIN_PANEL * span }
     }
 }
 
-/// The integrals over every piece, to [`QUAD_TOL`] of the integrals' size; a quadrature node
+/// The integrals over every piece, to [`DRY_QUAD_TOL`] of the integrals' size; a quadrature node
 /// whose sticking set is not its piece's reveals a change the grid missed: it is located, the
 /// piece cut there ([`split`]) and the parts integrated anew. Returns the final pieces in
 /// order, each with its integrals.

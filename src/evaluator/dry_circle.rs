@@ -37,7 +37,7 @@
 //!    [`BREAK_TOL`] = 1e-12 rad, all within 1e-10). About 13 solves per breakpoint.
 //! 3. **Mean and RMS.** On each piece, ∫ Σ_j s_j dφ and ∫ Σ_j s_j² dφ (s_j = ‖Π_j ζ_j‖ over the
 //!    driven contacts) by adaptive 15-point Gauss–Kronrod panels, bisected until
-//!    |K15 − G7| ≤ [`QUAD_TOL`] = 1e-10 of the integral (from the grid) in proportion to the
+//!    |K15 − G7| ≤ [`DRY_QUAD_TOL`] = 1e-10 of the integral (from the grid) in proportion to the
 //!    panel's width; the sum of the |K15 − G7| is reported ([`DryArc::mean_error`],
 //!    [`DryArc::mean_square_error`]). |K15 − G7| is the error of the 7-point Gauss rule; for
 //!    an integrand analytic on the piece the K15 value kept is far more accurate (degree 22
@@ -82,50 +82,20 @@ pub mod peak;
 mod pieces;
 mod probe;
 mod quadrature;
-mod track;
 
 use crate::commands::Motions;
 use crate::metrics::continuous::{ContinuousSummary, SpinCombination};
-use crate::model::{DrivePolicy, Kinematics, LinearResponse, SolveFailure};
-use extrema::Objective;
+pub use crate::model::coulomb::track::DryCircleFailure;
+use crate::model::coulomb::track::Track;
+use crate::model::{DrivePolicy, Kinematics, LinearResponse};
+use extrema::Quantity;
 pub use locate::BREAK_TOL;
-pub use pieces::{CELLS_PER_TURN, QUAD_TOL};
+pub use pieces::{CELLS_PER_TURN, DRY_QUAD_TOL};
 use pieces::{Integral, Piece};
 pub use probe::{Probe, probe};
-use track::Track;
 
 /// Most pieces hidden between samples that are searched for and cut out.
 const MAX_HIDDEN: usize = 32;
-
-/// Why the metrics over a heading interval were not found (the summary then samples).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum DryCircleFailure {
-    /// A speed ≤ 0, an empty or non-finite interval, or one longer than a turn.
-    #[error("no heading interval: speed {speed} m/s, span {span} rad")]
-    NoInterval {
-        /// |V| (m/s).
-        speed: f64,
-        /// The interval's length (rad).
-        span: f64,
-    },
-    /// More than 64 contacts (the sticking set is a bit mask).
-    #[error("{0} contacts: the continuous dry summary takes at most 64")]
-    TooManyContacts(usize),
-    /// The forward solve failed at a heading.
-    #[error("heading {heading} rad: {failure}")]
-    Solve {
-        /// φ (rad).
-        heading: f64,
-        /// What the solver said.
-        failure: SolveFailure,
-    },
-    /// The sticking set kept changing near a heading (more changes than the method follows).
-    #[error("the sticking set keeps changing near heading {heading} rad")]
-    Chattering {
-        /// φ (rad).
-        heading: f64,
-    },
-}
 
 /// A heading where the sticking set changes.
 #[derive(Debug, Clone, PartialEq)]
@@ -190,10 +160,10 @@ pub fn over_arc(
     let integral = integral.unwrap_or_default();
     let m = track.driven.len();
     let (peak, peak_heading) = peak_slip(&mut track, &pieces, &order, speed, from)?;
-    let max_speed = extrema::maximum(&mut track, &pieces, &order, &[Objective::Speed], speed)?.0;
+    let max_speed = extrema::maximum(&mut track, &pieces, &order, &[Quantity::Speed], speed)?.0;
     let min_speed = least_speed(&mut track, &pieces, &order, speed)?;
     let pi = std::f64::consts::PI;
-    let heading = extrema::maximum(&mut track, &pieces, &order, &[Objective::Heading], pi)?.0;
+    let heading = extrema::maximum(&mut track, &pieces, &order, &[Quantity::Heading], pi)?.0;
     let per = 1.0 / (m.max(1) as f64 * span);
     let (mean, mean_sq) = (integral.sum * per, (integral.sum_sq * per).max(0.0));
     let slips = [peak, mean, mean_sq.sqrt()];
@@ -232,14 +202,14 @@ fn peak_slip(
     speed: f64,
     from: f64,
 ) -> Result<(f64, f64), DryCircleFailure> {
-    let slips: Vec<Objective> = track.driven.iter().map(|&k| Objective::Slip(k)).collect();
+    let slips: Vec<Quantity> = track.driven.iter().map(|&k| Quantity::Slip(k)).collect();
     if slips.is_empty() { Ok((0.0, from)) } else { extrema::maximum(track, pieces, order, &slips, speed) }
 }
 
 /// The least travel speed over the pieces: minus the maximum of −‖V‖ (a speed that vanishes
 /// at a kink extrapolates to just below 0 there, and counts as 0).
 fn least_speed(track: &mut Track, pieces: &[Piece], order: &[Vec<usize>], speed: f64) -> Result<f64, DryCircleFailure> {
-    Ok((-extrema::maximum(track, pieces, order, &[Objective::Slowness], speed)?.0).max(0.0))
+    Ok((-extrema::maximum(track, pieces, order, &[Quantity::Slowness], speed)?.0).max(0.0))
 }
 
 /// Whether [`follow`] integrates Σ_j s_j and Σ_j s_j² over its pieces.

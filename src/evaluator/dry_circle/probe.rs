@@ -4,8 +4,8 @@
 //! every heading, and the least travel speed seen at least the least speed over every heading
 //! (both to the solver's noise, about 1e-12 of |V|).
 
-use super::track::Track;
 use crate::commands::Motions;
+use crate::model::coulomb::track::Track;
 use crate::model::{DrivePolicy, Kinematics, LinearResponse};
 
 /// What the headings probed so far show, over every spin of the circle.

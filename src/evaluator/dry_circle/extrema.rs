@@ -5,7 +5,7 @@
 
 use super::DryCircleFailure;
 use super::pieces::Piece;
-use super::track::Track;
+use crate::model::coulomb::track::Track;
 
 /// Brent's method stops when the maximiser is known to this (rad): the value then errs by
 /// about f″ · 1e-18, below rounding.
@@ -24,7 +24,7 @@ const GOLDEN: f64 = 0.381_966_011_250_105_1;
 
 /// A function of the equilibrium whose maximum is sought.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Objective {
+pub(super) enum Quantity {
     /// The slip speed of contact k (a driven one).
     Slip(usize),
     /// The travel speed ‖V‖.
@@ -37,16 +37,16 @@ pub(super) enum Objective {
     Grip(usize),
 }
 
-impl Objective {
+impl Quantity {
     /// The value at kept sample `i`.
     fn sampled(self, track: &Track, i: usize) -> f64 {
         let s = &track.samples[i];
         match self {
-            Objective::Slip(k) => track.slips[i * track.contacts() + k],
-            Objective::Speed => s.speed,
-            Objective::Slowness => -s.speed,
-            Objective::Heading => s.heading,
-            Objective::Grip(k) => -track.slips[i * track.contacts() + k],
+            Quantity::Slip(k) => track.slips[i * track.contacts() + k],
+            Quantity::Speed => s.speed,
+            Quantity::Slowness => -s.speed,
+            Quantity::Heading => s.heading,
+            Quantity::Grip(k) => -track.slips[i * track.contacts() + k],
         }
     }
 
@@ -54,11 +54,11 @@ impl Objective {
     fn at(self, track: &mut Track, phi: f64, set: u64) -> Result<f64, DryCircleFailure> {
         let e = track.solve(phi, Some(set))?;
         Ok(match self {
-            Objective::Slip(k) => track.slip(&e, k),
-            Objective::Speed => track.travel(phi, &e.omega).0,
-            Objective::Slowness => -track.travel(phi, &e.omega).0,
-            Objective::Heading => track.travel(phi, &e.omega).1,
-            Objective::Grip(k) => -track.slip(&e, k),
+            Quantity::Slip(k) => track.slip(&e, k),
+            Quantity::Speed => track.travel(phi, &e.omega).0,
+            Quantity::Slowness => -track.travel(phi, &e.omega).0,
+            Quantity::Heading => track.travel(phi, &e.omega).1,
+            Quantity::Grip(k) => -track.slip(&e, k),
         })
     }
 }
@@ -68,7 +68,7 @@ impl Objective {
 /// above the sample) and the gain of a kink ([`kink_gain`]).
 #[derive(Debug, Clone, Copy)]
 struct Candidate {
-    objective: Objective,
+    objective: Quantity,
     set: u64,
     lo: (f64, f64),
     x: f64,
@@ -124,7 +124,7 @@ pub(super) fn maximum(
     track: &mut Track,
     pieces: &[Piece],
     order: &[Vec<usize>],
-    objectives: &[Objective],
+    objectives: &[Quantity],
     scale: f64,
 ) -> Result<(f64, f64), DryCircleFailure> {
     let mut best = (f64::NEG_INFINITY, f64::NAN);
@@ -132,7 +132,7 @@ pub(super) fn maximum(
     // lie just outside it; the cone program's answers, within the band of a breakpoint, are
     // good to about 1e-8 only, and the pieces' ends are extrapolated to the breakpoint).
     let (from, to) = (pieces.first().map_or(0.0, |p| p.a), pieces.last().map_or(0.0, |p| p.b));
-    let inside = |s: &super::track::Sample| s.clean && (from..=to).contains(&s.phi);
+    let inside = |s: &crate::model::coulomb::track::Sample| s.clean && (from..=to).contains(&s.phi);
     for &o in objectives {
         for i in (0..track.samples.len()).filter(|&i| inside(&track.samples[i])) {
             raise(&mut best, o.sampled(track, i), track.samples[i].phi);
@@ -174,7 +174,7 @@ fn raise(best: &mut (f64, f64), value: f64, at: f64) {
 /// end cell is a candidate, one beyond the end leaves the end sample as the maximum there.
 /// Inside, a sample above both neighbours is a candidate where its parabola or the kink
 /// through the samples two either side ([`kink_gain`]) predicts a gain.
-fn local_maxima(track: &Track, set: u64, kept: &[usize], o: Objective, out: &mut Vec<Candidate>) {
+fn local_maxima(track: &Track, set: u64, kept: &[usize], o: Quantity, out: &mut Vec<Candidate>) {
     let n = kept.len();
     if n < 3 {
         return;
@@ -207,7 +207,7 @@ fn local_maxima(track: &Track, set: u64, kept: &[usize], o: Objective, out: &mut
 /// piece at a breakpoint lie a few band widths from the nearest clean sample; the functions
 /// are smooth up to the ends, and the error of the extrapolation is about |f‴| d³ for
 /// samples within d of the end).
-fn end_values(track: &Track, piece: &Piece, kept: &[usize], o: Objective) -> (f64, f64) {
+fn end_values(track: &Track, piece: &Piece, kept: &[usize], o: Quantity) -> (f64, f64) {
     let n = kept.len();
     if n < 3 {
         return (f64::NEG_INFINITY, f64::NAN);
@@ -364,7 +364,7 @@ pub(super) fn hidden(
     for (p, (piece, kept)) in pieces.iter().zip(order).enumerate() {
         let mut candidates = Vec::new();
         for &k in frictional.iter().filter(|&&k| piece.set >> k & 1 == 0) {
-            local_maxima(track, piece.set, kept, Objective::Grip(k), &mut candidates);
+            local_maxima(track, piece.set, kept, Quantity::Grip(k), &mut candidates);
         }
         // Only the parabola's candidates: a kink's gain would send most slips' minima to
         // Brent's method (measured: more solves, and no piece found that the parabola misses).
