@@ -12,30 +12,35 @@
 //! 4. [`model`]: the slip laws, one file each (forward and inverse), behind one trait; the
 //!    layout matrix K and the linear fast path of least squares.
 //! 5. [`noslip`]: the no-slip input space of a layout.
-//! 6. [`metrics`]: summaries, metrics over every heading at once.
-//! 7. [`simulation`]: a command set run on a layout under a model, with its summary.
-//! 8. [`tolerance`]: mounting tolerances and friction spread: the tolerance box, seeded
+//! 6. [`metrics`]: statistics of responses handed to it (sums, the column-wise lanes,
+//!    metrics over every heading at once) and the summary they make; it solves nothing.
+//! 7. [`evaluator`]: how a layout is scored under a command set, chosen once from the slip
+//!    law, the drive, the commands and the symmetry: the path (linear over every heading or
+//!    column-wise, dry friction followed around the circle, command by command), the one
+//!    construction of the summary, and the in-place variant of the design loop.
+//! 8. [`simulation`]: a command set run on a layout under a model, stored, with its summary.
+//! 9. [`tolerance`]: mounting tolerances and friction spread: the tolerance box, seeded
 //!    deviation samples, statistics, the worst case and the sensitivities of a layout.
-//! 9. [`design`]: parameter space, constraints, objective and the argmin search; robust
-//!    design over a tolerance box.
-//! 10. [`landscape`]: a design's objective and feasibility over a grid of two free
+//! 10. [`design`]: parameter space, constraints, objective and the argmin search; robust
+//!     design over a tolerance box.
+//! 11. [`landscape`]: a design's objective and feasibility over a grid of two free
 //!     parameters, or along one.
-//! 11. [`problem`]: YAML text (a problem file, or an optimisation result in JSON) → a
+//! 12. [`problem`]: YAML text (a problem file, or an optimisation result in JSON) → a
 //!     validated problem (layouts or a design), located errors and warnings.
-//! 12. [`compare`], [`paper`]: candidate rankings and the paper's simulation.
-//! 13. [`report`]: JSON, CSV, text, report pages, SVG figures, layouts written back as problem
+//! 13. [`compare`], [`paper`]: candidate rankings and the paper's simulation.
+//! 14. [`report`]: JSON, CSV, text, report pages, SVG figures, layouts written back as problem
 //!     files.
-//! 14. [`export`]: MuJoCo MJCF (its XML escaping is the report's SVG one).
-//! 15. [`usecase`]: what a command does, from a validated problem to its result and document
+//! 15. [`export`]: MuJoCo MJCF (its XML escaping is the report's SVG one).
+//! 16. [`usecase`]: what a command does, from a validated problem to its result and document
 //!     (optimize and its sweep), the same for the command line and the Python package.
 //!
 //! docs/architecture.md describes each floor: what it owns, what it may import, which
 //! invariants hold there.
 //!
-//! Data flows the other way: a problem file becomes layouts and commands, the model solves
-//! each command, the metrics sum the outcomes, and the reports write them. The library never
-//! prints, reads files or looks at a terminal; the command line (`src/main.rs`, `src/cli/`)
-//! does that on top.
+//! Data flows the other way: a problem file becomes layouts and commands, the evaluator has
+//! the model solve each command (or follow it over every heading), the metrics sum the
+//! outcomes, and the reports write them. The library never prints, reads files or looks at a
+//! terminal; the command line (`src/main.rs`, `src/cli/`) does that on top.
 //!
 //! ```
 //! use spheredrive::{CommandSet, Kinematics, Layout, Model, Roller, Simulation};
@@ -63,6 +68,8 @@ pub mod model;
 pub mod noslip;
 
 pub mod metrics;
+
+pub mod evaluator;
 
 pub mod simulation;
 

@@ -9,6 +9,7 @@ use nalgebra::{Matrix3, Vector3};
 use super::{SlipStats, SlipSums, TravelSums};
 use crate::commands::{MotionBatch, Motions};
 use crate::model::LinearResponse;
+use crate::model::least_squares::speed_ratio;
 
 /// Metric sums of a linear response over wanted motions without storing anything (the
 /// optimiser's path where the commands do not stand for the whole circle).
@@ -24,7 +25,8 @@ pub fn linear_stats(response: &LinearResponse, motions: &Motions) -> SlipStats {
         ratio.merge(&ra);
     }
     let travel = travel_sums(&(response.omega_map() * scale), r, batch);
-    SlipStats { slip, ratio, travel, infeasible: infeasible(response, motions), fallbacks: 0, speed_ratio: None }
+    let speed_ratio = speed_ratio::of_rows(response.speed_rows(), r, motions);
+    SlipStats { slip, ratio, travel, infeasible: infeasible(response, motions), fallbacks: 0, speed_ratio }
 }
 
 /// Number of wanted motions the layout cannot produce under `exact`.
