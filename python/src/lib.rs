@@ -9,6 +9,7 @@
 
 use std::borrow::Cow;
 use std::path::PathBuf;
+use std::time::Instant;
 
 use nalgebra::Vector3;
 use numpy::ndarray::{Array1, Array2, Array3};
