@@ -49,7 +49,7 @@ pub enum Phase {
     NoFreeParameter,
     /// The particle swarm ran all its generations.
     Swarm,
-    /// The Nelder-Mead polish ([`polish`]).
+    /// The Nelder-Mead polish (`polish`).
     Polish(PolishStatus),
     /// [`snap`]: `moved` of `of` candidates moved to round values.
     Snap { moved: usize, of: usize },

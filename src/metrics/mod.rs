@@ -1,6 +1,6 @@
 //! Metrics over a command set (docs/models.md, "Metrics"): peak, mean and RMS slip, slip
 //! ratio, achieved speed and transmission, heading error, and the structural numbers of K.
-//! [`SlipStats`] accumulates them command by command; [`lanes`] sums a linear response
+//! [`SlipStats`] accumulates them command by command; `lanes` sums a linear response
 //! column-wise; [`continuous`] takes them over every heading at once, and [`dry_circle`] does
 //! so under dry friction.
 
@@ -284,7 +284,7 @@ impl Summary {
     /// heading metric over the whole circle of headings, exactly ([`continuous`],
     /// docs/models.md, "Every heading at once"), `exact: true`. `infeasible_commands` still
     /// counts the listed commands: none when ‖(M − I) P‖_F ‖ω_d‖ ≤ tol · |V|/r bounds every
-    /// miss, else command by command ([`lanes::infeasible`]). `None` where the commands do not
+    /// miss, else command by command (`lanes::infeasible`). `None` where the commands do not
     /// stand for the circle.
     pub fn every_heading(kin: &Kinematics, response: &CircleResponse, motions: &Motions) -> Option<Self> {
         let c = continuous::over_every_heading(response, motions)?;
@@ -342,7 +342,7 @@ impl Summary {
 
 /// How many of the listed commands of a circle ([`Motions::circle`]) `response` cannot
 /// produce: none when ‖(M − I) P‖_F ‖ω_d‖ ≤ tol · |V|/r bounds every miss, else command by
-/// command ([`lanes::infeasible`]); 0 under `tangent`. `None` where the commands are not a circle.
+/// command (`lanes::infeasible`); 0 under `tangent`. `None` where the commands are not a circle.
 pub fn infeasible_over_circle(response: &CircleResponse, motions: &Motions) -> Option<usize> {
     let (speed, spins) = motions.circle()?;
     let Some(miss) = response.miss_map() else { return Some(0) };

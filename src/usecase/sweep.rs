@@ -170,7 +170,7 @@ pub struct Swept {
     pub template: Design,
     /// The design at each value.
     pub designs: Vec<Design>,
-    /// The search at each value, after the neighbours' starts ([`from_neighbours`]).
+    /// The search at each value, after the neighbours' starts (`from_neighbours`).
     pub results: Vec<DesignResult>,
     /// [`Sweep::warnings`], then what each point's best layout should warn of.
     pub warnings: Vec<String>,
@@ -218,7 +218,7 @@ impl Swept {
 }
 
 /// Runs `sweep` over `design` at `seed` (or the design's own): one search per value, then
-/// each point started from its neighbours' optima ([`from_neighbours`]); `progress` is called
+/// each point started from its neighbours' optima (`from_neighbours`); `progress` is called
 /// now and then with the evaluation count of the search running.
 pub fn sweep(
     design: &Design,

@@ -71,7 +71,7 @@ impl Kinematics {
 
     /// Makes this [`Kinematics::of_rollers`]`(radius, rollers)` in place, reusing its storage
     /// (the design loop keeps one per thread): no heap allocation once it has held as many
-    /// contacts, for up to [`crate::inline::INLINE_CONTACTS`] contacts (beyond, the SVD's
+    /// contacts, for up to `INLINE_CONTACTS` (8) contacts (beyond, the SVD's
     /// stack of rows goes to the heap).
     pub fn rebuild(&mut self, radius: f64, rollers: &[Roller]) {
         let r = radius;
