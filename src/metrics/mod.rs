@@ -1,6 +1,6 @@
 //! Metrics over a command set (docs/models.md, "Metrics"): peak, mean and RMS slip, slip
 //! ratio, achieved speed and transmission, heading error, and the structural numbers of K.
-//! [`SlipStats`] accumulates them command by command; [`lanes`] sums a linear response
+//! [`SlipStats`] accumulates them command by command; `lanes` sums a linear response
 //! column-wise; [`continuous`] takes them over every heading at once. Each computes the
 //! statistics of responses handed to it and solves nothing: which responses a layout gives,
 //! and which of these statistics a command set calls for, the evaluator decides
@@ -8,7 +8,7 @@
 //! [`Structure`] the numbers of K alone, and [`Summary`] both.
 
 pub mod continuous;
-pub mod lanes;
+pub(crate) mod lanes;
 
 use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
