@@ -41,7 +41,7 @@ fn allocations() -> usize {
 }
 
 /// Free templates of 3 and 8 contacts of every kind, exact and tangent drive, fixed spin,
-/// a spin list and free spin, every heading and sampled headings, with holding and
+/// a spin list and free spin (tangent), every heading and sampled headings, with holding and
 /// separation constraints.
 #[test]
 fn the_design_cost_allocates_nothing_after_the_first_call() {
@@ -54,7 +54,9 @@ fn the_design_cost_allocates_nothing_after_the_first_call() {
         (8, "exact", "0", "all"),
         (3, "tangent", "2", "all"),
         (8, "exact", "[-4, 0, 4]", "all"),
-        (3, "exact", "free", "all"),
+        // Free spin under `exact` is chosen per command (the least peak slip, not linear in the
+        // command), so that design goes through the evaluation: free spin here under `tangent`.
+        (3, "tangent", "free", "all"),
         (3, "exact", "1", "{count: 72}"),
         (8, "tangent", "0", "{from: 0, to: 180, count: 30}"),
     ] {
