@@ -13,6 +13,7 @@ pub mod active_set;
 pub mod certificate;
 pub mod cone;
 pub mod hold;
+pub mod inverse;
 
 use nalgebra::Vector3;
 
@@ -35,11 +36,11 @@ impl SlipLaw for Coulomb {
     }
 
     fn hold(&self, kin: &Kinematics, omega_d: &Vector3<f64>) -> Result<Hold, Infeasibility> {
-        hold::hold(kin, omega_d)
+        inverse::hold(kin, omega_d)
     }
 
     fn hold_free_spin(&self, kin: &Kinematics, omega_d: &Vector3<f64>) -> Option<Result<(f64, Hold), Infeasibility>> {
-        Some(hold::hold_free_spin(kin, omega_d))
+        Some(inverse::hold_free_spin(kin, omega_d))
     }
 }
 
