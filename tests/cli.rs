@@ -563,7 +563,8 @@ fn simulate_json_says_when_the_summary_is_over_every_heading() {
     let cases = [
         ("lsq-all.yaml", lsq, all, true),
         ("lsq-tangent.yaml", "{slip: least-squares, drive: tangent}", all, true),
-        ("lsq-free.yaml", lsq, "{speed: 1.0, spin: free, headings: all}", true),
+        // Free spin under `exact` is chosen per command (least peak slip): over the listed commands.
+        ("lsq-free.yaml", lsq, "{speed: 1.0, spin: free, headings: all}", false),
         ("creep-all.yaml", "{slip: creep, creep_speed: 0.05}", all, false),
         ("lsq-sampled.yaml", lsq, "{speed: 1.0, spin: 0.5, headings: {from: 0, to: 360, count: 360}}", false),
     ];

@@ -314,7 +314,12 @@ fn configs(rng: &mut StdRng) -> Vec<Config> {
         for (spin, free_spin) in
             [(0.0, false), (rng.random_range(0.5..6.0) * [-1.0, 1.0][rng.random_range(0..2)], false), (0.0, true)]
         {
-            out.push(Config { drive, speed: rng.random_range(0.2..2.0), spin, free_spin });
+            let speed = rng.random_range(0.2..2.0);
+            // Free spin under `exact` is chosen per command (least peak slip, tests/free_spin.rs),
+            // so its summary is over the listed commands, not over every heading.
+            if !(drive == DrivePolicy::Exact && free_spin) {
+                out.push(Config { drive, speed, spin, free_spin });
+            }
         }
     }
     out

@@ -143,6 +143,8 @@ proptest! {
     fn exact_peak_over_all_headings_matches_a_dense_sweep(
         rollers in prop::collection::vec(roller(), 2..6), speed in 0.2f64..3.0, free in proptest::bool::ANY, exact in proptest::bool::ANY,
     ) {
+        // Free spin under `exact` is chosen per command: its summary is over the listed commands.
+        prop_assume!(!(exact && free));
         let layout = Layout::new(0.1, rollers);
         let kin = Kinematics::new(&layout);
         let model = Model { drive: if exact { DrivePolicy::Exact } else { DrivePolicy::Tangent }, ..EXACT };

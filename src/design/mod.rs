@@ -106,8 +106,10 @@ pub struct Constraints {
     pub max_condition: Option<f64>,
 }
 
-/// `constraints.max_roller_speed_ratio` when the file gives none, and the ratio above which
-/// a summary warns: no roller faster than 3 times the ball's commanded surface speed.
+/// The roller speed ratio above which a summary warns: a roller faster than 3 times the
+/// ball's commanded surface speed. Not a default constraint: near a rank-2 optimum (the paper
+/// holder's tilt 0) the exact drive's speeds jump (D⁺ against D⁻¹), so a limit of 3 leaves the
+/// optimum an isolated feasible point that a search misses (docs/models.md).
 pub const DEFAULT_MAX_ROLLER_SPEED_RATIO: f64 = 3.0;
 
 /// The violation of `max_condition` by a K of rank < 3 (whose condition is infinite).

@@ -6,8 +6,7 @@ use super::schema::{AngleSpec, ConstraintsSpec, DesignSpec, RollerSpec, SolverSp
 use super::tolerances::{self, Bound};
 use super::{MAX_CONTACTS, ProblemError, keyword, kind, located, located_at, same_point, symmetric_coincident, weight};
 use crate::design::{
-    Angle, Constraints, DEFAULT_MAX_ROLLER_SPEED_RATIO, ITERATIONS, Objective, POPULATION, RESTARTS, Robust,
-    RollerTemplate, SolverSettings, Template,
+    Angle, Constraints, ITERATIONS, Objective, POPULATION, RESTARTS, Robust, RollerTemplate, SolverSettings, Template,
 };
 use crate::tolerance::Quantity;
 
@@ -259,9 +258,7 @@ pub(super) fn symmetric(
 }
 
 fn constraints(spec: Option<&ConstraintsSpec>) -> Result<Constraints, ProblemError> {
-    let defaulted =
-        Constraints { max_roller_speed_ratio: Some(DEFAULT_MAX_ROLLER_SPEED_RATIO), ..Constraints::default() };
-    let Some(c) = spec else { return Ok(defaulted) };
+    let Some(c) = spec else { return Ok(Constraints::default()) };
     let holding = match &c.holding {
         None => None,
         Some(h) => match angle(h, "design.constraints.holding", true, true)? {
@@ -289,7 +286,7 @@ fn constraints(spec: Option<&ConstraintsSpec>) -> Result<Constraints, ProblemErr
             "design.constraints.max_roller_speed_ratio",
             1e9,
         )? {
-            None => defaulted.max_roller_speed_ratio,
+            None => None,
             Some(r) => (r > 0.0).then_some(r),
         },
         max_condition: match &c.max_condition {
