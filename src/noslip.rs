@@ -6,11 +6,10 @@
 //! So the space is {(−r H W α, u)}: W spans the ω orthogonal to all roller e_i, H stacks the
 //! driven axes η_iᵀ, and u is free on the passive supports, whose speed acts on nothing.
 
-use faer::Mat;
 use nalgebra::Vector3;
 
 use crate::geometry::degrees_in_circle;
-use crate::linalg::{common_orthogonal, rank, rank_cutoff, singular_values};
+use crate::linalg::{Svd, common_orthogonal, rank, singular_values};
 use crate::model::Kinematics;
 
 /// M = H W as rows m_j = (⟨η_j, w_a⟩)_a over the driven contacts j, and the driven indices.
@@ -43,25 +42,20 @@ fn supports(kin: &Kinematics) -> usize {
 }
 
 /// An orthonormal basis of the no-slip input space, one roller-speed vector (length N) each.
-/// The range of H W comes from a thin SVD (faer), then one unit vector per support.
+/// The range of H W comes from its thin SVD ([`Svd`]), then one unit vector per support.
 pub fn no_slip_basis(kin: &Kinematics) -> Vec<Vec<f64>> {
     let n = kin.len();
     let (indices, rows, k) = driven_rows(kin);
     let mut basis = Vec::new();
     if k > 0 && !rows.is_empty() {
-        let m = Mat::<f64>::from_fn(rows.len(), k, |j, a| rows[j][a]);
-        if let Ok(svd) = m.thin_svd() {
-            let s = svd.S().column_vector();
-            let cut = rank_cutoff(rows.len(), s[0]);
-            for a in 0..s.nrows() {
-                if s[0] > 0.0 && s[a] > cut {
-                    let mut v = vec![0.0; n];
-                    for (j, &i) in indices.iter().enumerate() {
-                        v[i] = svd.U()[(j, a)];
-                    }
-                    basis.push(v);
-                }
+        // The columns of M beyond k are zero: the first `rank` columns of U span its range.
+        let svd = Svd::of_rows(&rows);
+        for a in 0..svd.rank {
+            let mut v = vec![0.0; n];
+            for (j, &i) in indices.iter().enumerate() {
+                v[i] = svd.u[j][a];
             }
+            basis.push(v);
         }
     }
     for (i, c) in kin.contacts().iter().enumerate() {
@@ -157,6 +151,59 @@ mod tests {
             slip_free(&Kinematics::new(&raised)),
             SlipFree { rotations: vec![], all_headings: false, headings: vec![] }
         );
+    }
+
+    /// The basis against faer's bidiagonal SVD of M = H W on random layouts of 2-8 contacts
+    /// (some equatorial with ψ = 0, where the space is not {0}): orthonormal, and the same
+    /// projector onto the range of M to 1e-12.
+    #[test]
+    fn the_basis_spans_the_range_of_faers_svd() {
+        use faer::Mat;
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+        let mut nonempty = 0;
+        for case in 0..400 {
+            let n = rng.random_range(2..=8);
+            let flat = case % 2 == 0;
+            let rollers = (0..n)
+                .map(|_| {
+                    let (el, tilt) =
+                        if flat { (0.0, 0.0) } else { (rng.random_range(-1.0..1.0), rng.random_range(-3.0..3.0)) };
+                    Roller::new(rng.random_range(0.0..6.3), el, tilt)
+                })
+                .collect();
+            let kin = Kinematics::new(&Layout::new(0.1, rollers));
+            let basis = no_slip_basis(&kin);
+            let (indices, rows, k) = driven_rows(&kin);
+            let mut want = vec![vec![0.0; n]; n];
+            if k > 0 {
+                let m = Mat::<f64>::from_fn(rows.len(), k, |j, a| rows[j][a]);
+                let svd = m.thin_svd().unwrap();
+                let s = svd.S().column_vector();
+                for a in (0..s.nrows()).filter(|&a| s[a] > crate::linalg::rank_cutoff(rows.len(), s[0]) && s[0] > 0.0) {
+                    for (p, &i) in indices.iter().enumerate() {
+                        for (q, &j) in indices.iter().enumerate() {
+                            want[i][j] += svd.U()[(p, a)] * svd.U()[(q, a)];
+                        }
+                    }
+                }
+            }
+            assert_eq!(basis.len(), no_slip_dimension(&kin), "case {case}");
+            nonempty += usize::from(!basis.is_empty());
+            for (a, u) in basis.iter().enumerate() {
+                for (b, w) in basis.iter().enumerate() {
+                    let dot: f64 = u.iter().zip(w).map(|(x, y)| x * y).sum();
+                    assert!((dot - f64::from(u8::from(a == b))).abs() < 1e-12, "case {case}: {basis:?}");
+                }
+            }
+            for i in 0..n {
+                for j in 0..n {
+                    let got: f64 = basis.iter().map(|u| u[i] * u[j]).sum();
+                    assert!((got - want[i][j]).abs() < 1e-12, "case {case}: {basis:?} vs {want:?}");
+                }
+            }
+        }
+        assert!(nonempty >= 150, "{nonempty}");
     }
 
     #[test]

@@ -382,15 +382,20 @@ fn plots_frame_their_data_with_nice_ranges() {
     let best = points(&conv, 0, "best objective");
     assert!(x[0] == 0.0 && y[1] < 1.0 && y[0] >= 0.0, "x {x:?} y {y:?}");
     assert!(best.iter().all(|p| p[0] >= x[0] && p[0] <= x[1] && p[1] >= y[0] && p[1] <= y[1]));
-    // The support of the dribbler is a dot without an axis.
+    // The support of the dribbler is a dot without an axis: three contacts, two axes per view.
     let layout = svg(dir.path(), "layout-1.svg");
     let doc = roxmltree::Document::parse(&layout).unwrap();
     let styles: Vec<&str> = doc
         .descendants()
-        .filter(|n| n.attribute("data-name") == Some("contact 3"))
+        .filter(|n| n.attribute("class") == Some("series"))
         .map(|n| n.attribute("data-style").unwrap())
         .collect();
-    assert_eq!(styles, ["Markers", "Markers"], "top and side view");
+    let count = |of: &[&str]| styles.iter().filter(|s| of.contains(s)).count();
+    assert_eq!(
+        (count(&["Markers", "Hollow"]), count(&["Segments", "Dashed"])),
+        (6, 4),
+        "top and side view: {styles:?}"
+    );
     // The trade-off's x axis is the swept range.
     run_ok(&[
         "optimize",

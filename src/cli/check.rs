@@ -5,9 +5,10 @@ use std::path::PathBuf;
 use spheredrive::problem::Subject;
 
 use super::Failure;
-use super::io::load;
+use super::io::{load, out};
 
-/// Checks every file, printing one line each; fails when any is invalid.
+/// Checks every file, printing one line each (`ok` on stdout, an error on stderr); fails when
+/// any is invalid.
 pub fn run(files: &[PathBuf]) -> Result<(), Failure> {
     let mut first_error = None;
     for f in files {
@@ -18,7 +19,7 @@ pub fn run(files: &[PathBuf]) -> Result<(), Failure> {
                     Subject::Layouts(layouts, Some(_)) => format!("{} layout(s) and a design", layouts.len()),
                     Subject::Design(_) => "a design".to_string(),
                 };
-                super::say(&format!("{}: ok ({}: {what}, {} commands)", f.display(), p.name, p.commands.len()));
+                out(&format!("{}: ok ({}: {what}, {} commands)\n", f.display(), p.name, p.commands.len()))?;
             }
             Err(e) => {
                 super::say(e.message());

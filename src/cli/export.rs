@@ -61,7 +61,15 @@ fn mjcf(
     scale: f64,
 ) -> Result<String, Failure> {
     let problem = load(file)?;
-    layouts_of(&problem, file)?;
+    let layouts = layouts_of(&problem, file)?;
+    if candidate.is_none() && layouts.len() > 1 {
+        super::say(&format!(
+            "{}: {} candidates; exporting the first, `{}` (choose another with --candidate NAME)",
+            file.display(),
+            layouts.len(),
+            layouts.first().name
+        ));
+    }
     let regime = match regime {
         RegimeArg::Dry => Regime::Dry,
         RegimeArg::Viscous => Regime::Viscous,

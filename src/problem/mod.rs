@@ -663,27 +663,37 @@ fn roller_speeds(rows: &schema::SpeedRows, counts: &[(String, usize)]) -> Result
 }
 
 /// Warnings for layouts whose angles look like radians: every angle written lies within
-/// ±2π and some are not whole numbers (one warning per layout, at its first such angle).
+/// ±2π and some are not whole numbers, or (under `design:`) a range or the holding
+/// constraint has both ends within ±2π and not both whole (a search over a few degrees with
+/// fractional bounds is radians). One warning per layout, at its first such angle.
 fn radian_warnings(spec: &FileSpec) -> Vec<ProblemWarning> {
     let mut out = Vec::new();
-    let mut check = |field: String, parts: LayoutParts| {
-        if let Some(w) = looks_like_radians(&field, &parts) {
+    let mut check = |field: String, angles: Vec<WrittenAngle>| {
+        if let Some(w) = looks_like_radians(&field, &angles) {
             out.push(w);
         }
     };
     if let Some(l) = &spec.layout {
-        check("layout".into(), l.value.layout());
+        check("layout".into(), written_angles(l.value.layout()));
     }
     for (k, c) in spec.candidates.iter().flat_map(|c| c.value.iter()).enumerate() {
-        check(format!("candidates[{k}]"), c.value.layout());
+        check(format!("candidates[{k}]"), written_angles(c.value.layout()));
     }
     if let Some(d) = &spec.design {
-        check("design".into(), d.value.layout());
+        let mut angles = written_angles(d.value.layout());
+        if let Some(c) = &d.value.constraints {
+            angles.extend(c.holding.iter().map(|h| (h.referenced, h.value)));
+            angles.extend(c.min_separation.iter().map(|m| (m.referenced, AngleSpec::Fixed(m.value))));
+        }
+        check("design".into(), angles);
     }
     out
 }
 
-fn looks_like_radians(field: &str, parts: &LayoutParts) -> Option<ProblemWarning> {
+/// An angle as written in the file (degrees, or a design range) and where.
+type WrittenAngle = (serde_saphyr::Location, AngleSpec);
+
+fn written_angles(parts: LayoutParts) -> Vec<WrittenAngle> {
     let mut angles: Vec<&Spanned<AngleSpec>> = Vec::new();
     for r in parts.0.iter().flat_map(|l| l.value.iter()) {
         angles.extend([Some(&r.value.azimuth), Some(&r.value.elevation), r.value.tilt.as_ref()].into_iter().flatten());
@@ -692,21 +702,26 @@ fn looks_like_radians(field: &str, parts: &LayoutParts) -> Option<ProblemWarning
         angles
             .extend([s.value.azimuth.as_ref(), Some(&s.value.elevation), s.value.tilt.as_ref()].into_iter().flatten());
     }
+    angles.into_iter().map(|a| (a.referenced, a.value)).collect()
+}
+
+fn looks_like_radians(field: &str, angles: &[WrittenAngle]) -> Option<ProblemWarning> {
     let values = |a: &AngleSpec| match *a {
         AngleSpec::Fixed(x) => [x, x],
         AngleSpec::Range(lo, hi) => [lo, hi],
     };
     let tau = std::f64::consts::TAU;
-    if !angles.iter().flat_map(|a| values(&a.value)).all(|x| x.abs() <= tau) {
-        return None;
-    }
-    let (at, x) =
-        angles.iter().find_map(|a| values(&a.value).into_iter().find(|x| x.fract() != 0.0).map(|x| (a, x)))?;
+    let within = |a: &AngleSpec| values(a).iter().all(|x| x.abs() <= tau);
+    let fractional = |a: &AngleSpec| values(a).into_iter().find(|x| x.fract() != 0.0);
+    let every = angles.iter().all(|(_, a)| within(a));
+    let suspect = |a: &AngleSpec| every || (matches!(a, AngleSpec::Range(..)) && within(a));
+    let (at, x) = angles.iter().filter(|(_, a)| suspect(a)).find_map(|(at, a)| fractional(a).map(|x| (at, x)))?;
     let message = format!(
-        "{field}: angles are degrees; these look like radians: every angle lies within ±2π and {x} is not a whole number ({x} rad would be {:.4}°)",
+        "{field}: angles are degrees; these look like radians: {} within ±2π and {x} is not a whole number ({x} rad would be {:.4}°)",
+        if every { "every angle lies" } else { "a range lies" },
         x.to_degrees()
     );
-    let w = located(at, message);
+    let w = located_at(*at, message);
     Some(ProblemWarning { line: w.line, column: w.column, message: w.message })
 }
 

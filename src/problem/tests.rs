@@ -191,6 +191,31 @@ fn angles_that_look_like_radians_are_a_warning() {
 }
 
 #[test]
+fn design_ranges_and_the_holding_constraint_that_look_like_radians_are_a_warning() {
+    // The new user's file: the tilt range [-90, 90] is degrees, the elevation and holding
+    // ranges are radians (it ran silently to an elevation of 0.35°).
+    let base = "sphere: {radius: 1}\ndesign:\n  symmetric: {count: 3, azimuth: 30, elevation: ";
+    let file = |elevation: &str, holding: &str| {
+        format!("{base}{elevation}, tilt: [-90, 90]}}\n  constraints: {{holding: {holding}}}\n")
+    };
+    let p = parse(&file("[0.35, 1.05]", "[0.35, 1.05]")).unwrap();
+    assert_eq!(p.warnings.len(), 1, "{:?}", p.warnings);
+    let w = &p.warnings[0];
+    assert_eq!((w.line, w.column), (3, 49), "{w}");
+    assert!(
+        w.message.contains("a range lies within ±2π and 0.35 is not a whole number (0.35 rad would be 20.0535°)"),
+        "{w}"
+    );
+    // The holding constraint alone (the layout's ranges whole degrees).
+    let p = parse(&file("[0, 5]", "[0.35, 1.05]")).unwrap();
+    assert_eq!((p.warnings.len(), p.warnings[0].line), (1, 4), "{:?}", p.warnings);
+    // Degrees everywhere, or a whole-number range of a few degrees: no warning.
+    for (elevation, holding) in [("[20, 60]", "[20, 60]"), ("[20.5, 60.5]", "[20, 60]"), ("[2, 5]", "[2, 5]")] {
+        assert!(parse(&file(elevation, holding)).unwrap().warnings.is_empty(), "{elevation} {holding}");
+    }
+}
+
+#[test]
 fn commands_keep_the_form_they_were_given_in() {
     let base = "sphere: {radius: 1}\nlayout: {symmetric: {count: 3, elevation: 1}}\ncommands:\n";
     let p = parse(&format!("{base}  spin: free\n  headings: [0, 450]\n")).unwrap();

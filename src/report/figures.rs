@@ -174,29 +174,58 @@ pub(super) fn sphere_view(title: &str, names: (&str, &str), r: f64, series: Vec<
     }
 }
 
-/// A drawing of the layout: top view (x, y) and side view (x, z) of the sphere, each contact
-/// point, and its roller axis η_i as a segment through the contact (length r/2); a support
-/// has no axis and is drawn as a dot.
-pub fn layout_figure(name: &str, layout: &Layout) -> Figure {
+/// A drawing of the layout in the candidate's colour `color`: top view (x, y, seen from +z)
+/// and side view (x, z, seen from −y) of the sphere, each contact point numbered, and its
+/// roller axis η_i as a segment through the contact (length r/2); a support has no axis.
+/// A contact on the far side of the sphere (below the equator in the top view, at y > 0 in the
+/// side view) is a ring with a dashed axis, so that mirrored contacts (azimuths 160° and 200°
+/// in the side view) both show; contacts drawn at the same point share one label (`2, 3`).
+pub fn layout_figure(name: &str, layout: &Layout, color: &str) -> Figure {
     let r = layout.radius;
     let frames: Vec<_> = layout.rollers.iter().map(|ro| ro.frame()).collect();
-    let view = |title: &str, a: usize, b: usize, names: (&str, &str)| {
-        let mut series = Vec::new();
+    // (first, second) axis and the depth axis with the sign that points away from the viewer.
+    let view = |title: &str, a: usize, b: usize, (depth, away): (usize, f64), names: (&str, &str)| {
+        let (mut hidden, mut front) = (Vec::new(), Vec::new());
+        let mut labels: Vec<([f64; 2], Vec<usize>)> = Vec::new();
         for (i, f) in frames.iter().enumerate() {
             let q = f.normal * r;
             let half = f.axis * (0.25 * r);
-            let c = color(i);
-            let label = format!("contact {}", i + 1);
+            let behind = away * q[depth] > 1e-9 * r;
+            let (list, dot, line, what) = if behind {
+                (&mut hidden, Style::Hollow, Style::Dashed, "behind the sphere: ")
+            } else {
+                (&mut front, Style::Markers, Style::Segments, "")
+            };
             if layout.rollers[i].kind != ContactKind::Support {
                 let axis = vec![[q[a] - half[a], q[b] - half[b]], [q[a] + half[a], q[b] + half[b]]];
-                series.push(Series::line(&label, c, axis).styled(Style::Segments));
+                list.push(Series::line(&format!("{what}roller axis η_i"), color, axis).styled(line));
             }
-            series.push(Series::line(&label, c, vec![[q[a], q[b]]]).styled(Style::Markers));
+            list.push(Series::line(&format!("{what}contact point"), color, vec![[q[a], q[b]]]).styled(dot));
+            let p = [q[a], q[b]];
+            match labels.iter_mut().find(|(at, _)| (at[0] - p[0]).hypot(at[1] - p[1]) < 1e-6 * r) {
+                Some((_, list)) => list.push(i + 1),
+                None => labels.push((p, vec![i + 1])),
+            }
         }
-        sphere_view(title, names, r, series)
+        let mut panel = sphere_view(title, names, r, [hidden, front].concat());
+        // Each label just outside its point, away from the sphere's centre.
+        panel.notes = labels
+            .into_iter()
+            .map(|(p, list)| {
+                let out = p[0].hypot(p[1]).max(1e-300);
+                let at = [p[0] + 0.16 * r * p[0] / out, p[1] + 0.16 * r * p[1] / out];
+                let at = if out < 1e-6 * r { [p[0], p[1] + 0.16 * r] } else { at };
+                let text: Vec<String> = list.iter().map(|i| i.to_string()).collect();
+                note(at, &text.join(", "))
+            })
+            .collect();
+        panel
     };
-    let panels = vec![view("top view", 0, 1, ("x", "y")), view("side view", 0, 2, ("x", "z"))];
-    Figure { title: format!("Layout {name}: contact points and roller axes η_i"), panels }
+    let panels = vec![
+        view("top view (from +z)", 0, 1, (2, -1.0), ("x", "y")),
+        view("side view (from −y)", 0, 2, (1, 1.0), ("x", "z")),
+    ];
+    Figure { title: format!("Layout {name}: contact points (numbered) and roller axes η_i"), panels }
 }
 
 /// The optimiser's best objective of a feasible layout against the number of evaluations.
@@ -345,6 +374,9 @@ pub fn conventions_figure() -> Figure {
 /// Every figure of a simulation report, with its file stem: Figs. 4-9 (no slip trajectory
 /// for a contact that is a support in every run), the polar plot and one drawing per layout.
 pub fn simulation_figures(runs: &[Run]) -> Vec<(String, String)> {
+    let names = legend_names(runs);
+    let named: Vec<Run> = runs.iter().zip(&names).map(|(r, name)| Run { name, ..*r }).collect();
+    let (drawn, runs) = (runs, named.as_slice());
     let mut out = vec![
         ("omega".to_string(), omega_figure(runs).to_svg()),
         ("velocity".to_string(), velocity_figure(runs).to_svg()),
@@ -357,10 +389,34 @@ pub fn simulation_figures(runs: &[Run]) -> Vec<(String, String)> {
     }
     out.push(("slip-speed".to_string(), slip_speed_figure(runs, MAX_CONTACT_FIGURES).to_svg()));
     out.push(("peak-slip-polar".to_string(), peak_polar(runs).to_svg()));
-    for (k, r) in runs.iter().enumerate().take(MAX_CONTACT_FIGURES) {
-        out.push((format!("layout-{}", k + 1), layout_figure(r.name, r.layout).to_svg()));
+    for (k, r) in drawn.iter().enumerate().take(MAX_CONTACT_FIGURES) {
+        out.push((format!("layout-{}", k + 1), layout_figure(r.name, r.layout, color(k)).to_svg()));
     }
     out
+}
+
+/// The legend names of the runs: a run whose simulation is the same as an earlier one's (every
+/// ω and ζ_i within 1e-12 of the largest) is drawn exactly over it, and its name says so.
+fn legend_names(runs: &[Run]) -> Vec<String> {
+    let same = |a: &Simulation, b: &Simulation| {
+        let values = |s: &Simulation, k: usize| {
+            let mut v: Vec<f64> = s.omega(k).iter().copied().collect();
+            v.extend(s.slips(k).iter().flat_map(|z| z.iter().copied()));
+            v
+        };
+        let n = a.len();
+        n == b.len() && (0..n).all(|k| a.slips(k).len() == b.slips(k).len()) && {
+            let scale = (0..n).flat_map(|k| values(a, k)).fold(f64::MIN_POSITIVE, |m, x| m.max(x.abs()));
+            (0..n).all(|k| values(a, k).iter().zip(values(b, k)).all(|(x, y)| (x - y).abs() <= 1e-12 * scale))
+        }
+    };
+    runs.iter()
+        .enumerate()
+        .map(|(k, r)| match runs[..k].iter().find(|e| same(e.sim, r.sim)) {
+            Some(e) => format!("{} (identical to {}: drawn over it)", r.name, e.name),
+            None => r.name.to_string(),
+        })
+        .collect()
 }
 
 /// Per-contact figures (and layout drawings) stop after this many.

@@ -216,7 +216,7 @@ pub fn comparison_table(cmp: &Comparison, wide: bool) -> String {
     let mut out = text_table(&head, &rows);
     if !wide {
         out.push_str(&format!(
-            "(slip in m/s; transmission: smallest achieved / commanded speed; holding and tilt in degrees,\n min..max over the contacts; {} is the score ranked by, lower is better; --wide or --json for every column)\n",
+            "(objective: {}, the score ranked by, lower is better (a slip objective is the slip ratio, slip / commanded\n surface speed); transmission: smallest achieved / commanded speed; holding and tilt in degrees, min..max\n over the contacts; --wide or --json for every column)\n",
             cmp.ranked_by
         ));
     }
@@ -245,16 +245,17 @@ fn span(layout: &Layout, angle: fn(&crate::geometry::Roller) -> f64) -> String {
 }
 
 fn narrow_rows(cmp: &Comparison) -> (Vec<String>, Vec<Vec<String>>) {
+    let objective = format!("objective: {}", cmp.ranked_by);
     let head: Vec<String> = [
         "rank",
         "candidate",
         "N",
-        cmp.ranked_by,
-        "peak slip",
-        "rms slip",
+        &objective,
+        "peak slip (m/s)",
+        "rms slip (m/s)",
         "transmission",
-        "holding",
-        "tilt",
+        "holding (°)",
+        "tilt (°)",
         "constraints",
     ]
     .iter()
@@ -401,4 +402,27 @@ pub fn optimize_document(title: &str, objective: &str, found: &[Found], search: 
 fn best_point(sweep: &SweepCurve) -> Option<usize> {
     let best = sweep.points.iter().filter(|p| p[1].is_finite()).min_by(|a, b| a[1].total_cmp(&b[1]))?;
     sweep.values.iter().position(|v| *v == best[0])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compare::compare;
+
+    /// The paper's Patterns I-IV: the narrow table's header has one peak slip column (with its
+    /// unit) and names the score column as the objective (it had `peak-slip` and `peak slip`).
+    #[test]
+    fn the_compare_table_names_the_objective_and_has_one_peak_slip_column() {
+        let p = crate::paper::problem();
+        let candidates =
+            p.layouts().unwrap().iter().map(|n| (n.name.clone(), String::new(), n.layout.clone())).collect();
+        let cmp = compare(candidates, &p.commands, p.model, None).unwrap();
+        let table = comparison_table(&cmp, false);
+        let head: Vec<&str> =
+            table.lines().next().unwrap().split("  ").map(str::trim).filter(|c| !c.is_empty()).collect();
+        let peak: Vec<&&str> = head.iter().filter(|c| c.contains("peak slip")).collect();
+        assert_eq!(peak, [&"peak slip (m/s)"], "{table}");
+        assert!(head.contains(&"objective: peak-slip"), "{table}");
+        assert!(table.contains("objective: peak-slip, the score ranked by"), "{table}");
+    }
 }

@@ -21,8 +21,12 @@ pub enum Style {
     Line,
     /// A dot at every point.
     Markers,
+    /// A ring at every point (a point hidden behind something, drawn through it).
+    Hollow,
     /// A segment between each consecutive pair of points (0-1, 2-3, …).
     Segments,
+    /// As `Segments`, dashed (a hidden segment).
+    Dashed,
     /// As `Segments`, drawn as thick bars (bar charts).
     Bars,
     /// A shaded band over the full height between the x values of each pair of points (their
@@ -87,7 +91,8 @@ pub struct Panel {
     pub notes: Vec<Note>,
 }
 
-/// A figure: a title, panels side by side and one legend.
+/// A figure: a title, panels side by side and one legend (none for a single series: the
+/// title names it).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Figure {
     /// Figure title.
@@ -110,7 +115,7 @@ impl Figure {
     pub fn to_svg(&self) -> String {
         let names = legend_names(self.panels.iter().flat_map(|p| &p.series));
         let width = PANEL_W * self.panels.len().max(1) as f64;
-        let legend_h = LEGEND_ROW * names.len().div_ceil(legend_columns(&names, width)) as f64 + 8.0;
+        let legend_h = legend_height(&names, width);
         let height = TITLE_H + PANEL_H + legend_h;
         let mut out = header(width, height, &self.title);
         for (k, panel) in self.panels.iter().enumerate() {
@@ -133,16 +138,47 @@ pub struct Polar {
     pub series: Vec<Series>,
 }
 
-/// Direction (degrees) of the ray along which a polar chart's radial labels are written:
-/// between the angle labels at 60° and 90°.
-const POLAR_LABEL_RAY: f64 = 75.0;
+/// Directions (degrees) of the rays along which a polar chart's radial labels may be written,
+/// in order of preference: each midway between two angle labels, beside the vertical axis.
+/// The labels go on the first ray whose labels no curve crosses (else the one fewest cross).
+const POLAR_LABEL_RAYS: [f64; 4] = [75.0, 105.0, 285.0, 255.0];
+
+/// A radial label on the ray at `ray` degrees, at `pr` px from the centre: its anchor point,
+/// text anchor and (estimated) box [x0, y0, x1, y1]. Beside the ring's point on the side of the
+/// vertical axis, outside the ring (above it on an upper ray, below on a lower one).
+fn radial_label(centre: [f64; 2], ray: f64, pr: f64, text: &str) -> ([f64; 2], &'static str, [f64; 4]) {
+    let (s, c) = ray.to_radians().sin_cos();
+    let (px, py) = (centre[0] + pr * c, centre[1] - pr * s);
+    let w = 0.6 * 10.0 * text.chars().count() as f64;
+    let (x, anchor, x0) = if c > 0.0 { (px - 2.0, "end", px - 2.0 - w) } else { (px + 2.0, "start", px + 2.0) };
+    let y = if s > 0.0 { py - 2.0 } else { py + 8.0 };
+    ([x, y], anchor, [x0, y - 8.0, x0 + w, y + 2.0])
+}
+
+/// True when the segment a-b meets the box [x0, y0, x1, y1] (Liang-Barsky clipping).
+fn segment_meets_box(a: [f64; 2], b: [f64; 2], r: [f64; 4]) -> bool {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [(-d[0], a[0] - r[0]), (d[0], r[2] - a[0]), (-d[1], a[1] - r[1]), (d[1], r[3] - a[1])] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return false;
+            }
+        } else if p < 0.0 {
+            t0 = t0.max(q / p);
+        } else {
+            t1 = t1.min(q / p);
+        }
+    }
+    t0 <= t1
+}
 
 impl Polar {
     /// The chart as a standalone SVG document.
     pub fn to_svg(&self) -> String {
         let names = legend_names(&self.series);
         let (size, rad) = (460.0, 180.0);
-        let legend_h = LEGEND_ROW * names.len().div_ceil(legend_columns(&names, size)) as f64 + 8.0;
+        let legend_h = legend_height(&names, size);
         let (cx, cy) = (size / 2.0, TITLE_H + 20.0 + rad);
         let height = TITLE_H + 2.0 * rad + 72.0 + legend_h;
         let mut out = header(size, height, &self.title);
@@ -155,20 +191,9 @@ impl Polar {
             r#"<g class="panel" data-polar="1" data-r="0 {}" data-center="{cx:.2} {cy:.2}" data-radius="{rad:.2}">"#,
             number(top)
         );
-        // Radial labels along the 75° ray, just inside the 75°-90° sector (right-aligned, above
-        // their ring): 15° from the nearest angle label's direction and below the 90° label,
-        // whatever their length; successive labels are a ring spacing apart (≥ 18 px) vertically.
-        let (rs, rc) = POLAR_LABEL_RAY.to_radians().sin_cos();
-        for t in ticks.iter().filter(|t| **t > 0.0) {
-            let pr = rad * t / top;
+        let rings: Vec<(f64, String)> = ticks.iter().filter(|t| **t > 0.0).map(|t| (rad * t / top, num(*t))).collect();
+        for (pr, _) in &rings {
             let _ = writeln!(out, r##"<circle cx="{cx:.2}" cy="{cy:.2}" r="{pr:.2}" fill="none" stroke="#ddd"/>"##);
-            let _ = writeln!(
-                out,
-                r##"<text x="{:.2}" y="{:.2}" font-size="10" fill="#555" text-anchor="end" stroke="white" stroke-width="3" paint-order="stroke">{}</text>"##,
-                cx + pr * rc - 2.0,
-                cy - pr * rs - 2.0,
-                num(*t)
-            );
         }
         for deg in (0..360).step_by(30) {
             let (s, c) = f64::to_radians(deg as f64).sin_cos();
@@ -183,17 +208,40 @@ impl Polar {
             cy + rad + 36.0,
             esc(&self.r_label)
         );
-        for s in &self.series {
-            let pts: Vec<[f64; 2]> = s
-                .points
-                .iter()
-                .filter(|p| p[0].is_finite() && p[1].is_finite())
-                .map(|p| {
-                    let (sn, cs) = p[0].to_radians().sin_cos();
-                    [cx + rad * p[1] / top * cs, cy - rad * p[1] / top * sn]
-                })
-                .collect();
-            draw_series(&mut out, s, &[pts]);
+        let curves: Vec<Vec<[f64; 2]>> = self
+            .series
+            .iter()
+            .map(|s| {
+                let finite = s.points.iter().filter(|p| p[0].is_finite() && p[1].is_finite());
+                finite
+                    .map(|p| {
+                        let (sn, cs) = p[0].to_radians().sin_cos();
+                        [cx + rad * p[1] / top * cs, cy - rad * p[1] / top * sn]
+                    })
+                    .collect()
+            })
+            .collect();
+        for (s, pts) in self.series.iter().zip(&curves) {
+            draw_series(&mut out, s, std::slice::from_ref(pts));
+        }
+        // Radial labels, over the curves, on the ray whose labels the fewest curves cross. On
+        // each ray a label sits 15° from the nearest angle label's direction and inside the
+        // angle labels' circle, whatever its length; successive labels are a ring spacing
+        // apart (≥ 18 px) vertically.
+        let crossings = |ray: f64| {
+            let boxes: Vec<[f64; 4]> = rings.iter().map(|(pr, t)| radial_label([cx, cy], ray, *pr, t).2).collect();
+            let segments =
+                curves.iter().flat_map(|c| c.windows(2).map(|w| (w[0], w[1])).chain(c.iter().map(|p| (*p, *p))));
+            segments.filter(|(a, b)| boxes.iter().any(|r| segment_meets_box(*a, *b, *r))).count()
+        };
+        let ray = POLAR_LABEL_RAYS.into_iter().min_by_key(|r| crossings(*r)).unwrap_or(POLAR_LABEL_RAYS[0]);
+        for (pr, text) in &rings {
+            let (at, anchor, _) = radial_label([cx, cy], ray, *pr, text);
+            let _ = writeln!(
+                out,
+                r##"<text x="{:.2}" y="{:.2}" font-size="10" fill="#555" text-anchor="{anchor}" stroke="white" stroke-width="3" paint-order="stroke">{text}</text>"##,
+                at[0], at[1],
+            );
         }
         out.push_str("</g>\n");
         draw_legend(&mut out, &names, height - legend_h, size);
@@ -219,40 +267,59 @@ fn header(width: f64, height: f64, title: &str) -> String {
     out
 }
 
-/// Distinct series names with their colours, in first-seen order.
-fn legend_names<'a>(series: impl IntoIterator<Item = &'a Series>) -> Vec<(String, String)> {
-    let mut names: Vec<(String, String)> = Vec::new();
+/// One legend entry: a series' name, colour and style.
+type LegendEntry = (String, String, Style);
+
+/// Distinct series names with their colours and styles, in first-seen order (bands, which
+/// carry no data, count as names); empty when there is only one name (nothing to tell apart).
+fn legend_names<'a>(series: impl IntoIterator<Item = &'a Series>) -> Vec<LegendEntry> {
+    let mut names: Vec<LegendEntry> = Vec::new();
     for s in series {
-        if !names.iter().any(|(n, _)| *n == s.name) {
-            names.push((s.name.clone(), s.color.clone()));
+        if !names.iter().any(|(n, ..)| *n == s.name) {
+            names.push((s.name.clone(), s.color.clone(), s.style));
         }
     }
-    names
+    if names.len() < 2 { Vec::new() } else { names }
+}
+
+/// The legend's height: its rows, and a margin (none without a legend).
+fn legend_height(names: &[LegendEntry], width: f64) -> f64 {
+    if names.is_empty() { 0.0 } else { LEGEND_ROW * names.len().div_ceil(legend_columns(names, width)) as f64 + 8.0 }
 }
 
 /// Legend entries per row: at most four, fewer when the longest name would not fit (about
 /// 7 px per character at 12 px, after a 28 px sample line).
-fn legend_columns(names: &[(String, String)], width: f64) -> usize {
-    let longest = names.iter().map(|(n, _)| n.chars().count()).max().unwrap_or(0) as f64;
+fn legend_columns(names: &[LegendEntry], width: f64) -> usize {
+    let longest = names.iter().map(|(n, ..)| n.chars().count()).max().unwrap_or(0) as f64;
     ((width - 10.0) / (longest * 7.0 + 40.0)).floor().clamp(1.0, 4.0) as usize
 }
 
-fn draw_legend(out: &mut String, names: &[(String, String)], top: f64, width: f64) {
+fn draw_legend(out: &mut String, names: &[LegendEntry], top: f64, width: f64) {
+    if names.is_empty() {
+        return;
+    }
     out.push_str("<g class=\"legend\">\n");
     let cols = legend_columns(names, width);
     let col = width / cols as f64;
-    for (k, (name, color)) in names.iter().enumerate() {
+    for (k, (name, color, style)) in names.iter().enumerate() {
         let (x, y) = (10.0 + col * (k % cols) as f64, top + LEGEND_ROW * (k / cols) as f64 + 12.0);
-        let _ = writeln!(
-            out,
-            r#"<line x1="{x:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{color}" stroke-width="3"/><text x="{:.1}" y="{:.1}" font-size="12">{}</text>"#,
-            y - 4.0,
-            x + 22.0,
-            y - 4.0,
-            x + 28.0,
-            y,
-            esc(name)
-        );
+        // The sample looks like the series: a dot, a ring, a dashed or a solid line.
+        let sample = match style {
+            Style::Markers => format!(r#"<circle cx="{:.1}" cy="{:.1}" r="3.2" fill="{color}"/>"#, x + 11.0, y - 4.0),
+            Style::Hollow => format!(
+                r#"<circle cx="{:.1}" cy="{:.1}" r="4.5" fill="white" stroke="{color}" stroke-width="1.6"/>"#,
+                x + 11.0,
+                y - 4.0
+            ),
+            _ => format!(
+                r#"<line x1="{x:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{color}" stroke-width="3"{}/>"#,
+                y - 4.0,
+                x + 22.0,
+                y - 4.0,
+                if *style == Style::Dashed { r#" stroke-dasharray="4 3""# } else { "" }
+            ),
+        };
+        let _ = writeln!(out, r#"{sample}<text x="{:.1}" y="{:.1}" font-size="12">{}</text>"#, x + 28.0, y, esc(name));
     }
     out.push_str("</g>\n");
 }
@@ -437,13 +504,23 @@ fn draw_series(out: &mut String, s: &Series, runs: &[Vec<[f64; 2]>]) {
                     let _ = writeln!(out, r#"<circle cx="{:.2}" cy="{:.2}" r="3.2" fill="{}"/>"#, p[0], p[1], s.color);
                 }
             }
+            Style::Hollow => {
+                for p in run {
+                    let _ = writeln!(
+                        out,
+                        r#"<circle cx="{:.2}" cy="{:.2}" r="4.5" fill="none" stroke="{}" stroke-width="1.6"/>"#,
+                        p[0], p[1], s.color
+                    );
+                }
+            }
             Style::Band => {}
-            Style::Segments | Style::Bars => {
+            Style::Segments | Style::Dashed | Style::Bars => {
                 let width = if s.style == Style::Bars { 10.0 } else { 2.4 };
+                let dash = if s.style == Style::Dashed { r#" stroke-dasharray="4 3""# } else { "" };
                 for pair in run.chunks_exact(2) {
                     let _ = writeln!(
                         out,
-                        r#"<line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="{}" stroke-width="{width}"/>"#,
+                        r#"<line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="{}" stroke-width="{width}"{dash}/>"#,
                         pair[0][0], pair[0][1], pair[1][0], pair[1][1], s.color
                     );
                 }
@@ -531,6 +608,76 @@ mod tests {
             _ => x,
         };
         [x0, y - 0.8 * size, x0 + w, y + 0.2 * size]
+    }
+
+    /// The polylines of an SVG, in pixels.
+    fn polylines(svg: &str) -> Vec<Vec<[f64; 2]>> {
+        svg.split("<polyline")
+            .skip(1)
+            .map(|t| {
+                let pts = t.split("points=\"").nth(1).unwrap().split('"').next().unwrap();
+                pts.split(' ')
+                    .map(|p| {
+                        let (x, y) = p.split_once(',').unwrap();
+                        [x.parse().unwrap(), y.parse().unwrap()]
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Three-lobed curves turned by every 10°: the labels cross the curves in at most a few of
+    /// the cases, far fewer than on the fixed 75° ray of before, and go on both sides.
+    #[test]
+    fn polar_radial_labels_stay_clear_of_the_curves() {
+        let mut rays = std::collections::BTreeSet::new();
+        let (mut crossed, mut crossed_at_75, mut cases) = (0, 0, 0);
+        for r_max in [0.0125, 0.3420, 0.5, 7.7] {
+            for phase in (0..120).step_by(10) {
+                let f = |d: f64| r_max * (0.75 + 0.25 * (3.0 * (d - phase as f64)).to_radians().cos());
+                let points = (0..=360).map(|d| [d as f64, f(d as f64)]).collect();
+                let polar = Polar {
+                    title: "t".into(),
+                    r_label: "r".into(),
+                    series: vec![Series::line("a", PALETTE[0], points)],
+                };
+                let svg = polar.to_svg();
+                let labels: Vec<_> = texts(&svg).into_iter().filter(|t| t.2 == 10.0).collect();
+                let boxes: Vec<[f64; 4]> =
+                    labels.iter().map(|(x, y, s, a, text)| label_box(*x, *y, *s, a, text)).collect();
+                rays.insert(labels[0].3.clone());
+                let centre: Vec<f64> = svg
+                    .split("data-center=\"")
+                    .nth(1)
+                    .unwrap()
+                    .split('"')
+                    .next()
+                    .unwrap()
+                    .split(' ')
+                    .map(|v| v.parse().unwrap())
+                    .collect();
+                let rings: Vec<(f64, String)> = svg
+                    .split("<circle")
+                    .skip(1)
+                    .filter(|c| c.contains("stroke=\"#ddd\""))
+                    .map(|c| c.split("r=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap())
+                    .zip(labels.iter().map(|l| l.4.clone()))
+                    .collect();
+                let at_75: Vec<[f64; 4]> =
+                    rings.iter().map(|(pr, t)| radial_label([centre[0], centre[1]], 75.0, *pr, t).2).collect();
+                let line = &polylines(&svg)[0];
+                let meets =
+                    |b: &[[f64; 4]]| line.windows(2).any(|w| b.iter().any(|r| segment_meets_box(w[0], w[1], *r)));
+                crossed += usize::from(meets(&boxes));
+                crossed_at_75 += usize::from(meets(&at_75));
+                cases += 1;
+            }
+        }
+        assert!(
+            crossed * 4 <= cases && crossed * 3 <= crossed_at_75,
+            "{crossed} of {cases} crossed ({crossed_at_75} at 75°)"
+        );
+        assert_eq!(rays.len(), 2, "labels on the right and on the left of the vertical axis: {rays:?}");
     }
 
     #[test]
