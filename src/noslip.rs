@@ -7,11 +7,10 @@
 //! e_i and H stacks the driven axes η_iᵀ. A passive support has no speed to command, so it adds
 //! no dimension (its entry is 0 in every basis vector).
 
-use faer::Mat;
 use nalgebra::Vector3;
 
 use crate::geometry::{degrees_in_circle, travel_velocity};
-use crate::linalg::{Svd, common_orthogonal, rank, rank_cutoff, singular_values};
+use crate::linalg::{Svd, common_orthogonal, rank, singular_values};
 use crate::model::Kinematics;
 
 /// M = H W as rows m_j = (⟨η_j, w_a⟩)_a over the driven contacts j, and the driven indices.
@@ -39,36 +38,20 @@ pub fn no_slip_dimension(kin: &Kinematics) -> usize {
 }
 
 /// An orthonormal basis of the no-slip input space, one roller-speed vector (length N, 0 at
-/// the supports) each: the range of H W from a thin SVD (faer; should faer not converge, the
-/// library's one-sided Jacobi SVD, which always does).
+/// the supports) each: the range of H W from its thin SVD ([`Svd`]).
 pub fn no_slip_basis(kin: &Kinematics) -> Vec<Vec<f64>> {
     let n = kin.len();
     let (indices, rows, k) = driven_rows(kin);
     if k == 0 || rows.is_empty() {
         return Vec::new();
     }
-    let m = Mat::<f64>::from_fn(rows.len(), k, |j, a| rows[j][a]);
-    // Column a of U over the driven rows, for the singular values above the rank cut-off.
-    let columns: Vec<Vec<f64>> = match m.thin_svd() {
-        Ok(svd) => {
-            let s = svd.S().column_vector();
-            let cut = rank_cutoff(rows.len(), s[0]);
-            (0..s.nrows())
-                .filter(|&a| s[0] > 0.0 && s[a] > cut)
-                .map(|a| (0..rows.len()).map(|j| svd.U()[(j, a)]).collect())
-                .collect()
-        }
-        Err(_) => {
-            let svd = Svd::of_rows(&rows);
-            (0..svd.rank).map(|a| svd.u.iter().map(|u| u[a]).collect()).collect()
-        }
-    };
-    columns
-        .into_iter()
-        .map(|column| {
+    // The columns of M beyond k are zero: the first `rank` columns of U span its range.
+    let svd = Svd::of_rows(&rows);
+    (0..svd.rank)
+        .map(|a| {
             let mut v = vec![0.0; n];
-            for (&i, x) in indices.iter().zip(column) {
-                v[i] = x;
+            for (j, &i) in indices.iter().enumerate() {
+                v[i] = svd.u[j][a];
             }
             v
         })
@@ -172,6 +155,59 @@ mod tests {
             assert!((b[0] * b[0] + b[1] * b[1] - 1.0).abs() < 1e-12);
         }
         assert!((basis[0][0] * basis[1][0] + basis[0][1] * basis[1][1]).abs() < 1e-12);
+    }
+
+    /// The basis against faer's bidiagonal SVD of M = H W on random layouts of 2-8 contacts
+    /// (some equatorial with ψ = 0, where the space is not {0}): orthonormal, and the same
+    /// projector onto the range of M to 1e-12.
+    #[test]
+    fn the_basis_spans_the_range_of_faers_svd() {
+        use faer::Mat;
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+        let mut nonempty = 0;
+        for case in 0..400 {
+            let n = rng.random_range(2..=8);
+            let flat = case % 2 == 0;
+            let rollers = (0..n)
+                .map(|_| {
+                    let (el, tilt) =
+                        if flat { (0.0, 0.0) } else { (rng.random_range(-1.0..1.0), rng.random_range(-3.0..3.0)) };
+                    Roller::new(rng.random_range(0.0..6.3), el, tilt)
+                })
+                .collect();
+            let kin = Kinematics::new(&Layout::new(0.1, rollers));
+            let basis = no_slip_basis(&kin);
+            let (indices, rows, k) = driven_rows(&kin);
+            let mut want = vec![vec![0.0; n]; n];
+            if k > 0 {
+                let m = Mat::<f64>::from_fn(rows.len(), k, |j, a| rows[j][a]);
+                let svd = m.thin_svd().unwrap();
+                let s = svd.S().column_vector();
+                for a in (0..s.nrows()).filter(|&a| s[a] > crate::linalg::rank_cutoff(rows.len(), s[0]) && s[0] > 0.0) {
+                    for (p, &i) in indices.iter().enumerate() {
+                        for (q, &j) in indices.iter().enumerate() {
+                            want[i][j] += svd.U()[(p, a)] * svd.U()[(q, a)];
+                        }
+                    }
+                }
+            }
+            assert_eq!(basis.len(), no_slip_dimension(&kin), "case {case}");
+            nonempty += usize::from(!basis.is_empty());
+            for (a, u) in basis.iter().enumerate() {
+                for (b, w) in basis.iter().enumerate() {
+                    let dot: f64 = u.iter().zip(w).map(|(x, y)| x * y).sum();
+                    assert!((dot - f64::from(u8::from(a == b))).abs() < 1e-12, "case {case}: {basis:?}");
+                }
+            }
+            for i in 0..n {
+                for j in 0..n {
+                    let got: f64 = basis.iter().map(|u| u[i] * u[j]).sum();
+                    assert!((got - want[i][j]).abs() < 1e-12, "case {case}: {basis:?} vs {want:?}");
+                }
+            }
+        }
+        assert!(nonempty >= 150, "{nonempty}");
     }
 
     #[test]
