@@ -68,7 +68,7 @@ pub fn point(design: &Design, name: &str, params: &[f64]) -> PointJson {
         violations,
         summary,
         error,
-        layout_svg: layout_figure(name, &layout).to_svg(),
+        layout_svg: layout_figure(name, &layout, crate::report::figures::color(0)).to_svg(),
         polar_svg,
         slip_speed_svg,
     }

@@ -21,7 +21,8 @@ pub struct Run<'a> {
     pub sim: &'a Simulation,
 }
 
-fn color(k: usize) -> &'static str {
+/// The colour of candidate `k` in every figure (the first candidate: the best layout).
+pub fn color(k: usize) -> &'static str {
     PALETTE[k % PALETTE.len()]
 }
 
