@@ -584,6 +584,10 @@ pub fn slice_json(design: &Design, slice: &Slice) -> SliceJson {
 /// Grid points per axis of the maps in an `optimize` report.
 pub const REPORT_RESOLUTION: usize = 101;
 
+/// Grid points per axis of the report's maps under `design.robust`, where every point is
+/// scored over the tolerance box (about 30 × a nominal point).
+pub const ROBUST_REPORT_RESOLUTION: usize = 31;
+
 /// Most parameters whose every pair gets a map in a report; with more, the pairs among the
 /// this many with the largest sensitivities.
 pub const MAPPED_PARAMETERS: usize = 4;
@@ -606,8 +610,8 @@ pub fn landscape_blocks(design: &Design, through: &[f64]) -> Vec<super::document
     if list.is_empty() {
         return Vec::new();
     }
-    let slices: Vec<Slice> =
-        list.iter().filter_map(|p| Slice::new(design, through, p.index, REPORT_RESOLUTION).ok()).collect();
+    let n = if design.robust.is_some() { ROBUST_REPORT_RESOLUTION } else { REPORT_RESOLUTION };
+    let slices: Vec<Slice> = list.iter().filter_map(|p| Slice::new(design, through, p.index, n).ok()).collect();
     let mut order: Vec<usize> = (0..slices.len()).collect();
     order.sort_by(|&a, &b| spread(&slices[b]).total_cmp(&spread(&slices[a])).then(a.cmp(&b)));
     order.truncate(MAPPED_PARAMETERS);
@@ -619,13 +623,13 @@ pub fn landscape_blocks(design: &Design, through: &[f64]) -> Vec<super::document
         "Maps of every pair of free parameters".to_string()
     };
     blocks.push(Block::Text(format!(
-        "{how}, {REPORT_RESOLUTION} × {REPORT_RESOLUTION} points over their ranges, and a slice along each; the other \
+        "{how}, {n} × {n} points over their ranges, and a slice along each; the other \
          free parameters are held at the best layout's values. `spheredrive map` draws finer maps."
     )));
     let figure = |stem: String, caption: String, svg: String| Block::Figure { stem, caption, svg };
     for (a, &x) in order.iter().enumerate() {
         for &y in &order[a + 1..] {
-            let Ok(map) = Map::new(design, through, x, y, REPORT_RESOLUTION, &|| {}) else { continue };
+            let Ok(map) = Map::new(design, through, x, y, n, &|| {}) else { continue };
             let caption = format!(
                 "{} over {} and {}; held: {}",
                 design.objective.name(),
