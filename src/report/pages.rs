@@ -254,8 +254,8 @@ fn narrow_rows(cmp: &Comparison) -> (Vec<String>, Vec<Vec<String>>) {
         "peak slip (m/s)",
         "rms slip (m/s)",
         "transmission",
-        "holding (°)",
-        "tilt (°)",
+        "holding",
+        "tilt",
         "constraints",
     ]
     .iter()
