@@ -8,8 +8,9 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use spheredrive::commands::{CommandSet, Headings, MotionSpec, Motions, Spin};
 use spheredrive::metrics::dry_circle;
+use spheredrive::model::coulomb::{self, inverse};
 use spheredrive::simulation::summarize;
-use spheredrive::{DrivePolicy, Kinematics, Layout, Model, Roller, SlipModel};
+use spheredrive::{DrivePolicy, Kinematics, Layout, Model, Roller, SlipModel, WantedMotion};
 
 fn tilted_pattern_iv() -> Layout {
     Layout::symmetric(0.1, 3, Roller::new(30f64.to_radians(), 30f64.to_radians(), 10f64.to_radians()))
@@ -40,5 +41,27 @@ fn coulomb_circle(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, coulomb_circle);
+/// The dry inverse (`exact` under coulomb, model/coulomb/inverse): one heading at a fixed
+/// spin and with the spin free, and a 360-heading sweep, on the tilted Pattern IV at 1 m/s
+/// with 2 rad/s of spin (where speeds exist at every heading).
+fn coulomb_exact(c: &mut Criterion) {
+    let kin = Kinematics::new(&tilted_pattern_iv());
+    let omega_d = WantedMotion::new(1.0, 40.0, 2.0).omega(0.1);
+    c.bench_function("coulomb exact, one heading, 3 rollers, fixed spin", |b| {
+        b.iter(|| inverse::hold(black_box(&kin), black_box(&omega_d)).unwrap())
+    });
+    c.bench_function("coulomb exact, one heading, 3 rollers, cone program (old)", |b| {
+        b.iter(|| coulomb::hold::hold(black_box(&kin), black_box(&omega_d)).unwrap())
+    });
+    c.bench_function("coulomb exact, one heading, 3 rollers, free spin", |b| {
+        b.iter(|| inverse::hold_free_spin(black_box(&kin), black_box(&omega_d)).unwrap())
+    });
+    let model = Model { slip: SlipModel::Coulomb, drive: DrivePolicy::Exact };
+    let sampled = CommandSet::sweep(1.0, 2.0, 0.0, 360.0, 360);
+    c.bench_function("coulomb exact: 360 sampled headings, 3 rollers", |b| {
+        b.iter(|| summarize(black_box(&kin), &sampled, model).unwrap())
+    });
+}
+
+criterion_group!(benches, coulomb_circle, coulomb_exact);
 criterion_main!(benches);

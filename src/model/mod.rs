@@ -192,7 +192,8 @@ pub enum Infeasibility {
     /// have zero net torque: dry friction cannot hold this rotation (certified by the SOCP).
     Unbalanced,
     /// The convex relaxation balances only with a sliding force inside its friction circle,
-    /// and the projection onto the circles did not converge: no speeds found (not proven).
+    /// and no balance on the circles was found (by a scan complete up to its grid, or a
+    /// projection): no speeds found (not proven by the relaxation).
     NotFound,
 }
 
@@ -207,7 +208,7 @@ impl Infeasibility {
                 "dry friction cannot hold this rotation: no friction forces within the friction discs, each opposing its roller's sideways slip, have zero net torque"
             }
             Infeasibility::NotFound => {
-                "no roller speeds found: the convex relaxation balances only with a sliding force below its friction limit, and the projection onto the friction circles did not converge"
+                "no roller speeds found: the convex relaxation balances only with a sliding force below its friction limit, and no balance on the friction circles was found"
             }
         }
     }
