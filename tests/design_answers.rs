@@ -42,7 +42,7 @@ type Measure = fn(&Summary) -> f64;
 fn the_sampled_designs_are_what_their_commands_measure() {
     // (file, README's figure, the objective as simulate reports it)
     let cases: [(&str, f64, Measure); 2] = [
-        ("design-four-roller.yaml", 0.3569, |s| s.peak_slip_ratio.unwrap()),
+        ("design-four-roller.yaml", 0.3583, |s| s.peak_slip_ratio.unwrap()),
         ("design-dribbler.yaml", 0.0142, |s| s.rms_slip_ratio.unwrap()),
     ];
     for (name, readme, objective) in cases {

@@ -21,13 +21,13 @@ use nalgebra::Vector3;
 use serde::Serialize;
 
 use crate::commands::CommandSet;
+use crate::evaluator::CommandFailure;
 use crate::evaluator::Evaluator;
 use crate::geometry::{ContactKind, Layout, Roller, great_circle_angle, reported_degrees, symmetric_rollers};
 use crate::inline::PerContact;
 use crate::metrics::{Metrics, Summary};
 use crate::model::{Kinematics, Model};
 use crate::names::{Keyword, keywords};
-use crate::evaluator::CommandFailure;
 pub use dry::Memo;
 pub use robust::Robust;
 

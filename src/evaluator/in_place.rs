@@ -132,7 +132,13 @@ mod tests {
                     let rollers: Vec<Roller> =
                         (0..3).map(|_| Roller::new(6.3 * next(), 0.35 + 0.7 * next(), 3.1 * next() - 1.55)).collect();
                     let wanted = eval.metrics(&Kinematics::new(&Layout::new(0.1, rollers.clone()))).unwrap();
-                    let got = eval.in_place(0.1, |r| r.extend_from_slice(&rollers), |_, m, _| *m).unwrap();
+                    let got = eval.in_place(0.1, |r| r.extend_from_slice(&rollers), |_, m, _| *m);
+                    // The free spin of the exact drive is chosen per command: no linear path.
+                    if model.spin_per_command(spec.spin == Spin::Free) {
+                        assert!(got.is_none());
+                        continue;
+                    }
+                    let got = got.unwrap();
                     let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300);
                     let (g, w) = (got.slips.iter().chain(got.slip_ratios.iter().flatten()), wanted.slips.iter());
                     let w = w.chain(wanted.slip_ratios.iter().flatten());

@@ -7,7 +7,7 @@
 //!   whole circle of headings ([`Motions::circle`]): every metric over every heading at once
 //!   ([`metrics::continuous`]);
 //! - [`Path::LinearColumns`]: a linear law over listed wanted motions: the response summed
-//!   column-wise ([`metrics::lanes`]);
+//!   column-wise (`metrics::lanes`);
 //! - [`Path::DryPeriod`]: dry friction with the `tangent` drive over the circle: the
 //!   equilibrium followed along one period of 2π/N headings ([`dry_circle`]);
 //! - [`Path::Fundamental`]: an N-fold symmetric layout, command by command over the first

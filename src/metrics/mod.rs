@@ -420,7 +420,7 @@ pub fn larger(a: Option<f64>, b: Option<f64>) -> Option<f64> {
 
 /// How many of the listed commands of a circle ([`Motions::circle`]) `response` cannot
 /// produce: none when ‖(M − I) P‖_F ‖ω_d‖ ≤ tol · |V|/r bounds every miss, else command by
-/// command ([`lanes::infeasible`]); 0 under `tangent`. `None` where the commands are not a circle.
+/// command (`lanes::infeasible`); 0 under `tangent`. `None` where the commands are not a circle.
 pub fn infeasible_over_circle(response: &CircleResponse, motions: &Motions) -> Option<usize> {
     let (speed, spins) = motions.circle()?;
     let Some(miss) = response.miss_map() else { return Some(0) };

@@ -5,9 +5,7 @@ use serde_saphyr::Spanned;
 use super::schema::{AngleSpec, ConstraintsSpec, DesignSpec, RollerSpec, SolverSpec, SymmetricSpec};
 use super::tolerances::{self, Bound};
 use super::{MAX_CONTACTS, ProblemError, keyword, kind, located, located_at, same_point, symmetric_coincident, weight};
-use crate::design::{
-    Angle, Constraints, Objective, Robust, RollerTemplate, SolverSettings, Template,
-};
+use crate::design::{Angle, Constraints, Objective, Robust, RollerTemplate, SolverSettings, Template};
 use crate::tolerance::Quantity;
 
 /// The validated parts of `design:` that do not depend on the rest of the file.

@@ -62,7 +62,7 @@ pub fn point(design: &Design, name: &str, params: &[f64]) -> PointJson {
         Err(err) => (None, Some(err.to_string()), String::new(), String::new()),
     };
     PointJson {
-        params: rounded.iter().map(|x| x.to_degrees()).collect(),
+        params: design.clamped(params).iter().map(|x| crate::geometry::reported_degrees(*x)).collect(),
         objective,
         feasible: e.feasible(),
         violations,

@@ -43,7 +43,7 @@ impl SlipLaw for Coulomb {
     }
 
     fn hold_free_spin(&self, kin: &Kinematics, omega_d: &Vector3<f64>) -> Option<Result<(f64, Hold), Infeasibility>> {
-        Some(inverse::hold_free_spin(kin, omega_d))
+        Some(hold::hold_free_spin(kin, omega_d))
     }
 }
 

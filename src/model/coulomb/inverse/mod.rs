@@ -1,6 +1,6 @@
 //! The fast dry inverse (docs/models.md, "`exact` under Coulomb"): the least-power roller
 //! speeds that hold ω_d under dry friction, by Newton's method on the optimality conditions
-//! ([`kkt`]) instead of a cone program, warm-started along a sweep from the previous
+//! (`kkt`) instead of a cone program, warm-started along a sweep from the previous
 //! heading's forces and multiplier.
 //!
 //! Every answer is checked twice: its forces pass the tests of the convex relaxation (so it
@@ -281,12 +281,6 @@ mod tests {
                         continue;
                     };
                     if f.power > o.power * (1.0 + 1e-7) + 1e-12 {
-                        eprintln!(
-                            "layout {k} ({} contacts): power {} against the oracle's {}",
-                            kin.len(),
-                            f.power,
-                            o.power
-                        );
                         worse += 1;
                     }
                     if o.least_power {
@@ -316,11 +310,11 @@ mod tests {
                 }
             }
         }
-        eprintln!("scan none {scan_none}");
-        eprintln!(
-            "fast only {fast_only}, worse {worse}; fast {fast_ok} proven {proven} unsettled {unsettled} (cone ok {cone_ok}, cone infeasible {both_infeasible}, unbalanced {unproven})"
+        let counts = format!(
+            "scan none {scan_none}, fast only {fast_only}, worse {worse}; fast {fast_ok} proven {proven} unsettled {unsettled} (cone ok {cone_ok}, cone infeasible {both_infeasible}, unbalanced {unproven})"
         );
-        assert!(cone_ok <= 2, "the scan missed {cone_ok} commands the cone program holds");
+        assert!(cone_ok <= 2, "the scan missed {cone_ok} commands the cone program holds: {counts}");
+        assert!(worse <= 2, "{worse} answers dissipate more than the cone program's: {counts}");
     }
 }
 
