@@ -3,6 +3,7 @@
 //! and named by the constraint they violate, the best cell and the runners-up marked; and the
 //! 1-D slice of one parameter as a line figure.
 
+use crate::geometry::reported_degrees;
 use std::fmt::Write as _;
 
 use serde::Serialize;
@@ -46,7 +47,10 @@ pub struct AxisJson {
 
 impl AxisJson {
     fn of(axis: &Axis) -> Self {
-        AxisJson { name: axis.parameter.name.clone(), values: axis.values.iter().map(|v| v.to_degrees()).collect() }
+        AxisJson {
+            name: axis.parameter.name.clone(),
+            values: axis.values.iter().map(|v| reported_degrees(*v)).collect(),
+        }
     }
 }
 
@@ -106,7 +110,13 @@ fn finite(x: f64) -> Option<f64> {
 
 fn point(map: &Map, k: Index) -> PointJson {
     let (i, j) = k;
-    PointJson { i, j, x: map.x.values[i].to_degrees(), y: map.y.values[j].to_degrees(), objective: map.at(k).objective }
+    PointJson {
+        i,
+        j,
+        x: reported_degrees(map.x.values[i]),
+        y: reported_degrees(map.y.values[j]),
+        objective: map.at(k).objective,
+    }
 }
 
 /// The parameters held at `through`, except `except`.
@@ -114,7 +124,7 @@ fn held_json(design: &Design, through: &[f64], except: &[usize]) -> Vec<HeldJson
     parameters(design)
         .into_iter()
         .filter(|p| !except.contains(&p.index))
-        .map(|p| HeldJson { value: through[p.index].to_degrees(), name: p.name })
+        .map(|p| HeldJson { value: reported_degrees(through[p.index]), name: p.name })
         .collect()
 }
 
@@ -144,8 +154,8 @@ pub fn map_csv(map: &Map) -> String {
         let _ = writeln!(
             out,
             "{},{},{value},{},{}",
-            number(map.x.values[k.0].to_degrees()),
-            number(map.y.values[k.1].to_degrees()),
+            number(reported_degrees(map.x.values[k.0])),
+            number(reported_degrees(map.y.values[k.1])),
             c.feasible,
             c.violated.map_or("", |v| v.name())
         );
@@ -158,8 +168,13 @@ pub fn slice_csv(slice: &Slice) -> String {
     let mut out = format!("{},objective,feasible,violated\n", slice.axis.parameter.name);
     for (v, c) in slice.axis.values.iter().zip(&slice.cells) {
         let value = finite(c.objective).map_or(String::new(), number);
-        let _ =
-            writeln!(out, "{},{value},{},{}", number(v.to_degrees()), c.feasible, c.violated.map_or("", |v| v.name()));
+        let _ = writeln!(
+            out,
+            "{},{value},{},{}",
+            number(reported_degrees(*v)),
+            c.feasible,
+            c.violated.map_or("", |v| v.name())
+        );
     }
     out
 }
@@ -167,7 +182,7 @@ pub fn slice_csv(slice: &Slice) -> String {
 /// The 1-D slice: the objective of the feasible values against the parameter (degrees), the
 /// infeasible stretches shaded and named.
 pub fn slice_figure(design: &Design, slice: &Slice) -> Figure {
-    let xs: Vec<f64> = slice.axis.values.iter().map(|v| v.to_degrees()).collect();
+    let xs: Vec<f64> = slice.axis.values.iter().map(|v| reported_degrees(*v)).collect();
     let line: Vec<[f64; 2]> = xs
         .iter()
         .zip(&slice.cells)
